@@ -1,0 +1,30 @@
+# gesture_learning — every command a user needs. Each target installs what is missing first (idempotent).
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+SETUP := scripts/setup
+
+.PHONY: help setup build test demo bench clean
+help:
+	@echo "make demo    install what is missing, build, run the main job"
+	@echo "make test    install what is missing, build, run every test (gtest, rostest, pytest)"
+	@echo "make build   install what is missing and build the workspace .ws/"
+	@echo "make bench   run the benchmarks, write bench/results.json"
+	@echo "make clean   remove the workspace and generated outputs"
+
+setup:
+	@bash $(SETUP)/install_deps.sh
+
+build: setup
+	@bash $(SETUP)/build.sh
+
+test: build
+	@bash $(SETUP)/run_tests.sh
+
+demo: build
+	@bash $(SETUP)/demo.sh
+
+bench: build
+	@bash $(SETUP)/bench.sh
+
+clean:
+	rm -rf .ws results

@@ -1,0 +1,16 @@
+# Shared core: dataset I/O (C++ side of the dataset format) and the image-provenance registry that
+# proves zero-copy image hops; plus the wiring nodelets every later part copies.
+add_library(gesture_learning_common
+  src/common/dataset.cpp
+  src/common/legacy_yaml.cpp
+  src/common/image_provenance.cpp)
+target_link_libraries(gesture_learning_common ${OpenCV_LIBRARIES})
+
+list(APPEND GL_NODELET_SOURCES
+  src/nodelets/test_pattern_nodelet.cpp
+  src/nodelets/image_copy_check_nodelet.cpp)
+list(APPEND GL_NODELET_LIBRARIES gesture_learning_common)
+
+add_executable(dataset_info src/tools/dataset_info.cpp)
+target_link_libraries(dataset_info gesture_learning_common)
+install(TARGETS dataset_info RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

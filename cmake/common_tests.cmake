@@ -1,0 +1,14 @@
+# gl_add_gtest(NAME SOURCE LIBRARIES...): a plain gtest of a ROS-free core library (catkin's gtest
+# macro does not link gtest's main here, so it is added).
+macro(gl_add_gtest name source)
+  catkin_add_gtest(${name} ${source})
+  target_link_libraries(${name} ${ARGN} ${GTEST_MAIN_LIBRARIES})
+endmacro()
+
+gl_add_gtest(test_dataset_io test/cpp/test_dataset_io.cpp gesture_learning_common)
+gl_add_gtest(test_image_provenance test/cpp/test_image_provenance.cpp gesture_learning_common)
+
+add_rostest_gtest(test_zero_copy_wiring test/rostest/zero_copy_wiring.test test/rostest/test_copy_stats.cpp)
+add_dependencies(test_zero_copy_wiring ${${PROJECT_NAME}_EXPORTED_TARGETS} gesture_learning_nodelets)
+target_link_libraries(test_zero_copy_wiring ${catkin_LIBRARIES})
+add_rostest(test/rostest/zero_copy_wiring_detects_copies.test DEPENDENCIES test_zero_copy_wiring)

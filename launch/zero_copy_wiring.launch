@@ -1,0 +1,18 @@
+<!-- The wiring pattern every pipeline of this package follows: producer and consumer nodelets in one manager,
+     so images travel as shared pointers. copy_images:=true makes the consumer copy (to see the check fail). -->
+<launch>
+  <arg name="manager" default="wiring_manager"/>
+  <arg name="rate" default="30"/>
+  <arg name="copy_images" default="false"/>
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+    <param name="num_worker_threads" value="2"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="test_pattern" args="load gesture_learning/TestPattern $(arg manager)">
+    <remap from="image" to="camera/image_raw"/>
+    <param name="rate" value="$(arg rate)"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="image_copy_check" args="load gesture_learning/ImageCopyCheck $(arg manager)">
+    <remap from="image" to="camera/image_raw"/>
+    <param name="copy_images" value="$(arg copy_images)"/>
+  </node>
+</launch>

@@ -1,0 +1,8 @@
+<library path="lib/libgesture_learning_nodelets">
+  <class name="gesture_learning/TestPattern" type="gesture_learning::TestPatternNodelet" base_class_type="nodelet::Nodelet">
+    <description>Publishes a moving test image (rgb8) as a shared pointer and registers it for zero-copy checks.</description>
+  </class>
+  <class name="gesture_learning/ImageCopyCheck" type="gesture_learning::ImageCopyCheckNodelet" base_class_type="nodelet::Nodelet">
+    <description>Subscribes to an image topic and publishes CopyStats: how many images arrived without a copy.</description>
+  </class>
+</library>

@@ -1,0 +1,21 @@
+#!/bin/bash
+# Runs every test: gtest and rostest through catkin, then pytest; prints one closing line
+# "N passed, N failed" that counts all of them, and exits non-zero when anything failed.
+set -o pipefail
+source "$(dirname "$0")/env.sh"
+results="$GL_WS/build/test_results"
+rm -rf "$results"
+mkdir -p "$results/gesture_learning"
+cd "$GL_WS" || exit 1
+echo "[test] gtest + rostest (catkin_make run_tests)"
+catkin_make -j"${GL_JOBS:-2}" run_tests > "$GL_WS/test.log" 2>&1
+grep -E "^\[ *(RUN|  FAILED|       OK) *\]|FAILURE|\[ROSTEST\]|Ran [0-9]+ test" "$GL_WS/test.log" | grep -vE "^\[ RUN" | tail -80
+cd "$GL_ROOT" || exit 1
+echo "[test] pytest"
+/usr/bin/python3 -m pytest -q -p no:cacheprovider test/python --junitxml="$results/gesture_learning/pytest.xml"
+pytest_rc=$?
+[ $pytest_rc -eq 5 ] && echo "[test] pytest collected no tests"
+echo "[test] catkin_test_results"
+catkin_test_results "$results" | tail -3
+/usr/bin/python3 "$GL_ROOT/scripts/setup/summarise_tests.py" "$results" | tee "$GL_WS/test_summary.txt"
+exit "${PIPESTATUS[0]}"

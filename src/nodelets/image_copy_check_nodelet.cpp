@@ -1,0 +1,57 @@
+// ImageCopyCheck: receives images as a consumer nodelet should (ConstPtr callback, cv_bridge::toCvShare) and
+// publishes CopyStats after every frame. Parameter `copy_images` (default false) switches to cv_bridge::toCvCopy;
+// it exists so a rostest can show that the check really catches a consumer that copies.
+#include "gesture_learning/CopyStats.h"
+#include "gesture_learning/common/copy_auditor.h"
+
+#include <cv_bridge/cv_bridge.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+
+#include <boost/make_shared.hpp>
+#include <memory>
+#include <pluginlib/class_list_macros.hpp>
+
+namespace gesture_learning {
+
+class ImageCopyCheckNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    getPrivateNodeHandle().param("copy_images", copy_images_, false);
+    stats_publisher_ = getNodeHandle().advertise<gesture_learning::CopyStats>("copy_stats", 10);
+    subscriber_ = getNodeHandle().subscribe("image", 5, &ImageCopyCheckNodelet::onImage, this);
+    auditor_ = std::make_unique<CopyAuditor>(subscriber_.getTopic());
+  }
+
+  void onImage(const sensor_msgs::ImageConstPtr& image) {
+    cv_bridge::CvImageConstPtr view;
+    try {
+      view = copy_images_ ? cv_bridge::toCvCopy(image, image->encoding) : cv_bridge::toCvShare(image, image->encoding);
+    } catch (const cv_bridge::Exception& e) {
+      NODELET_ERROR_THROTTLE(5.0, "ImageCopyCheck: cannot convert image on %s: %s", subscriber_.getTopic().c_str(),
+                             e.what());
+      return;
+    }
+    auditor_->audit(image->header.seq, image.get(), view->image.data);
+
+    auto stats = boost::make_shared<gesture_learning::CopyStats>();
+    stats->header.stamp = image->header.stamp;
+    stats->topic = auditor_->topic();
+    const CopyCounts& c = auditor_->counts();
+    stats->received = c.received;
+    stats->zero_copy = c.zero_copy;
+    stats->copies = c.copies;
+    stats->unknown = c.unknown;
+    stats_publisher_.publish(stats);
+  }
+
+  bool copy_images_ = false;
+  std::unique_ptr<CopyAuditor> auditor_;
+  ros::Subscriber subscriber_;
+  ros::Publisher stats_publisher_;
+};
+
+}  // namespace gesture_learning
+
+PLUGINLIB_EXPORT_CLASS(gesture_learning::ImageCopyCheckNodelet, nodelet::Nodelet)
