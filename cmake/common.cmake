@@ -3,12 +3,14 @@
 add_library(gesture_learning_common
   src/common/dataset.cpp
   src/common/legacy_yaml.cpp
-  src/common/image_provenance.cpp)
+  src/common/image_provenance.cpp
+  src/common/feature_graph.cpp)
 target_link_libraries(gesture_learning_common ${OpenCV_LIBRARIES})
 
 list(APPEND GL_NODELET_SOURCES
   src/nodelets/test_pattern_nodelet.cpp
-  src/nodelets/image_copy_check_nodelet.cpp)
+  src/nodelets/image_copy_check_nodelet.cpp
+  src/nodelets/conversions.cpp)
 list(APPEND GL_NODELET_LIBRARIES gesture_learning_common)
 
 add_executable(dataset_info src/tools/dataset_info.cpp)

@@ -13,7 +13,7 @@
 
 namespace fs = std::filesystem;
 
-namespace gesture_learning {
+namespace gesture_learning::common {
 
 namespace {
 
@@ -150,4 +150,4 @@ void writeDataset(const std::string& folder, const std::vector<DatasetEntry>& en
   fs::rename(tmp, csvPath);
 }
 
-}  // namespace gesture_learning
+}  // namespace gesture_learning::common

@@ -4,7 +4,7 @@
 #include <mutex>
 #include <unordered_map>
 
-namespace gesture_learning {
+namespace gesture_learning::common {
 
 namespace {
 // Enough history for a consumer that lags a few seconds behind a 30 Hz producer.
@@ -58,4 +58,4 @@ void ImageProvenance::clear() {
   s.topics.clear();
 }
 
-}  // namespace gesture_learning
+}  // namespace gesture_learning::common

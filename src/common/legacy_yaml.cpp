@@ -6,7 +6,7 @@
 #include <sstream>
 #include <vector>
 
-namespace gesture_learning {
+namespace gesture_learning::common {
 
 namespace {
 
@@ -95,4 +95,4 @@ std::string normaliseLegacyOpenCvYaml(const std::string& text, const std::string
   return result;
 }
 
-}  // namespace gesture_learning
+}  // namespace gesture_learning::common

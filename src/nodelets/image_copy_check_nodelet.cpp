@@ -3,6 +3,8 @@
 // it exists so a rostest can show that the check really catches a consumer that copies.
 #include "gesture_learning/CopyStats.h"
 #include "gesture_learning/common/copy_auditor.h"
+using gesture_learning::common::CopyAuditor;
+using gesture_learning::common::CopyCounts;
 
 #include <cv_bridge/cv_bridge.h>
 #include <nodelet/nodelet.h>

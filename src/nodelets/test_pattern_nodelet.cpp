@@ -50,7 +50,7 @@ class TestPatternNodelet : public nodelet::Nodelet {
         px[2] = std::abs(x - band) < 8 ? 255 : 0;
       }
     }
-    ImageProvenance::instance().registerPublished(topic_, image->header.seq, image.get(), image->data.data());
+    common::ImageProvenance::instance().registerPublished(topic_, image->header.seq, image.get(), image->data.data());
     publisher_.publish(image);  // the shared pointer itself: same-process subscribers get this very object
   }
 

@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const auto ds = gesture_learning::readDataset(argv[1]);
+    const auto ds = gesture_learning::common::readDataset(argv[1]);
     std::map<std::string, int> perClass;
     std::map<std::string, int> perSize;
     for (std::size_t i = 0; i < ds.entries.size(); ++i) {
@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
     std::cout << ds.folder << ": " << ds.entries.size() << " matrices, " << perClass.size() << " classes\n";
     for (const auto& [label, n] : perClass) std::cout << "  class " << label << ": " << n << "\n";
     for (const auto& [size, n] : perSize) std::cout << "  size " << size << ": " << n << "\n";
-  } catch (const gesture_learning::DatasetError& e) {
+  } catch (const gesture_learning::common::DatasetError& e) {
     std::cerr << "dataset_info: " << e.what() << "\n";
     return 1;
   }

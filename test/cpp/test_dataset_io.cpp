@@ -8,10 +8,10 @@
 #include <fstream>
 
 namespace fs = std::filesystem;
-using gesture_learning::DatasetEntry;
-using gesture_learning::DatasetError;
-using gesture_learning::readDataset;
-using gesture_learning::readMatrix;
+using gesture_learning::common::DatasetEntry;
+using gesture_learning::common::DatasetError;
+using gesture_learning::common::readDataset;
+using gesture_learning::common::readMatrix;
 
 namespace {
 
@@ -74,7 +74,7 @@ TEST_F(DatasetIo, ReadsLegacyFileWithCanonicalKeyOrderButNoDocumentMarker) {
 
 TEST_F(DatasetIo, NormalisationLeavesCanonicalTextAlone) {
   const std::string canonical = "%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 1\n   cols: 1\n   dt: f\n   data: [ 1. ]\n";
-  EXPECT_EQ(gesture_learning::normaliseLegacyOpenCvYaml(canonical, "x"), canonical);
+  EXPECT_EQ(gesture_learning::common::normaliseLegacyOpenCvYaml(canonical, "x"), canonical);
 }
 
 TEST_F(DatasetIo, RoundTripsADatasetWithSplits) {
@@ -87,7 +87,7 @@ TEST_F(DatasetIo, RoundTripsADatasetWithSplits) {
     mats.push_back(m);
     entries.push_back({"m" + std::to_string(i) + ".yaml", i % 2 ? "hug" : "hit", i < 4 ? "train" : "test"});
   }
-  gesture_learning::writeDataset((dir_ / "ds").string(), entries, mats);
+  gesture_learning::common::writeDataset((dir_ / "ds").string(), entries, mats);
   const auto ds = readDataset((dir_ / "ds").string());
   ASSERT_EQ(ds.entries.size(), 6u);
   EXPECT_EQ(ds.classNames(), (std::vector<std::string>{"hit", "hug"}));

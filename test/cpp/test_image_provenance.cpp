@@ -4,9 +4,9 @@
 
 #include <vector>
 
-using gesture_learning::CopyAuditor;
-using gesture_learning::ImageProvenance;
-using gesture_learning::Provenance;
+using gesture_learning::common::CopyAuditor;
+using gesture_learning::common::ImageProvenance;
+using gesture_learning::common::Provenance;
 
 TEST(ImageProvenance, SameObjectAndBufferIsZeroCopy) {
   ImageProvenance::instance().clear();

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-namespace gesture_learning {
+namespace gesture_learning::common {
 
 struct CopyCounts {
   std::uint32_t received = 0;
@@ -38,4 +38,4 @@ class CopyAuditor {
   CopyCounts counts_;
 };
 
-}  // namespace gesture_learning
+}  // namespace gesture_learning::common

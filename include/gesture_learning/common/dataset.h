@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace gesture_learning {
+namespace gesture_learning::common {
 
 // Every I/O problem of a dataset: the message names the file (and line or field) and what is wrong.
 class DatasetError : public std::runtime_error {
@@ -48,4 +48,4 @@ Dataset readDataset(const std::string& folder);
 void writeDataset(const std::string& folder, const std::vector<DatasetEntry>& entries,
                   const std::vector<cv::Mat>& matrices);
 
-}  // namespace gesture_learning
+}  // namespace gesture_learning::common

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string>
 
-namespace gesture_learning {
+namespace gesture_learning::common {
 
 enum class Provenance { ZeroCopy, Copied, Unknown };
 
@@ -34,4 +34,4 @@ class ImageProvenance {
   Impl& impl() const;
 };
 
-}  // namespace gesture_learning
+}  // namespace gesture_learning::common
