@@ -40,6 +40,9 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${Open
 set(GL_NODELET_SOURCES "")
 set(GL_NODELET_LIBRARIES "")
 include(cmake/common.cmake)
+include(cmake/sim.cmake)
+include(cmake/vision.cmake)
+include(cmake/recognition.cmake)
 
 add_library(gesture_learning_nodelets ${GL_NODELET_SOURCES})
 add_dependencies(gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
@@ -60,4 +63,7 @@ install(DIRECTORY launch config urdf rviz models DESTINATION ${CATKIN_PACKAGE_SH
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   include(cmake/common_tests.cmake)
+  include(cmake/sim_tests.cmake)
+  include(cmake/vision_tests.cmake)
+  include(cmake/recognition_tests.cmake)
 endif()

@@ -1,0 +1,1 @@
+# The sim part: its ROS-free core library, its nodelets (appended to GL_NODELET_SOURCES) and its tools.

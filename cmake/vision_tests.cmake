@@ -1,0 +1,1 @@
+# Tests of the vision part (gtest via gl_add_gtest, rostest via add_rostest / add_rostest_gtest).
