@@ -138,7 +138,8 @@ def write_report(folder: str, interactions: List[Interaction], expected: Dict[st
         ax.set_yticklabels(labels, fontsize=8)
         for (r, c), v in np.ndenumerate(m):
             if v:
-                ax.text(c, r, str(v), ha='center', va='center', fontsize=8)
+                ax.text(c, r, str(v), ha='center', va='center', fontsize=8,
+                        color='white' if v > m.max() / 2 else 'black')
         ax.set_title(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(folder, 'confusion.png'), dpi=100)
