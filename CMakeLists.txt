@@ -21,7 +21,7 @@ catkin_python_setup()
 
 add_message_files(FILES
   FeatureVertex.msg FeatureEdge.msg FeatureGraph.msg GestureSegment.msg GestureClassification.msg
-  FeedbackLight.msg LedState.msg PrimitiveEvent.msg ConfidenceTable.msg CopyStats.msg)
+  FeedbackLight.msg LedState.msg PrimitiveEvent.msg ConfidenceTable.msg CopyStats.msg Interaction.msg)
 add_service_files(FILES SetLeds.srv)
 add_action_files(FILES ExecutePrimitive.action)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs actionlib_msgs)
@@ -49,7 +49,7 @@ add_dependencies(gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} $
 target_link_libraries(gesture_learning_nodelets ${GL_NODELET_LIBRARIES} ${catkin_LIBRARIES})
 
 # Python executables (thin mains over src/gesture_learning); each part appends its own.
-set(GL_PYTHON_SCRIPTS scripts/check_dataset)
+set(GL_PYTHON_SCRIPTS scripts/check_dataset scripts/demonstrator_node scripts/experiment_monitor)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS gesture_learning_common gesture_learning_nodelets

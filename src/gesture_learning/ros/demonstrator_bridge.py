@@ -1,0 +1,113 @@
+"""The demonstrator node's ROS side: shows gestures through ExecutePrimitive, watches the learner's reaction
+through its own recogniser (or an oracle), sets its LEDs through SetLeds, and publishes an Interaction per round.
+
+The logic (states, judging, perception modes) is gesture_learning.experiment.demonstrator; this file only waits
+for messages, calls services and actions, and publishes."""
+import threading
+
+import actionlib
+import rospy
+from actionlib_msgs.msg import GoalStatus
+
+from gesture_learning.experiment.demonstrator import Demonstrator, ExperimentConfigError, gesture_set
+from gesture_learning.msg import (ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight, GestureClassification,
+                                  Interaction, PrimitiveEvent)
+from gesture_learning.srv import SetLeds, SetLedsRequest
+
+
+class DemonstratorBridge:
+    def __init__(self):
+        p = rospy.get_param('~')
+        exp = p.get('experiment', {}) or {}
+        try:
+            self.states = gesture_set(p, str(exp.get('gesture_set', 'two')))
+            self.demonstrator = Demonstrator(self.states, int(exp.get('seed', 1)),
+                                             str(exp.get('reaction_perception', 'vision')))
+        except ExperimentConfigError as e:
+            rospy.logfatal(f'demonstrator: {e} (parameters under {rospy.resolve_name("~")})')
+            raise SystemExit(2)
+        self.seed = int(exp.get('seed', 1))
+        self.interactions = int(exp.get('interactions', 20))
+        self.feedback_duration = float(exp.get('feedback_duration', 2.0))
+        self.timeout = float(exp.get('gesture_timeout', 15.0))
+        self.pause = float(exp.get('pause_between', 1.0))
+        self.learner_robot = str(p.get('learner_robot', 'learner'))
+        self.cv = threading.Condition()
+        self.classifications = []   # the demonstrator's own recognitions of the learner's reactions
+        self.learner_events = []    # ground truth, used only by the oracle / noisy modes
+        rospy.Subscriber('gesture', GestureClassification, self.on_classification, queue_size=10)
+        rospy.Subscriber(p.get('events_topic', '/sim/primitive_events'), PrimitiveEvent, self.on_event, queue_size=50)
+        self.interaction_pub = rospy.Publisher('/experiment/interaction', Interaction, queue_size=10, latch=True)
+        self.client = actionlib.SimpleActionClient('execute_primitive', ExecutePrimitiveAction)
+        self.set_leds = rospy.ServiceProxy('set_leds', SetLeds)
+
+    def on_classification(self, msg):
+        with self.cv:
+            self.classifications.append(msg)
+            self.cv.notify_all()
+
+    def on_event(self, msg):
+        if msg.robot == self.learner_robot:
+            with self.cv:
+                self.learner_events.append(msg)
+                self.cv.notify_all()
+
+    def wait_for(self, predicate, timeout):
+        """Waits (simulated time) until predicate() returns something; returns it or None."""
+        deadline = rospy.Time.now() + rospy.Duration(timeout)
+        with self.cv:
+            while not rospy.is_shutdown():
+                found = predicate()
+                if found is not None:
+                    return found
+                if rospy.Time.now() > deadline:
+                    return None
+                self.cv.wait(0.05)
+        return None
+
+    def perceive_reaction(self, after):
+        """The learner's reaction as this robot perceives it: (name or None, confidence)."""
+        if self.demonstrator.mode == 'vision':
+            seen = self.wait_for(lambda: next((c for c in self.classifications if c.valid and
+                                               c.segment.start > after), None), self.timeout)
+            return (seen.label, seen.confidence) if seen else (None, 0.0)
+        ended = self.wait_for(lambda: next((e for e in self.learner_events if e.phase == PrimitiveEvent.ENDED and
+                                            e.header.stamp > after), None), self.timeout)
+        if ended is None:
+            return None, 0.0
+        return self.demonstrator.perceived_reaction(ended.primitive, None), 1.0
+
+    def run(self):
+        rospy.loginfo('demonstrator: waiting for the simulator (execute_primitive, set_leds)')
+        self.client.wait_for_server()
+        self.set_leds.wait_for_service()
+        for index in range(1, self.interactions + 1):
+            if rospy.is_shutdown():
+                return
+            state = self.demonstrator.next_state()
+            goal = ExecutePrimitiveGoal(name=state.gesture, seed=self.seed * 100003 + index, perturb=True)
+            self.client.send_goal(goal)
+            if not self.client.wait_for_result(rospy.Duration(self.timeout * 2)) or \
+                    self.client.get_state() != GoalStatus.SUCCEEDED:
+                rospy.logerr(f'demonstrator: gesture {state.gesture} did not finish ({self.client.get_goal_status_text()})')
+                continue
+            result = self.client.get_result()
+            with self.cv:  # only reactions after this gesture count
+                self.classifications = [c for c in self.classifications if c.segment.start > result.end]
+                self.learner_events = [e for e in self.learner_events if e.header.stamp > result.end]
+            seen, confidence = self.perceive_reaction(result.end)
+            right = self.demonstrator.is_right(state, seen)
+            colour = FeedbackLight.GREEN if right else FeedbackLight.RED
+            try:
+                self.set_leds(SetLedsRequest(colour=colour, duration=rospy.Duration(self.feedback_duration)))
+            except rospy.ServiceException as e:
+                rospy.logerr(f'demonstrator: set_leds failed: {e}')
+            msg = Interaction(index=index, state=state.name, gesture=state.gesture, gesture_start=result.start,
+                              gesture_end=result.end, reaction_seen=seen or '', reaction_confidence=confidence,
+                              right=right, light=colour)
+            msg.header.stamp = rospy.Time.now()
+            self.interaction_pub.publish(msg)
+            rospy.loginfo(f'demonstrator: #{index} {state.name}: showed {state.gesture}, saw {seen or "no reaction"} '
+                          f'-> {"GREEN" if right else "RED"}')
+            rospy.sleep(self.feedback_duration + self.pause)
+        rospy.loginfo('demonstrator: all interactions done')

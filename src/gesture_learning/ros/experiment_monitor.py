@@ -1,0 +1,125 @@
+"""The experiment monitor: joins what the demonstrator, the learner and the simulator's ground truth say about
+each interaction, prints one line per interaction, and writes results/<run>/ (report.md with pictures) at the end.
+
+It observes only; nothing in the loop waits for it."""
+import os
+import threading
+import time
+
+import rospy
+
+from gesture_learning.experiment.demonstrator import ExperimentConfigError, gesture_set
+from gesture_learning.experiment.report import Interaction as Record
+from gesture_learning.experiment.report import summarise, write_report
+from gesture_learning.msg import ConfidenceTable, GestureClassification, Interaction, PrimitiveEvent
+
+
+def best_per_gesture(table):
+    if table is None:
+        return {}
+    return {g: (table.reactions[b] if 0 <= b < len(table.reactions) else None)
+            for g, b in zip(table.gestures, table.best)}
+
+
+class ExperimentMonitor:
+    def __init__(self):
+        p = rospy.get_param('~')
+        exp = p.get('experiment', {}) or {}
+        try:
+            states = gesture_set(p, str(exp.get('gesture_set', 'two')))
+        except ExperimentConfigError as e:
+            rospy.logfatal(f'experiment_monitor: {e}')
+            raise SystemExit(2)
+        self.expected = {s.gesture: s.reactions for s in states}
+        self.interactions = int(exp.get('interactions', 20))
+        self.parameters = {'gesture_set': exp.get('gesture_set', 'two'), 'seed': exp.get('seed', 1),
+                           'interactions': self.interactions, 'learner': p.get('learner_kind', 'unknown'),
+                           'reaction_perception': exp.get('reaction_perception', 'vision'),
+                           'real_time_factor': p.get('real_time_factor')}
+        run = p.get('run') or time.strftime('%Y%m%d-%H%M%S') + f"-{self.parameters['gesture_set']}-seed{self.parameters['seed']}"
+        self.parameters['run'] = run
+        self.folder = os.path.join(p.get('results_dir', 'results'), run)
+        self.learner_robot = str(p.get('learner_robot', 'learner'))
+        self.demonstrator_robot = str(p.get('demonstrator_robot', 'demonstrator'))
+        self.lock = threading.Lock()
+        self.records = []
+        self.pending = None             # Interaction msg waiting for the learner's table update
+        self.recognitions = []          # learner's GestureClassifications
+        self.reactions = []             # learner's PrimitiveEvent STARTED (ground truth)
+        self.table = None
+        self.wall0 = time.time()
+        self.sim0 = None
+        self.done = threading.Event()
+        rospy.Subscriber('/experiment/interaction', Interaction, self.on_interaction, queue_size=10)
+        rospy.Subscriber(p.get('learner_gesture_topic', '/learner/gesture'), GestureClassification,
+                         self.on_recognition, queue_size=10)
+        rospy.Subscriber(p.get('learner_table_topic', '/learner/confidence_table'), ConfidenceTable, self.on_table,
+                         queue_size=10)
+        rospy.Subscriber(p.get('events_topic', '/sim/primitive_events'), PrimitiveEvent, self.on_event, queue_size=50)
+        rospy.Timer(rospy.Duration(0.5), self.on_timer)
+
+    def on_recognition(self, msg):
+        with self.lock:
+            self.recognitions.append(msg)
+
+    def on_table(self, msg):
+        with self.lock:
+            self.table = msg
+
+    def on_event(self, msg):
+        with self.lock:
+            if self.sim0 is None:
+                self.sim0 = msg.header.stamp.to_sec()
+            if msg.robot == self.learner_robot and msg.phase == PrimitiveEvent.STARTED:
+                self.reactions.append(msg)
+            if msg.robot == self.demonstrator_robot and msg.phase == PrimitiveEvent.STARTED and self.pending:
+                self.finalise()  # the next gesture starts: the learner's update of the last one is in
+
+    def on_interaction(self, msg):
+        with self.lock:
+            if self.pending:
+                self.finalise()
+            self.pending = (msg, rospy.Time.now())
+
+    def on_timer(self, _):
+        with self.lock:
+            # the last interaction: give the learner a moment (simulated) to publish its updated table
+            if self.pending and rospy.Time.now() - self.pending[1] > rospy.Duration(1.5):
+                self.finalise()
+            if len(self.records) >= self.interactions and not self.done.is_set():
+                self.done.set()
+
+    def finalise(self):
+        msg, _ = self.pending
+        self.pending = None
+        start, end = msg.gesture_start, msg.gesture_end
+        rec = next((r for r in reversed(self.recognitions) if r.segment.end >= start), None)
+        reaction = next((e for e in self.reactions if e.header.stamp >= end), None)
+        now = rospy.Time.now().to_sec()
+        record = Record(
+            index=msg.index, state=msg.state, gesture_shown=msg.gesture,
+            gesture_recognised=(rec.label if rec and rec.valid else None),
+            recognition_confidence=(rec.confidence if rec and rec.valid else 0.0),
+            reaction=reaction.primitive if reaction else None, reaction_perceived=msg.reaction_seen or None,
+            light='green' if msg.right else 'red', table_best=best_per_gesture(self.table),
+            gesture_end=end.to_sec(), reaction_start=reaction.header.stamp.to_sec() if reaction else float('nan'),
+            wall_time=time.time() - self.wall0, sim_time=now - (self.sim0 if self.sim0 is not None else now))
+        self.records.append(record)
+        self.recognitions = [r for r in self.recognitions if r.segment.end > end]
+        self.reactions = [e for e in self.reactions if e.header.stamp > end]
+        row = ', '.join(f'{g}→{b or "?"}' for g, b in record.table_best.items())
+        print(f'[{record.index:3d}] shown {record.gesture_shown:<10} recognised {record.gesture_recognised or "—":<10} '
+              f'reaction {record.reaction or "—":<10} light {record.light.upper():<5} table {row}', flush=True)
+
+    def write(self):
+        with self.lock:
+            if self.pending:
+                self.finalise()
+            records = list(self.records)
+        path = write_report(self.folder, records, self.expected, self.parameters)
+        s = summarise(records, self.expected)
+        print(f'[experiment] {s["interactions"]} interactions, mapping learnt from interaction '
+              f'{s["first_stable_full_mapping"] or "never"}, rows right {s["rows_correct_final"]:.2f}, '
+              f'greens {s["green_rate"]:.2f}', flush=True)
+        print(f'[experiment] report: {os.path.abspath(path)}', flush=True)
+        return path
