@@ -50,6 +50,7 @@ target_link_libraries(gesture_learning_nodelets ${GL_NODELET_LIBRARIES} ${catkin
 
 # Python executables (thin mains over src/gesture_learning); each part appends its own.
 set(GL_PYTHON_SCRIPTS scripts/check_dataset)
+include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS gesture_learning_common gesture_learning_nodelets
@@ -66,4 +67,5 @@ if(CATKIN_ENABLE_TESTING)
   include(cmake/sim_tests.cmake)
   include(cmake/vision_tests.cmake)
   include(cmake/recognition_tests.cmake)
+  include(cmake/learning_tests.cmake)
 endif()

@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from .learners import make_learner
+from .learners import LEARNERS, PRESETS, make_learner
 
 
 @dataclasses.dataclass
@@ -105,23 +105,43 @@ class EmulationResult:
     trace: np.ndarray = None      # (N + 1, K, R) values of the first run, if requested
     seconds: float = 0.0
     step: float = 1.0             # the confidence table's c (default margin of the learnability rule 1)
+    kind: str = 'confidence_table'  # learner kind behind the (preset) name
+
+
+def resolve_learner(name, cfg: EmulationConfig, params=None):
+    """(kind, parameters) for a learner kind or preset name. A bayes learner is given the emulation's noise
+    model (it is a known-model learner) unless the parameters say otherwise (to test misspecification)."""
+    if name in PRESETS:
+        kind, base = PRESETS[name]
+    elif name in LEARNERS:
+        kind, base = name, {}
+    else:
+        raise ValueError(f'unknown learner {name!r}; known: {", ".join(sorted(set(PRESETS) | set(LEARNERS)))}')
+    out = {**base, **(params or {})}
+    if kind == 'bayes':
+        out.setdefault('accuracy', cfg.accuracy)
+        out.setdefault('reaction_accuracy', cfg.accuracy if cfg.reaction_accuracy is None else cfg.reaction_accuracy)
+        out.setdefault('feedback_error', cfg.feedback_error)
+    return kind, out
 
 
 def emulate(cfg: EmulationConfig, learner='confidence_table', learner_params=None):
-    """Runs cfg.seeds runs of cfg.iterations interactions with the named learner; returns an EmulationResult."""
+    """Runs cfg.seeds runs of cfg.iterations interactions with the named learner (kind or preset); returns an
+    EmulationResult."""
     import time
     cfg.validate()
+    kind, params = resolve_learner(learner, cfg, learner_params)
     if cfg.noise == 'original':
-        if learner != 'confidence_table':
+        if kind != 'confidence_table':
             raise ValueError('the original emulator variant exists only for the confidence table')
-        return emulate_original(cfg, **(learner_params or {}))
+        return emulate_original(cfg, **params)
     t0 = time.perf_counter()
     K = R = cfg.gestures
     B, N = cfg.seeds, cfg.iterations
     acc = cfg.accuracy
     racc = acc if cfg.reaction_accuracy is None else cfg.reaction_accuracy
     env = np.random.default_rng([cfg.seed, 1])
-    lrn = make_learner(learner, K, R, batch=B, seed=[cfg.seed, 2], **(learner_params or {}))
+    lrn = make_learner(kind, K, R, batch=B, seed=[cfg.seed, 2], **params)
     b = np.arange(B)
     mapping = np.stack([env.permutation(R) for _ in range(B)])  # the demonstrator's expected reaction per gesture
     mu = soft_margin(acc, K) if cfg.noise == 'soft' else None
@@ -169,7 +189,7 @@ def emulate(cfg: EmulationConfig, learner='confidence_table', learner_params=Non
             trace[t] = lrn.values()[0]
     return EmulationResult(cfg, learner, lrn.best(), mapping, lrn.values(), curve, last_wrong, last_wrong_drift,
                            greens, greens_last, correct, trace, time.perf_counter() - t0,
-                           getattr(lrn, 'c', 1.0))
+                           getattr(lrn, 'c', 1.0), kind)
 
 
 def emulate_original(cfg: EmulationConfig, c=1.0):
@@ -289,7 +309,7 @@ def summarise(res: EmulationResult, rules_margin=None):
         rec = np.where(full, res.last_wrong_after_drift + 1 - cfg.drift_at, np.inf)
         out['recovery_median'] = _median_or_none(rec)
         out['recovered_rate'] = float(full.mean())
-    if res.learner == 'confidence_table':
+    if res.kind == 'confidence_table':
         margin = rules_margin if rules_margin is not None else res.step
         r1, r2 = learnability_rules(res.final_values, res.mapping, margin)
         out['rule1_separated_rate'] = float(r1.mean())

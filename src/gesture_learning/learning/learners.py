@@ -259,8 +259,9 @@ class BayesMapping(Learner):
     the thesis' experiments); the posterior is kept over all K! permutations (K <= 8).
     hypotheses='independent': each row's reaction is unknown independently (R^K mappings, factorised per row).
     discount < 1 tempers the log-posterior towards the prior at every update, so the learner follows drift.
-    `probs` given to choose/update are used as w (the recogniser's calibrated class probabilities); without
-    them w is the confusion posterior row for the perceived gesture (from `accuracy` or `confusion`)."""
+    `probs` given to choose/update are used as w (the recogniser's calibrated class probabilities) unless
+    use_probabilities is false; without them w is the confusion posterior row for the perceived gesture (from
+    `accuracy` or `confusion`)."""
     kind = 'bayes'
     _arrays = ('logpost',)
     MAX_PERMUTATIONS_K = 8
@@ -268,7 +269,7 @@ class BayesMapping(Learner):
 
     def __init__(self, n_gestures, n_reactions, batch=1, seed=0, accuracy=0.8, reaction_accuracy=None,
                  feedback_error=0.0, hypotheses='bijection', discount=1.0, confusion=None, policy='thompson',
-                 top_two_beta=0.5):
+                 top_two_beta=0.5, use_probabilities=True):
         super().__init__(n_gestures, n_reactions, batch, seed)
         if hypotheses not in ('bijection', 'independent'):
             raise ValueError(f'hypotheses must be "bijection" or "independent", got {hypotheses!r}')
@@ -279,6 +280,7 @@ class BayesMapping(Learner):
         if not 0 < top_two_beta <= 1:
             raise ValueError(f'top_two_beta must be in (0, 1], got {top_two_beta}')
         self.top_two_beta = float(top_two_beta)
+        self.use_probabilities = bool(use_probabilities)
         if not (0 < discount <= 1 and 0 <= feedback_error < 0.5):
             raise ValueError('bayes needs 0 < discount <= 1 and 0 <= feedback_error < 0.5')
         self.accuracy = float(accuracy)
@@ -315,10 +317,11 @@ class BayesMapping(Learner):
         return {'accuracy': self.accuracy, 'reaction_accuracy': self.reaction_accuracy,
                 'feedback_error': self.feedback_error, 'hypotheses': self.hypotheses,
                 'discount': self.discount, 'policy': self.policy, 'top_two_beta': self.top_two_beta,
+                'use_probabilities': self.use_probabilities,
                 'confusion': None if self.confusion is None else self.confusion.tolist()}
 
     def _w(self, rows, probs):
-        if probs is None:
+        if probs is None or not self.use_probabilities:
             return self._w_of_row[rows]
         w = np.clip(np.asarray(probs, dtype=float), 1e-6, None)
         return w / w.sum(axis=1, keepdims=True)
@@ -402,6 +405,20 @@ class BayesMapping(Learner):
 
 
 LEARNERS = {cls.kind: cls for cls in (ConfidenceTable, Thompson, Elimination, BayesMapping)}
+
+# Named variants used by the emulator's experiments: name -> (kind, parameters). The bayes variants get the
+# noise model (accuracy, reaction_accuracy, feedback_error) from the emulation unless given here.
+PRESETS = {
+    'confidence_table': ('confidence_table', {}),
+    'thompson': ('thompson', {}),
+    'discounted_thompson': ('thompson', {'discount': 0.9}),
+    'elimination': ('elimination', {}),
+    'bayes': ('bayes', {}),
+    'bayes_independent': ('bayes', {'hypotheses': 'independent'}),
+    'bayes_top_two': ('bayes', {'policy': 'top_two'}),
+    'bayes_hard_labels': ('bayes', {'use_probabilities': False}),
+    'discounted_bayes': ('bayes', {'discount': 0.97}),
+}
 
 
 def make_learner(kind, n_gestures, n_reactions, batch=1, seed=0, **params):

@@ -1,0 +1,165 @@
+"""One live learner (batch of 1) with names, persistence and resume: what the learner node drives (ROS-free).
+
+The node turns messages into calls: `react(label, class_names, probabilities)` when a classification arrives,
+`feedback(green)` when the light is seen. Every feedback updates the learner and saves the state before it
+returns, so a kill between two interactions loses nothing, and a kill during one loses at most that one.
+"""
+import os
+
+import numpy as np
+import yaml
+
+from .learners import make_learner
+from .persistence import StateStore
+
+DEFAULT_STATE_PATH = '${ROS_HOME}/gesture_learning/learner_state.json'
+
+
+class ConfigError(ValueError):
+    """A bad learning configuration; the message names the file (or parameter namespace) and the field."""
+
+
+def expand_path(path):
+    """Expands ~ and $VARS; ${ROS_HOME} defaults to ~/.ros like ROS itself."""
+    env = dict(os.environ)
+    env.setdefault('ROS_HOME', os.path.expanduser('~/.ros'))
+    out = path
+    for k, v in env.items():
+        out = out.replace('${' + k + '}', v)
+    return os.path.abspath(os.path.expanduser(os.path.expandvars(out)))
+
+
+def validate_config(cfg, source):
+    """Checks the learning configuration (config/learning.yaml or the node's ROS parameters)."""
+    def need(cond, field, why):
+        if not cond:
+            raise ConfigError(f'{source}: field "{field}" {why}')
+    need(isinstance(cfg, dict), '(root)', 'must be a mapping')
+    g, r = cfg.get('gestures'), cfg.get('reactions')
+    need(isinstance(g, list) and len(g) >= 1 and all(isinstance(x, str) and x for x in g), 'gestures',
+         'must be a non-empty list of names')
+    need(isinstance(r, list) and len(r) >= 2 and all(isinstance(x, str) and x for x in r), 'reactions',
+         'must be a list of >= 2 names')
+    need(len(set(g)) == len(g), 'gestures', 'has duplicate names')
+    need(len(set(r)) == len(r), 'reactions', 'has duplicate names')
+    m = cfg.get('expected_mapping', {})
+    need(isinstance(m, dict), 'expected_mapping', 'must map gesture -> reaction')
+    for k, v in m.items():
+        need(k in g, f'expected_mapping.{k}', 'is not one of the gestures')
+        need(v in r, f'expected_mapping.{k}', f'is {v!r}, not one of the reactions')
+    lc = cfg.get('learner', {})
+    need(isinstance(lc, dict) and isinstance(lc.get('kind'), str), 'learner.kind', 'is missing')
+    params = lc.get(lc['kind'], {}) or {}
+    need(isinstance(params, dict), f'learner.{lc["kind"]}', 'must be a mapping of parameters')
+    try:
+        make_learner(lc['kind'], len(g), len(r), batch=1, seed=0, **params)
+    except ValueError as e:
+        raise ConfigError(f'{source}: learner.{lc["kind"]}: {e}') from None
+    return cfg
+
+
+def load_config(path):
+    """Reads and checks a learning YAML file (safe_load only)."""
+    try:
+        with open(path) as f:
+            cfg = yaml.safe_load(f)
+    except OSError as e:
+        raise ConfigError(f'{path}: cannot read ({e.strerror})') from None
+    except yaml.YAMLError as e:
+        raise ConfigError(f'{path}: not valid YAML ({e})') from None
+    return validate_config(cfg, path)
+
+
+class LearnerSession:
+    def __init__(self, cfg, source='learning config', state_path=None):
+        validate_config(cfg, source)
+        self.gestures = list(cfg['gestures'])
+        self.reactions = list(cfg['reactions'])
+        lc = cfg['learner']
+        self.kind = lc['kind']
+        self.params = dict(lc.get(self.kind, {}) or {})
+        self.seed = int(lc.get('seed', 0))
+        path = state_path or (cfg.get('persistence', {}) or {}).get('path') or DEFAULT_STATE_PATH
+        self.store = StateStore(expand_path(path))
+        self.learner = self._fresh()
+        self.pending = None   # (row, reaction, probs) of the reaction awaiting its light
+        self.last_feedback = None
+        self.messages = []    # what happened on load, for the node to log
+
+    def _fresh(self):
+        return make_learner(self.kind, len(self.gestures), len(self.reactions), batch=1, seed=self.seed,
+                            **self.params)
+
+    def _payload(self):
+        return {'gestures': self.gestures, 'reactions': self.reactions, 'learner': self.learner.state_dict(),
+                'last_feedback': self.last_feedback}
+
+    def resume(self):
+        """Loads the saved state if there is one. A corrupt file, or one made for other gestures, reactions or
+        learner, is moved aside and reported (self.messages); the session then starts afresh. Returns True if
+        the saved state was resumed."""
+        payload, problem = self.store.load()
+        if problem:
+            self.messages.append(problem)
+            return False
+        if payload is None:
+            self.messages.append(f'no saved state at {self.store.path}; starting afresh')
+            return False
+        why = None
+        if payload.get('gestures') != self.gestures or payload.get('reactions') != self.reactions:
+            why = 'it was saved for other gestures or reactions'
+        else:
+            try:
+                learner = self._fresh()
+                if payload['learner'].get('params') != learner.params():
+                    raise ValueError(f'its learner parameters {payload["learner"].get("params")} differ from the '
+                                     f'configured {learner.params()}')
+                learner.load_state_dict(payload['learner'])
+            except (KeyError, ValueError, TypeError) as e:
+                why = f'it does not fit the configured learner ({e})'
+        if why:
+            aside = self.store.set_aside('mismatch')
+            self.messages.append(f'{self.store.path}: {why}; moved it to {aside} and starting afresh')
+            return False
+        self.learner = learner
+        self.last_feedback = payload.get('last_feedback')
+        self.messages.append(f'resumed {self.kind} from {self.store.path} after {learner.updates} updates')
+        return True
+
+    def probabilities_over_gestures(self, class_names, probabilities):
+        """The recogniser's probabilities re-ordered to this session's gestures (classes it does not know get
+        0; if none of ours is present, None)."""
+        if not class_names or len(class_names) != len(probabilities):
+            return None
+        lookup = dict(zip(class_names, probabilities))
+        p = np.array([float(lookup.get(g, 0.0)) for g in self.gestures])
+        return p / p.sum() if p.sum() > 0 else None
+
+    def react(self, label, class_names=(), probabilities=()):
+        """Chooses the reaction for a recognised gesture; remembers it until its feedback arrives.
+        Raises KeyError for a label that is not one of the gestures."""
+        if label not in self.gestures:
+            raise KeyError(f'gesture {label!r} is not one of {self.gestures}')
+        row = self.gestures.index(label)
+        probs = self.probabilities_over_gestures(list(class_names), list(probabilities))
+        p = None if probs is None else probs[None, :]
+        reaction = int(self.learner.choose(np.array([row]), p)[0])
+        self.pending = (row, reaction, p)
+        return self.reactions[reaction]
+
+    def cancel(self):
+        self.pending = None
+
+    def feedback(self, green):
+        """Applies the light to the pending reaction and saves the state (before returning)."""
+        if self.pending is None:
+            raise RuntimeError('feedback without a pending reaction')
+        row, reaction, p = self.pending
+        self.learner.update(np.array([row]), np.array([reaction]), np.array([bool(green)]), p)
+        self.pending = None
+        self.last_feedback = bool(green)
+        self.store.save(self._payload())
+
+    def table(self):
+        """(values (K, R), best (K,), updates) for the ConfidenceTable message."""
+        return self.learner.values()[0], self.learner.best()[0], self.learner.updates

@@ -1,0 +1,200 @@
+#!/usr/bin/python3
+"""rostest of the learner node: a stub ExecutePrimitive action server and scripted classifications and lights.
+
+The test plays both the recogniser and the demonstrator: it publishes a classification, answers the node's
+action goal, lights green when the reaction was the expected one and red otherwise. It starts the node itself
+(so that it can kill it and start it again) and checks that the node reacts, updates, publishes the table and
+the markers, and resumes its table after the restart."""
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import unittest
+
+import actionlib
+import roslib.packages
+import rospkg
+import rospy
+import rostest
+import yaml
+from visualization_msgs.msg import Marker, MarkerArray
+
+from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveResult, FeedbackLight,
+                                  GestureClassification)
+
+PKG = 'gesture_learning'
+NODE = '/learner'
+SCRIPT = [('hit', [0.85, 0.15]), ('hug', [0.1, 0.9]), ('hit', [0.7, 0.3]), ('hug', [0.2, 0.8]),
+          ('hit', [0.9, 0.1]), ('hug', [0.05, 0.95])]
+
+
+class StubDemonstrator:
+    """The stub action server (records each goal, succeeds) plus topic handles."""
+
+    def __init__(self):
+        self.goals = []
+        self.goal_event = threading.Condition()
+        self.server = actionlib.SimpleActionServer('/execute_primitive', ExecutePrimitiveAction, self.execute,
+                                                   auto_start=False)
+        self.server.start()
+        self.gesture_pub = rospy.Publisher('/gesture', GestureClassification, queue_size=5)
+        self.light_pub = rospy.Publisher('/feedback_light', FeedbackLight, queue_size=30)
+        self.table = None
+        self.markers = None
+        rospy.Subscriber('/confidence_table', ConfidenceTable, self.on_table)
+        rospy.Subscriber('/learner_markers', MarkerArray, self.on_markers)
+
+    def execute(self, goal):
+        rospy.sleep(0.2)  # a reaction takes time
+        with self.goal_event:
+            self.goals.append(goal)
+            self.goal_event.notify_all()
+        now = rospy.Time.now()
+        self.server.set_succeeded(ExecutePrimitiveResult(success=True, start=now, end=now,
+                                                         duration=rospy.Duration(0.2)))
+
+    def on_table(self, msg):
+        self.table = msg
+
+    def on_markers(self, msg):
+        self.markers = msg
+
+    def light(self, colour):
+        m = FeedbackLight(colour=colour, confidence=0.95, lit_fraction=0.8)
+        m.header.stamp = rospy.Time.now()
+        self.light_pub.publish(m)
+
+    def classification(self, label, probs):
+        m = GestureClassification(valid=True, label=label, confidence=max(probs), class_names=['hit', 'hug'],
+                                  probabilities=probs)
+        m.header.stamp = rospy.Time.now()
+        self.gesture_pub.publish(m)
+
+
+def wait_for(cond, timeout, what):
+    end = time.time() + timeout
+    while time.time() < end and not rospy.is_shutdown():
+        if cond():
+            return
+        time.sleep(0.05)
+    raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+
+
+class TestLearnerNode(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('test_learner_node')
+        cls.tmp = tempfile.mkdtemp(prefix='learner_node_test_')
+        cls.state_path = os.path.join(cls.tmp, 'state.json')
+        with open(os.path.join(rospkg.RosPack().get_path(PKG), 'config', 'learning.yaml')) as f:
+            cfg = yaml.safe_load(f)
+        cfg['persistence']['path'] = cls.state_path
+        cfg['node']['action'] = '/execute_primitive'
+        cfg['node']['feedback_timeout'] = 10.0
+        for k in ('gesture_topic', 'light_topic', 'table_topic', 'marker_topic'):
+            cfg['node'][k] = '/' + cfg['node'][k]
+        cls.mapping = cfg['expected_mapping']
+        rospy.set_param(NODE, cfg)
+        cls.stub = StubDemonstrator()
+        cls.proc = None
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.stop_node()
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    @classmethod
+    def start_node(cls):
+        cls.stub.table = None
+        # find_node prefers the devel-space relay (what roslaunch would run); plain rosrun would also find the
+        # copies catkin leaves under the workspace inside the source tree and ask which one to run
+        exe = roslib.packages.find_node(PKG, 'learner_node')[0]
+        cls.proc = subprocess.Popen([exe, f'__name:={NODE[1:]}'])
+
+    @classmethod
+    def stop_node(cls, sig=signal.SIGINT):
+        if cls.proc is not None and cls.proc.poll() is None:
+            cls.proc.send_signal(sig)
+            try:
+                cls.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                cls.proc.kill()
+                cls.proc.wait()
+        cls.proc = None
+
+    def interact(self, label, probs):
+        """One interaction; returns (reaction name, green) once the node published the updated table."""
+        stub = self.stub
+        before = stub.table.updates
+        n_goals = len(stub.goals)
+        stub.light(FeedbackLight.OFF)
+        end = time.time() + 20
+        while len(stub.goals) == n_goals:  # re-publish until the node has subscribed and reacted
+            self.assertLess(time.time(), end, f'the node never reacted to {label!r}')
+            stub.classification(label, probs)
+            with stub.goal_event:
+                stub.goal_event.wait(0.5)
+        reaction = stub.goals[-1].name
+        self.assertIn(reaction, ['evade', 'hug_back'])
+        green = reaction == self.mapping[label]
+        colour = FeedbackLight.GREEN if green else FeedbackLight.RED
+        end = time.time() + 15
+        while stub.table.updates == before:  # the light stays on (as the demonstrator's LEDs do) until seen
+            self.assertLess(time.time(), end, 'the node never applied the feedback light')
+            rospy.sleep(0.3)  # after the reaction's end
+            stub.light(colour)
+        self.assertEqual(stub.table.updates, before + 1)
+        stub.light(FeedbackLight.OFF)
+        return reaction, green
+
+    def test_reacts_updates_publishes_and_resumes(self):
+        stub = self.stub
+        self.start_node()
+        wait_for(lambda: stub.table is not None, 30, 'the first ConfidenceTable')
+        self.assertEqual(stub.table.updates, 0)
+        self.assertEqual(list(stub.table.gestures), ['hit', 'hug'])
+        self.assertEqual(list(stub.table.reactions), ['evade', 'hug_back'])
+        self.assertEqual(stub.table.learner, 'bayes')
+        history = []
+        for label, probs in SCRIPT:
+            prev = list(stub.table.values)
+            reaction, green = self.interact(label, probs)
+            history.append((label, reaction, green))
+            row, col = ['hit', 'hug'].index(label), ['evade', 'hug_back'].index(reaction)
+            now = list(stub.table.values)
+            # green raises the belief in (gesture, reaction), red lowers it
+            if green:
+                self.assertGreater(now[row * 2 + col], prev[row * 2 + col], history)
+            else:
+                self.assertLess(now[row * 2 + col], prev[row * 2 + col], history)
+        self.assertEqual(stub.table.updates, len(SCRIPT))
+        # truthful feedback six times: the table has the expected mapping
+        self.assertEqual(list(stub.table.best), [0, 1], (history, list(stub.table.values)))
+        # markers: one cube per table cell, labels, and the sphere in the last light's colour
+        wait_for(lambda: stub.markers is not None, 5, 'markers')
+        cubes = [m for m in stub.markers.markers if m.ns == 'confidence_table']
+        self.assertEqual(len(cubes), 4)
+        self.assertTrue(all(m.type == Marker.CUBE for m in cubes))
+        sphere = [m for m in stub.markers.markers if m.ns == 'feedback_light']
+        self.assertEqual(len(sphere), 1)
+        self.assertEqual(sphere[0].type, Marker.SPHERE)
+        last_green = history[-1][2]
+        self.assertEqual((sphere[0].color.r, sphere[0].color.g), (0.0, 1.0) if last_green else (1.0, 0.0))
+        self.assertTrue(os.path.exists(self.state_path))
+        # kill hard and restart: the table comes back as it was
+        saved = (list(stub.table.values), list(stub.table.best), stub.table.updates)
+        self.stop_node(signal.SIGKILL)
+        self.start_node()
+        wait_for(lambda: stub.table is not None, 30, 'the ConfidenceTable after the restart')
+        self.assertEqual((list(stub.table.values), list(stub.table.best), stub.table.updates), saved)
+        # and it keeps learning from there
+        self.interact('hit', [0.8, 0.2])
+        self.assertEqual(stub.table.updates, saved[2] + 1)
+
+
+if __name__ == '__main__':
+    rostest.rosrun(PKG, 'test_learner_node', TestLearnerNode, sys.argv)
