@@ -56,10 +56,12 @@ class EmulationConfig:
 
 
 def _soft_accuracy(mu, K):
-    """P(argmax(mu e_0 + N(0, I)) == 0) = integral phi(x - mu) Phi(x)^(K-1) dx (numerical quadrature)."""
-    from scipy import integrate, stats
-    f = lambda x: stats.norm.pdf(x - mu) * stats.norm.cdf(x) ** (K - 1)  # noqa: E731
-    return integrate.quad(f, -np.inf, np.inf)[0]
+    """P(argmax(mu e_0 + N(0, I)) == 0) = integral phi(x - mu) Phi(x)^(K-1) dx, on a fine grid (the integrand
+    is smooth and < 1e-31 beyond 12 standard deviations; the grid is 100x faster than adaptive quadrature)."""
+    from scipy.special import ndtr
+    x = np.linspace(mu - 12.0, mu + 12.0, 4001)
+    f = np.exp(-0.5 * (x - mu) ** 2) / np.sqrt(2 * np.pi) * ndtr(x) ** (K - 1)
+    return float(np.sum(f) * (x[1] - x[0]))
 
 
 def soft_margin(accuracy, K):
@@ -67,9 +69,9 @@ def soft_margin(accuracy, K):
     from scipy import optimize
     if accuracy <= 1.0 / K + 1e-9:
         return 0.0
-    if accuracy >= 1 - 1e-9:
-        return 40.0
-    return optimize.brentq(lambda m: _soft_accuracy(m, K) - accuracy, 0.0, 40.0, xtol=1e-6)
+    if accuracy >= _soft_accuracy(12.0, K):
+        return 12.0
+    return optimize.brentq(lambda m: _soft_accuracy(m, K) - accuracy, 0.0, 12.0, xtol=1e-6)
 
 
 def _misperceive(truth, accuracy, n, u, offset):
@@ -275,8 +277,14 @@ def learnability_rules(values, mapping, margin):
     return rule1, rule2
 
 
+def _percentiles(x, q):
+    with np.errstate(invalid='ignore'):  # inf (never reached) is a valid order statistic here...
+        v = np.percentile(x, q)
+    return np.where(np.isnan(v), np.inf, v)  # ...but interpolating between two infs gives nan
+
+
 def _median_or_none(x):
-    m = float(np.median(x))
+    m = float(_percentiles(x, 50))
     return None if math.isinf(m) else m
 
 
@@ -298,7 +306,7 @@ def summarise(res: EmulationResult, rules_margin=None):
         'full_mapping_rate': float(full.mean()),
         # interaction after which the whole mapping is right and stays right to the end (inf = never)
         'first_full_mapping_median': _median_or_none(first),
-        'first_full_mapping_quartiles': [None if math.isinf(q) else float(q) for q in np.percentile(first, [25, 75])],
+        'first_full_mapping_quartiles': [None if math.isinf(q) else float(q) for q in _percentiles(first, [25, 75])],
         'green_rate': float(res.greens.mean() / N),
         'green_rate_last100': float(res.greens_last100.mean() / min(100, N)),
         'correct_reaction_rate': float(res.correct_reactions.mean() / N),

@@ -312,6 +312,7 @@ class BayesMapping(Learner):
             self.logpost = np.zeros((self.B, M))
         else:
             self.logpost = np.zeros((self.B, self.K, self.R))
+        self._cache_post = self._cache_marg = None
 
     def params(self):
         return {'accuracy': self.accuracy, 'reaction_accuracy': self.reaction_accuracy,
@@ -327,13 +328,22 @@ class BayesMapping(Learner):
         return w / w.sum(axis=1, keepdims=True)
 
     def _posterior(self):
-        p = np.exp(self.logpost - self.logpost.max(axis=-1, keepdims=True))
-        return p / p.sum(axis=-1, keepdims=True)
+        # cached until the next update: the emulator asks for choose() and best() once per step each
+        if self._cache_post is None:
+            p = np.exp(self.logpost - self.logpost.max(axis=-1, keepdims=True))
+            self._cache_post = p / p.sum(axis=-1, keepdims=True)
+        return self._cache_post
 
     def _marginals(self):
-        if self.hypotheses == 'bijection':
-            return (self._posterior() @ self._onehot).reshape(self.B, self.K, self.R)
-        return self._posterior()
+        if self._cache_marg is None:
+            post = self._posterior()
+            self._cache_marg = (post @ self._onehot).reshape(self.B, self.K, self.R) \
+                if self.hypotheses == 'bijection' else post
+        return self._cache_marg
+
+    def load_state_dict(self, d):
+        super().load_state_dict(d)
+        self._cache_post = self._cache_marg = None
 
     def _sample(self, rows):
         """One Thompson sample per run: the reaction for the perceived row under a mapping drawn from the
@@ -385,6 +395,7 @@ class BayesMapping(Learner):
             other = (self._q1 + (self.K - 2) * self._q0) / max(1, self.K - 1)
             p_miss = wr * self._q0 + (1 - wr) * other
             pg = np.where(hit, p_hit, p_miss)
+        self._cache_post = self._cache_marg = None
         ps = self._p_seen_green(pg)
         ll = np.where(green, np.log(ps), np.log1p(-ps))
         if self.hypotheses == 'bijection':
