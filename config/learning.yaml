@@ -26,7 +26,7 @@ learner:
     feedback_error: 0.0    # probability the learner misreads the light, 0..0.5, default 0.0
     hypotheses: bijection  # bijection (each reaction belongs to one gesture) | independent, default bijection
     discount: 1.0          # 0..1 per update; < 1 tempers old evidence so the learner follows drift, default 1.0
-    policy: thompson       # thompson | top_two | greedy, default thompson
+    policy: greedy         # greedy (most probable reaction) | thompson | top_two | ids, default greedy
 
 persistence:
   # State file, rewritten atomically after every update; ${ROS_HOME} defaults to ~/.ros. Default below.

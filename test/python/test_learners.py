@@ -137,6 +137,17 @@ def test_bayes_thompson_choice_follows_the_posterior():
     assert ind.values()[0][0, 3] > 0.25 and np.allclose(ind.values()[0][1], 0.25)
 
 
+@pytest.mark.parametrize('policy', BayesMapping.POLICIES)
+def test_every_bayes_policy_exploits_strong_evidence(policy):
+    b = BayesMapping(3, 3, batch=300, seed=8, accuracy=0.9, policy=policy)
+    rows = np.zeros(300, dtype=int)
+    first = b.choose(rows)
+    assert set(np.unique(first)) == {0, 1, 2}, 'no evidence yet: every reaction gets tried'
+    for _ in range(6):
+        b.update(rows, np.full(300, 2), np.ones(300, dtype=bool))
+    assert (b.choose(rows) == 2).mean() > 0.8
+
+
 def test_learnability_rules():
     mapping = np.array([[0, 1]])
     good = np.array([[[3., -3.], [-2., 2.]]])

@@ -14,7 +14,7 @@ from .learners import LEARNERS, PRESETS
 
 THESIS_ACCURACIES = [1.0, 0.8, 0.6, 0.4, 0.2]
 SWEEP_ACCURACIES = [1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2]
-SWEEP_LEARNERS = ['confidence_table', 'thompson', 'elimination', 'bayes_independent', 'bayes']
+SWEEP_LEARNERS = ['confidence_table', 'thompson', 'elimination', 'bayes_independent', 'bayes_thompson', 'bayes']
 TARGETS = [  # (K, accuracy, minimum rows_correct_mean of the best learner), from issue #7
     (5, 0.6, 0.95), (5, 0.5, 0.85), (2, 0.7, 0.95)]
 
@@ -124,11 +124,13 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
     def find(K, P, learner):
         return next(s for s in sweep if s['gestures'] == K and abs(s['accuracy'] - P) < 1e-9 and s['learner'] == learner)
     targets = []
-    for K, P, need in TARGETS:
-        best = max(SWEEP_LEARNERS, key=lambda L: find(K, P, L)['rows_correct_mean'])
-        got = find(K, P, best)['rows_correct_mean']
+    for K, P, need in TARGETS:  # measured on the default learner (bayes); the others alongside
+        s = find(K, P, 'bayes')
+        se = s['rows_correct_std'] / np.sqrt(s['seeds'])
         targets.append({'gestures': K, 'accuracy': P, 'metric': 'rows_correct_mean', 'target': need,
-                        'best_learner': best, 'value': got, 'met': got >= need})
+                        'learner': 'bayes', 'value': s['rows_correct_mean'], 'standard_error': se,
+                        'met': s['rows_correct_mean'] >= need,
+                        'others': {L: find(K, P, L)['rows_correct_mean'] for L in SWEEP_LEARNERS}})
     el, by = find(5, 1.0, 'elimination'), find(5, 1.0, 'bayes')
     ratio = by['first_full_mapping_median'] / el['first_full_mapping_median']
     targets.append({'gestures': 5, 'accuracy': 1.0, 'metric': 'first_full_mapping_median bayes / elimination',
@@ -181,9 +183,15 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
         mis.append(s)
     out['misspecified_accuracy'] = mis
 
+    # 9. how the Bayesian learner chooses: greedy vs exploring policies (same posterior)
+    out['policies'] = [run(K, P, L)[1] for K, P in ((5, 0.6), (5, 0.5))
+                       for L in ('bayes', 'bayes_thompson', 'bayes_top_two', 'bayes_ids')]
+
     out['seconds'] = time.perf_counter() - t0
     with open(os.path.join(out_dir, 'learning_results.json'), 'w') as f:
         json.dump(out, f, indent=1)
+    with open(os.path.join(out_dir, 'learning_tables.md'), 'w') as f:
+        f.write(markdown_tables(out))
     return out
 
 
@@ -201,3 +209,85 @@ def main(argv=None):
     except ValueError as e:
         print(f'emulate_learning: {e}', file=sys.stderr)
         return 2
+
+
+THESIS_SAYS = {  # thesis §7.3-7.4, read off Figs. 27-28 (qualitative: the thesis gives no numbers)
+    (2, 1.0): 'learnt from the first iteration', (2, 0.8): 'learnt', (2, 0.6): 'learnt (noisy)',
+    (2, 0.4): 'not learnt (signs flip)', (2, 0.2): 'not learnt (signs flip)',
+    (5, 1.0): 'learnt, ~50 iterations', (5, 0.8): 'learnt', (5, 0.6): 'not learnt (wrong ones positive)',
+    (5, 0.4): 'not learnt', (5, 0.2): 'not learnt'}
+
+
+def markdown_tables(out):
+    """The result tables of docs/LEARNING.md, from a report's results."""
+    lines = []
+    sweep = out['sweep']
+    learners = ['confidence_table (original code)', 'confidence_table', 'thompson', 'elimination',
+                'bayes_independent', 'bayes_thompson', 'bayes']
+
+    def cell(s):
+        return f'{s["rows_correct_mean"]:.3f} / {s["full_mapping_rate"]:.2f}'
+    lines.append('| K | P | thesis (Figs. 27-28) | ' + ' | '.join(learners) + ' |')
+    lines.append('|---|---|---|' + '---|' * len(learners))
+    for K in (2, 5):
+        for P in SWEEP_ACCURACIES:
+            row = {s['learner']: s for s in sweep if s['gestures'] == K and abs(s['accuracy'] - P) < 1e-9}
+            lines.append(f'| {K} | {P:.1f} | {THESIS_SAYS.get((K, P), "")} | '
+                         + ' | '.join(cell(row[L]) for L in learners) + ' |')
+    lines.append('')
+    lines.append('Learnability rules of thesis §7.4 on the confidence table (fraction of runs: rule 1 clusters '
+                 'separated by >= c / rule 2 right positive and wrong negative / both):')
+    lines.append('')
+    lines.append('| K | P | Algorithm 1 noise | original code |')
+    lines.append('|---|---|---|---|')
+    for K in (2, 5):
+        for P in SWEEP_ACCURACIES:
+            row = {s['learner']: s for s in sweep if s['gestures'] == K and abs(s['accuracy'] - P) < 1e-9}
+            a, o = row['confidence_table'], row['confidence_table (original code)']
+            lines.append(f'| {K} | {P:.1f} | {a["rule1_separated_rate"]:.2f} / {a["rule2_signs_rate"]:.2f} / '
+                         f'{a["learnable_rate"]:.2f} | {o["rule1_separated_rate"]:.2f} / '
+                         f'{o["rule2_signs_rate"]:.2f} / {o["learnable_rate"]:.2f} |')
+    lines.append('')
+    lines.append('Median interaction after which the whole mapping is right and stays right (inf = not in half '
+                 'the runs), and greens per interaction:')
+    lines.append('')
+    lines.append('| K | P | ' + ' | '.join(learners[1:]) + ' |')
+    lines.append('|---|---|' + '---|' * (len(learners) - 1))
+    for K in (2, 5):
+        for P in (1.0, 0.8, 0.6, 0.5):
+            row = {s['learner']: s for s in sweep if s['gestures'] == K and abs(s['accuracy'] - P) < 1e-9}
+            f = lambda s: ('inf' if s['first_full_mapping_median'] is None  # noqa: E731
+                           else f'{s["first_full_mapping_median"]:.0f}') + f' / {s["green_rate"]:.3f}'
+            lines.append(f'| {K} | {P:.1f} | ' + ' | '.join(f(row[L]) for L in learners[1:]) + ' |')
+    for title, key, extra in (('Concept drift (K = 5, mapping replaced after interaction %d of %d)' % (
+            out['iterations'], 2 * out['iterations']), 'drift', 'recovery'),
+            ('Noisy feedback (K = 5, P = 0.8)', 'noisy_feedback', 'feedback_error'),
+            ('Probabilistic recogniser (K = 5, noise "soft")', 'soft_recogniser', None),
+            ('Bayes learner told the wrong accuracy (K = 5, true P = 0.6)', 'misspecified_accuracy', 'assumed'),
+            ('Bayes learner policies (same posterior)', 'policies', None)):
+        lines += ['', f'**{title}**', '']
+        if extra == 'recovery':
+            lines.append('| P | learner | rows right at end | whole mapping right at end | median interactions '
+                         'to recover | greens |')
+            lines.append('|---|---|---|---|---|---|')
+            for s in out[key]:
+                rec = 'inf' if s['recovery_median'] is None else f'{s["recovery_median"]:.0f}'
+                lines.append(f'| {s["accuracy"]} | {s["learner"]} | {s["rows_correct_mean"]:.3f} | '
+                             f'{s["full_mapping_rate"]:.2f} | {rec} | {s["green_rate"]:.3f} |')
+            continue
+        lines.append('| K | P | condition | learner | rows right | whole mapping | greens |')
+        lines.append('|---|---|---|---|---|---|---|')
+        for s in out[key]:
+            cond = {'feedback_error': f'light misread {s["feedback_error"]:.0%}',
+                    'assumed': f'assumes P = {s.get("assumed_accuracy")}'}.get(extra, s['noise'])
+            lines.append(f'| {s["gestures"]} | {s["accuracy"]} | {cond} | {s["learner"]} | '
+                         f'{s["rows_correct_mean"]:.3f} | {s["full_mapping_rate"]:.2f} | {s["green_rate"]:.3f} |')
+    lines += ['', '**Targets of issue #7**', '', '| target | measured | met |', '|---|---|---|']
+    for t in out['targets']:
+        if 'bayes' in t:
+            lines.append(f'| K = 5, P = 1.0: bayes median to full mapping <= 1.1 x elimination | '
+                         f'{t["bayes"]:.0f} vs {t["elimination"]:.0f} = {t["value"]:.2f} x | {t["met"]} |')
+        else:
+            lines.append(f'| K = {t["gestures"]}, P = {t["accuracy"]}: rows right >= {t["target"]} | '
+                         f'{t["value"]:.3f} ± {t["standard_error"]:.3f} ({t["learner"]}) | {t["met"]} |')
+    return '\n'.join(lines) + '\n'

@@ -245,8 +245,13 @@ def confusion_posterior(accuracy, n_gestures):
 
 class BayesMapping(Learner):
     """Exact Bayesian posterior over the demonstrator's mapping, given the noise model (the recogniser's
-    confusion, the demonstrator's misperception of the reaction, and light errors); chooses by Thompson
-    sampling from that posterior (sample a whole mapping, play its reaction for the perceived row).
+    confusion, the demonstrator's misperception of the reaction, and light errors). It plays, for the
+    perceived row, the most probable reaction (policy 'greedy', the default), or samples by Thompson sampling
+    from the posterior (sample a whole mapping, play its reaction), by top-two Thompson sampling, or by
+    information-directed sampling ('ids'). Greedy is enough here because every light on the leading reaction
+    tests exactly the hypothesis "the leader is right": a wrong leader loses probability until another
+    reaction leads (the table's failure is its update rule, not its greediness). Measured in docs/LEARNING.md:
+    greedy matches or beats the exploring policies on both the final mapping and the greens.
 
     Likelihood of one interaction (perceived row g', class probabilities w over the actual gesture, executed
     reaction r) under a mapping pi:  P(demonstrator sees pi(actual)) = sum_g w_g q(r == pi(g)), with
@@ -266,17 +271,18 @@ class BayesMapping(Learner):
     _arrays = ('logpost',)
     MAX_PERMUTATIONS_K = 8
     CHALLENGER_TRIES = 10
+    POLICIES = ('greedy', 'thompson', 'top_two', 'ids')
 
     def __init__(self, n_gestures, n_reactions, batch=1, seed=0, accuracy=0.8, reaction_accuracy=None,
-                 feedback_error=0.0, hypotheses='bijection', discount=1.0, confusion=None, policy='thompson',
+                 feedback_error=0.0, hypotheses='bijection', discount=1.0, confusion=None, policy='greedy',
                  top_two_beta=0.5, use_probabilities=True):
         super().__init__(n_gestures, n_reactions, batch, seed)
         if hypotheses not in ('bijection', 'independent'):
             raise ValueError(f'hypotheses must be "bijection" or "independent", got {hypotheses!r}')
         if hypotheses == 'bijection' and (self.K != self.R or self.K > self.MAX_PERMUTATIONS_K):
             raise ValueError(f'bijection hypotheses need K == R <= {self.MAX_PERMUTATIONS_K}, got {self.K}x{self.R}')
-        if policy not in ('thompson', 'top_two', 'greedy'):
-            raise ValueError(f'policy must be "thompson", "top_two" or "greedy", got {policy!r}')
+        if policy not in self.POLICIES:
+            raise ValueError(f'policy must be one of {", ".join(self.POLICIES)}, got {policy!r}')
         if not 0 < top_two_beta <= 1:
             raise ValueError(f'top_two_beta must be in (0, 1], got {top_two_beta}')
         self.top_two_beta = float(top_two_beta)
@@ -353,10 +359,50 @@ class BayesMapping(Learner):
         h = np.argmax(np.cumsum(post, axis=1) > u * post.sum(axis=1, keepdims=True), axis=1)
         return self.H[h, rows] if self.hypotheses == 'bijection' else h
 
+    def _regret_and_information(self, rows, probs):
+        """(B, R) each: expected regret of playing each reaction now for the perceived row (P(best guess
+        right) - P(r right)) and the expected information gain, i.e. the expected drop in the entropy of the
+        posterior (over mappings, or over the row's reaction) from seeing the light."""
+        post = self._posterior() if self.hypotheses == 'bijection' else self._posterior()[self._b, rows]
+        w = self._w(rows, probs)
+        m = self._marginals()[self._b, rows]
+
+        def entropy(p):
+            return -(p * np.log(np.maximum(p, 1e-300))).sum(axis=-1)
+        h0 = entropy(post)
+        info = np.empty((self.B, self.R))
+        for r in range(self.R):
+            pg = self._p_seen_green(self._p_green(rows, np.full(self.B, r), w))
+            py = np.clip((post * pg).sum(axis=1, keepdims=True), 1e-300, 1 - 1e-16)
+            info[:, r] = h0 - (py[:, 0] * entropy(post * pg / py)
+                               + (1 - py[:, 0]) * entropy(post * (1 - pg) / (1 - py)))
+        return m.max(axis=1, keepdims=True) - m, np.maximum(info, 0.0)
+
+    _IDS_Q = np.linspace(0.0, 1.0, 41)
+
+    def _ids(self, rows, probs):
+        """Information-directed sampling (Russo & Van Roy 2018): the distribution over reactions minimising
+        (expected regret)^2 / (expected information gain). An optimum mixes at most two reactions, so it is
+        searched over all pairs (i, j) and mixing weights q on a grid; then i is played with probability q."""
+        regret, info = self._regret_and_information(rows, probs)
+        i, j = np.triu_indices(self.R, k=1)
+        q = self._IDS_Q[None, None, :]
+        d = q * regret[:, i, None] + (1 - q) * regret[:, j, None]    # (B, pairs, Q)
+        g = q * info[:, i, None] + (1 - q) * info[:, j, None]
+        ratio = np.where(g > 1e-15, d ** 2 / np.maximum(g, 1e-15), np.where(d > 1e-15, np.inf, 0.0))
+        flat = ratio.reshape(self.B, -1)
+        # among (near-)optimal pairs pick one uniformly, so that symmetric situations (the start) stay unbiased
+        best = _uniform_among(flat <= flat.min(axis=1, keepdims=True) * (1 + 1e-9) + 1e-15, self.rng)
+        pair, qi = np.divmod(best, len(self._IDS_Q))
+        take_i = self.rng.random(self.B) < self._IDS_Q[qi]
+        return np.where(take_i, i[pair], j[pair])
+
     def choose(self, rows, probs=None):
         if self.policy == 'greedy':
             m = self._marginals()[self._b, rows]
             return _uniform_among(m >= m.max(axis=1, keepdims=True) - _TIE_TOL, self.rng)
+        if self.policy == 'ids':
+            return self._ids(rows, probs)
         first = self._sample(rows)
         if self.policy == 'thompson':
             return first
@@ -379,22 +425,25 @@ class BayesMapping(Learner):
         e = self.feedback_error
         return p_green * (1 - e) + (1 - p_green) * e
 
-    def update(self, rows, reactions, green, probs=None):
-        w = self._w(rows, probs)  # (B, K) over the actual gesture
-        green = np.asarray(green, dtype=bool)[:, None]
+    def _p_green(self, rows, reactions, w):
+        """P(the demonstrator perceives the expected reaction) per hypothesis: (B, M) or (B, R)."""
         if self.hypotheses == 'bijection':
             # sum_g w_g q(r == h(g)) = q0 + (q1 - q0) * w[h^-1(r)] for permutations h
             w_of_r = np.take_along_axis(w, self.Hinv[:, reactions].T, axis=1)  # (B, M)
-            pg = self._q0 + (self._q1 - self._q0) * w_of_r
-        else:
-            # Row g' (the perceived gesture) maps to r' (hypothesis). Other rows are unknown; the terms they add
-            # are taken at their bijective values (exact under bijection, a close approximation otherwise).
-            wr = w[self._b, rows][:, None]  # (B, 1)
-            hit = (np.arange(self.R)[None, :] == reactions[:, None])  # (B, R): hypothesis r' == executed r
-            p_hit = wr * self._q1 + (1 - wr) * self._q0
-            other = (self._q1 + (self.K - 2) * self._q0) / max(1, self.K - 1)
-            p_miss = wr * self._q0 + (1 - wr) * other
-            pg = np.where(hit, p_hit, p_miss)
+            return self._q0 + (self._q1 - self._q0) * w_of_r
+        # Row g' (the perceived gesture) maps to r' (hypothesis). Other rows are unknown; the terms they add
+        # are taken at their bijective values (exact under bijection, a close approximation otherwise).
+        wr = w[self._b, rows][:, None]  # (B, 1)
+        hit = (np.arange(self.R)[None, :] == reactions[:, None])  # (B, R): hypothesis r' == executed r
+        p_hit = wr * self._q1 + (1 - wr) * self._q0
+        other = (self._q1 + (self.K - 2) * self._q0) / max(1, self.K - 1)
+        p_miss = wr * self._q0 + (1 - wr) * other
+        return np.where(hit, p_hit, p_miss)
+
+    def update(self, rows, reactions, green, probs=None):
+        w = self._w(rows, probs)  # (B, K) over the actual gesture
+        green = np.asarray(green, dtype=bool)[:, None]
+        pg = self._p_green(rows, reactions, w)
         self._cache_post = self._cache_marg = None
         ps = self._p_seen_green(pg)
         ll = np.where(green, np.log(ps), np.log1p(-ps))
@@ -426,7 +475,9 @@ PRESETS = {
     'elimination': ('elimination', {}),
     'bayes': ('bayes', {}),
     'bayes_independent': ('bayes', {'hypotheses': 'independent'}),
+    'bayes_thompson': ('bayes', {'policy': 'thompson'}),
     'bayes_top_two': ('bayes', {'policy': 'top_two'}),
+    'bayes_ids': ('bayes', {'policy': 'ids'}),
     'bayes_hard_labels': ('bayes', {'use_probabilities': False}),
     'discounted_bayes': ('bayes', {'discount': 0.97}),
 }
