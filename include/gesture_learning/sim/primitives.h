@@ -1,0 +1,59 @@
+// Primitives as data: every gesture and reaction is a list of tracks (an arm's effector waypoints in the torso
+// frame, or the base's planar motion), with times, read from config/primitives.yaml. A user adds a gesture by
+// editing that file; nothing is compiled in.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gesture_learning::sim {
+
+struct Waypoint {
+  double t = 0.0;                 // s after the primitive starts
+  Eigen::Vector3d value{0, 0, 0}; // arm: x, y, z (m, torso frame); base: x, y (m), yaw (rad), start frame
+};
+
+struct Track {
+  std::string effector;           // "LArm", "RArm" or "base"
+  bool relative = true;           // arm: offsets from the effector position at the start (thesis/NAOqi style)
+  std::vector<Waypoint> waypoints;
+  bool isBase() const { return effector == "base"; }
+};
+
+struct Primitive {
+  std::string name;
+  std::string role;               // "gesture" or "reaction"
+  std::string description;
+  std::vector<Track> tracks;
+  double return_time = 1.0;       // s to go back to the rest posture and the start pose after the last waypoint
+  double peakTime() const;        // time of the last waypoint (the gesture is fully shown)
+  double duration() const { return peakTime() + return_time; }
+};
+
+class PrimitiveLibrary {
+ public:
+  // Throw std::runtime_error naming the file, the primitive and the field at fault.
+  static PrimitiveLibrary fromFile(const std::string& path);
+  static PrimitiveLibrary fromYaml(const std::string& text, const std::string& source_name = "<string>");
+
+  const Primitive* find(const std::string& name) const;   // nullptr if unknown
+  std::vector<std::string> names(const std::string& role = "") const;
+  double perturbation() const { return perturbation_; }
+
+  // Thesis App. A: every arm waypoint coordinate moved by uniform(-p, p), independently, from a seed.
+  // The same (primitive, seed) always gives the same waypoints.
+  Primitive perturbed(const Primitive& p, std::uint32_t seed) const;
+
+ private:
+  std::map<std::string, Primitive> primitives_;
+  double perturbation_ = 0.02;
+};
+
+// Deterministic uniform [0,1) from a 32-bit Mersenne twister output (std:: distributions differ between
+// standard libraries; this does not).
+double unitUniform(std::uint32_t bits);
+
+}  // namespace gesture_learning::sim
