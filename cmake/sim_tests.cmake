@@ -1,1 +1,2 @@
 # Tests of the sim part (gtest via gl_add_gtest, rostest via add_rostest / add_rostest_gtest).
+gl_add_gtest(test_sim_core test/cpp/test_sim_core.cpp gesture_learning_sim)

@@ -84,12 +84,12 @@ primitives:
       - effector: RArm
         mode: absolute
         waypoints:
-          - {t: 0.4, xyz: [0.10, -0.17, 0.22]}
-          - {t: 0.6, xyz: [0.10, -0.12, 0.23]}
-          - {t: 0.8, xyz: [0.10, -0.19, 0.21]}
-          - {t: 1.0, xyz: [0.10, -0.12, 0.23]}
-          - {t: 1.2, xyz: [0.10, -0.19, 0.21]}
-          - {t: 1.4, xyz: [0.10, -0.15, 0.22]}
+          - {t: 0.4, xyz: [0.12, -0.17, 0.22]}
+          - {t: 0.6, xyz: [0.12, -0.13, 0.22]}
+          - {t: 0.8, xyz: [0.12, -0.20, 0.22]}
+          - {t: 1.0, xyz: [0.12, -0.13, 0.22]}
+          - {t: 1.2, xyz: [0.12, -0.20, 0.22]}
+          - {t: 1.4, xyz: [0.12, -0.16, 0.22]}
   point_left:
     role: gesture
     description: "stretch the left arm out to the side, pointing left"

@@ -403,6 +403,7 @@ void World::control(Robot& r, int index) {
     os.precision(3);
     if (!ok) os << "an effector missed a waypoint by " << e.worst_error * 100 << " cm (tolerance "
                 << config_.tracking_tolerance * 100 << " cm)";
+    else os << "every waypoint reached (worst error " << e.worst_error * 100 << " cm)";
     finish(r, index, ok, os.str());
   }
 }

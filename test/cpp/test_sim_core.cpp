@@ -1,0 +1,266 @@
+// The simulator core without ROS: kinematics against the URDF numbers (docs/anchors.md §3), IK on every
+// primitive, joint limits, deterministic rendering, and the errors bad input must produce.
+#include "gesture_learning/sim/config.h"
+#include "gesture_learning/sim/world.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace gesture_learning::sim;
+
+namespace {
+
+const RobotModel& model() {
+  static const RobotModel m = RobotModel::fromFile(packagePath("urdf/nao.urdf"));
+  return m;
+}
+const PrimitiveLibrary& library() {
+  static const PrimitiveLibrary l = PrimitiveLibrary::fromFile(packagePath("config/primitives.yaml"));
+  return l;
+}
+SimConfig config() { return loadSimConfig(packagePath("config/sim.yaml")); }
+
+Eigen::Vector3d linkIn(const std::vector<double>& q, const std::string& link, const std::string& frame) {
+  const RobotModel& m = model();
+  return (m.linkPose(q, m.linkIndex(frame)).inverse() * m.linkPose(q, m.linkIndex(link))).translation();
+}
+
+void expectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol = 1e-6) {
+  EXPECT_NEAR((a - b).norm(), 0.0, tol) << "got " << a.transpose() << ", expected " << b.transpose();
+}
+
+void runUntilIdle(World& w, int robot, double max_s = 10.0) {
+  const double t_end = w.time() + max_s;
+  while (w.status(robot).running && w.time() < t_end) w.step();
+}
+
+}  // namespace
+
+TEST(Kinematics, ZeroPoseMatchesNaoV5Numbers) {
+  const std::vector<double> q(model().joints().size(), 0.0);
+  expectNear(linkIn(q, "torso", "odom"), {0, 0, 0.333});
+  expectNear(linkIn(q, "Neck", "torso"), {0, 0, 0.1265});
+  expectNear(linkIn(q, "Head", "torso"), {0, 0, 0.1265});
+  expectNear(linkIn(q, "LShoulder", "torso"), {0, 0.098, 0.100});
+  expectNear(linkIn(q, "RShoulder", "torso"), {0, -0.098, 0.100});
+  expectNear(linkIn(q, "LElbow", "torso"), {0.105, 0.098 + 0.015, 0.100});
+  expectNear(linkIn(q, "RElbow", "torso"), {0.105, -0.098 - 0.015, 0.100});
+  expectNear(linkIn(q, "l_wrist", "torso"), {0.105 + 0.05595, 0.113, 0.100});
+  expectNear(linkIn(q, "l_gripper", "torso"), {0.105 + 0.05595 + 0.05775, 0.113, 0.100 - 0.01231});
+  expectNear(linkIn(q, "r_gripper", "torso"), {0.105 + 0.05595 + 0.05775, -0.113, 0.100 - 0.01213});
+  expectNear(linkIn(q, "CameraTop_frame", "Head"), {0.05871, 0, 0.06364});
+}
+
+TEST(Kinematics, JointsTurnAboutTheNaoAxes) {
+  const RobotModel& m = model();
+  std::vector<double> q(m.joints().size(), 0.0);
+  q[static_cast<std::size_t>(m.jointIndex("HeadYaw"))] = M_PI / 2;      // look left: camera moves to +y
+  expectNear(linkIn(q, "CameraTop_frame", "torso"), {0, 0.05871, 0.1265 + 0.06364});
+  q.assign(q.size(), 0.0);
+  q[static_cast<std::size_t>(m.jointIndex("LShoulderPitch"))] = M_PI / 2;  // positive pitch: arm points down
+  expectNear(linkIn(q, "l_wrist", "torso"), {0, 0.113, 0.100 - 0.105 - 0.05595});
+  q.assign(q.size(), 0.0);
+  q[static_cast<std::size_t>(m.jointIndex("LShoulderRoll"))] = M_PI / 2 * 0.8;  // positive roll: left arm outwards
+  EXPECT_GT(linkIn(q, "LElbow", "torso").y(), 0.098 + 0.09);
+}
+
+TEST(Kinematics, LimitsAreTheUrdfOnes) {
+  const RobotModel& m = model();
+  auto lim = [&](const char* n) { return m.joints()[static_cast<std::size_t>(m.jointIndex(n))]; };
+  EXPECT_DOUBLE_EQ(lim("HeadPitch").lower, -0.671952);
+  EXPECT_DOUBLE_EQ(lim("HeadPitch").upper, 0.514872);
+  EXPECT_DOUBLE_EQ(lim("LShoulderRoll").lower, -0.314159);
+  EXPECT_DOUBLE_EQ(lim("LShoulderRoll").upper, 1.32645);
+  EXPECT_DOUBLE_EQ(lim("RShoulderRoll").lower, -1.32645);
+  EXPECT_DOUBLE_EQ(lim("LElbowRoll").upper, -0.0349066);
+  EXPECT_DOUBLE_EQ(lim("RElbowRoll").lower, 0.0349066);
+  EXPECT_DOUBLE_EQ(lim("LWristYaw").upper, 1.82387);
+  EXPECT_DOUBLE_EQ(lim("LElbowYaw").velocity, 8.26797);
+}
+
+// Every waypoint of every shipped primitive: IK from the rest posture along the path gets within 1 cm.
+TEST(Ik, ReachesEveryWaypointOfEveryPrimitive) {
+  World w(config(), model(), library());
+  for (const std::string& name : library().names()) {
+    const Primitive& p = *library().find(name);
+    for (const Track& tr : p.tracks) {
+      if (tr.isBase()) continue;
+      const ArmIk& ik = w.arm(tr.effector);
+      std::vector<double> q = w.restPosture();
+      const Eigen::Vector3d start = ik.tipPosition(q);
+      for (std::size_t wi = 0; wi < tr.waypoints.size(); ++wi) {
+        const Eigen::Vector3d goal = tr.relative ? Eigen::Vector3d(start + tr.waypoints[wi].value) : tr.waypoints[wi].value;
+        const IkResult r = ik.solve(goal, q, w.restPosture(), 0.01, 200);
+        EXPECT_TRUE(r.reached) << name << " " << tr.effector << " waypoint " << wi << ": error " << r.error;
+        EXPECT_LE((ik.tipPosition(q) - goal).norm(), 0.01) << name << " waypoint " << wi;
+      }
+    }
+  }
+}
+
+TEST(Ik, ReportsAnUnreachableTarget) {
+  World w(config(), model(), library());
+  std::vector<double> q = w.restPosture();
+  const IkResult r = w.arm("LArm").solve(Eigen::Vector3d(0.6, 0.1, 0.1), q, w.restPosture());
+  EXPECT_FALSE(r.reached);
+  EXPECT_GT(r.error, 0.3);
+  const char* yaml = R"(primitives:
+  reach_far: {role: gesture, tracks: [{effector: LArm, mode: absolute, waypoints: [{t: 0.5, xyz: [0.6, 0.1, 0.1]}]}]})";
+  const PrimitiveLibrary lib = PrimitiveLibrary::fromYaml(yaml);
+  World w2(config(), model(), lib);
+  const std::string err = w2.startPrimitive(0, "reach_far", 1, false);
+  EXPECT_NE(err.find("unreachable"), std::string::npos) << err;
+  EXPECT_FALSE(w2.status(0).running);
+  w2.step();  // still alive
+}
+
+// All primitives, perturbed with many seeds, executed to the end: never outside a joint limit, all succeed,
+// and the actual effector passes within 1 cm (+ tracking tolerance) of every waypoint.
+TEST(World, PrimitivesSucceedWithinJointLimits) {
+  World w(config(), model(), library());
+  const auto& lim = model().joints();
+  for (int robot = 0; robot < 2; ++robot) {
+    for (const std::string& name : library().names()) {
+      for (std::uint32_t seed : {0u, 7u, 42u}) {
+        ASSERT_EQ(w.startPrimitive(robot, name, seed, seed != 0), "") << name << " seed " << seed;
+        const double t_end = w.time() + 20.0;
+        while (w.status(robot).running && w.time() < t_end) {
+          w.step();
+          const auto& q = w.jointPositions(robot);
+          for (std::size_t j = 0; j < q.size(); ++j) {
+            ASSERT_GE(q[j], lim[j].lower - 1e-9) << lim[j].name << " in " << name;
+            ASSERT_LE(q[j], lim[j].upper + 1e-9) << lim[j].name << " in " << name;
+          }
+        }
+        EXPECT_TRUE(w.status(robot).finished);
+        EXPECT_TRUE(w.status(robot).success) << name << " seed " << seed << ": " << w.status(robot).message;
+        if (getenv("GL_VERBOSE")) std::cout << name << " seed " << seed << ": " << w.status(robot).message << "\n";
+      }
+    }
+  }
+}
+
+TEST(World, EventsBracketTheExecutionAndTheRobotReturns) {
+  World w(config(), model(), library());
+  const Eigen::Vector3d torso0 = w.linkPose(0, model().linkIndex("torso")).translation();
+  const double t0 = w.time();
+  ASSERT_EQ(w.startPrimitive(0, "hit", 3, true), "");
+  // halfway: the demonstrator has approached the learner
+  for (int i = 0; i < static_cast<int>(1.5 * 120); ++i) w.step();
+  EXPECT_NEAR(w.linkPose(0, model().linkIndex("torso")).translation().x() - torso0.x(), 0.25, 0.01);
+  runUntilIdle(w, 0);
+  const auto events = w.takeEvents();
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_TRUE(events[0].started);
+  EXPECT_FALSE(events[1].started);
+  EXPECT_EQ(events[0].primitive, "hit");
+  EXPECT_EQ(events[0].execution_id, events[1].execution_id);
+  EXPECT_NEAR(events[0].time, t0, 1e-9);
+  EXPECT_NEAR(events[1].time - events[0].time, library().find("hit")->duration(), 0.02);
+  EXPECT_TRUE(events[1].success);
+  for (int i = 0; i < 60; ++i) w.step();
+  EXPECT_NEAR((w.linkPose(0, model().linkIndex("torso")).translation() - torso0).norm(), 0.0, 1e-3);
+}
+
+TEST(World, SecondGoalWhileRunningIsRefused) {
+  World w(config(), model(), library());
+  ASSERT_EQ(w.startPrimitive(1, "evade", 1, false), "");
+  const std::string err = w.startPrimitive(1, "block", 1, false);
+  EXPECT_NE(err.find("already executing 'evade'"), std::string::npos) << err;
+  EXPECT_EQ(w.startPrimitive(0, "hug", 1, false), "") << "the other robot is free";
+  EXPECT_NE(w.startPrimitive(0, "no_such_gesture", 1, false).find("unknown primitive 'no_such_gesture'"), std::string::npos);
+  runUntilIdle(w, 1);
+  EXPECT_TRUE(w.status(1).success);
+  EXPECT_EQ(w.status(1).primitive, "evade");
+}
+
+TEST(World, PerturbationIsSeededAndBounded) {
+  const Primitive& hit = *library().find("hit");
+  const Primitive a = library().perturbed(hit, 5), b = library().perturbed(hit, 5), c = library().perturbed(hit, 6);
+  for (std::size_t wi = 0; wi < hit.tracks[0].waypoints.size(); ++wi) {
+    const Eigen::Vector3d d = a.tracks[0].waypoints[wi].value - hit.tracks[0].waypoints[wi].value;
+    EXPECT_LE(d.cwiseAbs().maxCoeff(), 0.02 + 1e-12);
+    EXPECT_GT(d.norm(), 0.0);
+    EXPECT_EQ(a.tracks[0].waypoints[wi].value, b.tracks[0].waypoints[wi].value);
+    EXPECT_NE(a.tracks[0].waypoints[wi].value, c.tracks[0].waypoints[wi].value);
+  }
+  EXPECT_EQ(a.tracks[1].waypoints[0].value, hit.tracks[1].waypoints[0].value) << "base motion is not perturbed";
+}
+
+TEST(Rendering, SameSeedGivesIdenticalImagesOtherSeedsDiffer) {
+  auto render = [](std::uint32_t seed) {
+    SimConfig c = config();
+    c.randomise = true;
+    c.seed = seed;
+    World w(c, model(), library());
+    w.startPrimitive(0, "hug", 11, true);
+    for (int i = 0; i < 100; ++i) w.step();
+    w.setLeds(0, LedColour::Green, 0);
+    std::vector<std::uint8_t> img(320 * 240 * 3);
+    w.renderCamera(1, img.data());
+    return img;
+  };
+  const auto a = render(9), b = render(9), c = render(10);
+  EXPECT_TRUE(a == b) << "same seed, different bytes";
+  EXPECT_FALSE(a == c);
+}
+
+TEST(Rendering, LearnerSeesTheDemonstratorCentredWithLitLeds) {
+  World w(config(), model(), library());
+  w.setLeds(0, LedColour::Green, 0.5);
+  std::vector<std::uint8_t> img(320 * 240 * 3);
+  std::vector<std::uint16_t> tags(320 * 240);
+  w.renderCamera(1, img.data(), tags.data());
+  const ImageBox head = World::box(tags.data(), 320, 240, 0, BodyPart::Head);
+  const ImageBox torso = World::box(tags.data(), 320, 240, 0, BodyPart::Torso);
+  ASSERT_TRUE(head.visible);
+  ASSERT_TRUE(torso.visible);
+  EXPECT_NEAR((head.x0 + head.x1) / 2.0, 159.5, 3.0) << "robots face each other: the head is centred";
+  EXPECT_LT(head.y1, torso.y1) << "head above torso";
+  // Projection check: the head, ear to ear 0.138 m, at 1 m minus the camera's 6 cm offset, is fx * 0.138 / 0.94 px
+  EXPECT_NEAR(head.x1 - head.x0 + 1, 272.0 * 0.138 / 0.94, 5.0);
+  int green = 0;
+  for (std::size_t i = 0; i < tags.size(); ++i)
+    if (img[3 * i + 1] > 200 && img[3 * i] < 120 && img[3 * i + 2] < 120) ++green;
+  EXPECT_GT(green, 30) << "lit eyes and chest button show green";
+  // the light switches itself off after its duration
+  for (int i = 0; i < 61; ++i) w.step();
+  EXPECT_EQ(w.leds(0), LedColour::Off);
+  w.renderCamera(1, img.data(), tags.data());
+  green = 0;
+  for (std::size_t i = 0; i < tags.size(); ++i)
+    if (img[3 * i + 1] > 200 && img[3 * i] < 120 && img[3 * i + 2] < 120) ++green;
+  EXPECT_EQ(green, 0);
+}
+
+TEST(BadInput, MalformedUrdfIsAClearError) {
+  try {
+    RobotModel::fromString("<robot name='x'><link name='a'/><joint name='j' type='revolute'>", "broken.urdf");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.urdf"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(RobotModel::fromFile("/nonexistent/nao.urdf"), std::runtime_error);
+}
+
+TEST(BadInput, MalformedPrimitivesAreClearErrors) {
+  auto message = [](const char* yaml) {
+    try {
+      PrimitiveLibrary::fromYaml(yaml, "bad.yaml");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_NE(message("primitives: [1, 2").find("bad.yaml"), std::string::npos);
+  EXPECT_NE(message("nothing: 1").find("primitives"), std::string::npos);
+  EXPECT_NE(message("primitives: {x: {role: gesture, tracks: [{effector: Leg, waypoints: [{t: 1, xyz: [0,0,0]}]}]}}")
+                .find("x'.tracks[0].effector"), std::string::npos);
+  EXPECT_NE(message("primitives: {x: {role: gesture, tracks: [{effector: LArm, waypoints: [{xyz: [0,0,0]}]}]}}")
+                .find("needs t"), std::string::npos);
+  EXPECT_NE(message("primitives: {x: {role: gesture, tracks: [{effector: LArm, waypoints: [{t: 1, xyz: [0,0]}]}]}}")
+                .find("xyz"), std::string::npos);
+  EXPECT_NE(message("primitives: {x: {role: dance, tracks: []}}").find("role"), std::string::npos);
+  EXPECT_THROW(PrimitiveLibrary::fromFile("/nonexistent/primitives.yaml"), std::runtime_error);
+}
