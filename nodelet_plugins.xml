@@ -5,4 +5,7 @@
   <class name="gesture_learning/ImageCopyCheck" type="gesture_learning::ImageCopyCheckNodelet" base_class_type="nodelet::Nodelet">
     <description>Subscribes to an image topic and publishes CopyStats: how many images arrived without a copy.</description>
   </class>
+  <class name="gesture_learning/Simulator" type="gesture_learning::SimulatorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Two simulated NAOs (Bullet, IK primitives, LEDs): head cameras as zero-copy images, /clock, tf, joint states, ground-truth primitive events, ExecutePrimitive action and SetLeds service per robot.</description>
+  </class>
 </library>

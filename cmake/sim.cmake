@@ -21,3 +21,6 @@ install(TARGETS gesture_learning_sim
 add_executable(sim_bench src/tools/sim_bench.cpp)
 target_link_libraries(sim_bench gesture_learning_sim)
 install(TARGETS sim_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+list(APPEND GL_NODELET_SOURCES src/nodelets/simulator_nodelet.cpp)
+list(APPEND GL_NODELET_LIBRARIES gesture_learning_sim)

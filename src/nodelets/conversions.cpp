@@ -51,3 +51,48 @@ FeatureGraphPtr toMsg(const common::FeatureGraph& g, const std_msgs::Header& hea
 }
 
 }  // namespace gesture_learning
+
+// --- sim part ---
+namespace gesture_learning {
+
+PrimitiveEventPtr toMsg(const sim::PrimitiveEventData& e) {
+  auto msg = boost::make_shared<PrimitiveEvent>();
+  msg->header.stamp = ros::Time(e.time);
+  msg->robot = e.robot;
+  msg->primitive = e.primitive;
+  msg->phase = e.started ? PrimitiveEvent::STARTED : PrimitiveEvent::ENDED;
+  msg->execution_id = e.execution_id;
+  msg->seed = e.seed;
+  msg->success = e.success;
+  return msg;
+}
+
+LedStatePtr toLedMsg(const std::string& robot, sim::LedColour colour, double until, double now) {
+  auto msg = boost::make_shared<LedState>();
+  msg->header.stamp = ros::Time(now);
+  msg->robot = robot;
+  msg->colour = static_cast<std::uint8_t>(colour);
+  msg->until = until > 0 ? ros::Time(until) : ros::Time(0);
+  return msg;
+}
+
+sensor_msgs::CameraInfoPtr toCameraInfo(const sim::PinholeCamera& c, const std_msgs::Header& header) {
+  auto info = boost::make_shared<sensor_msgs::CameraInfo>();
+  info->header = header;
+  info->width = static_cast<std::uint32_t>(c.width);
+  info->height = static_cast<std::uint32_t>(c.height);
+  info->distortion_model = "plumb_bob";
+  info->D.assign(5, 0.0);  // the simulated camera is an ideal pinhole
+  info->K = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};
+  info->R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  info->P = {c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
+  return info;
+}
+
+bool fromMsg(std::uint8_t colour, sim::LedColour& out) {
+  if (colour > LedState::WHITE) return false;
+  out = static_cast<sim::LedColour>(colour);
+  return true;
+}
+
+}  // namespace gesture_learning

@@ -11,3 +11,21 @@ common::FeatureGraph fromMsg(const FeatureGraph& msg);
 FeatureGraphPtr toMsg(const common::FeatureGraph& graph, const std_msgs::Header& header);
 
 }  // namespace gesture_learning
+
+// --- sim part: simulator core <-> LedState / PrimitiveEvent / CameraInfo ---
+#include "gesture_learning/LedState.h"
+#include "gesture_learning/PrimitiveEvent.h"
+#include "gesture_learning/sim/world.h"
+
+#include <sensor_msgs/CameraInfo.h>
+
+namespace gesture_learning {
+
+// stamp_offset: simulated time of the core is published as ROS time directly (the simulator owns /clock).
+PrimitiveEventPtr toMsg(const sim::PrimitiveEventData& event);
+LedStatePtr toLedMsg(const std::string& robot, sim::LedColour colour, double until, double now);
+sensor_msgs::CameraInfoPtr toCameraInfo(const sim::PinholeCamera& camera, const std_msgs::Header& header);
+// SetLeds / LedState colour constant -> core colour; false if out of range.
+bool fromMsg(std::uint8_t colour, sim::LedColour& out);
+
+}  // namespace gesture_learning

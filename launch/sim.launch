@@ -1,0 +1,31 @@
+<!-- The two-NAO simulator, headless by default. Other nodelets (perception, recognition) join the same manager
+     (arg manager) to receive the camera images without a copy.
+     roslaunch gesture_learning sim.launch [gui:=true] [seed:=1] [distance:=1.0] [real_time_factor:=1.0] -->
+<launch>
+  <arg name="gui" default="false"/>
+  <arg name="seed" default="1"/>
+  <arg name="distance" default="1.0"/>
+  <arg name="real_time_factor" default="1.0"/>   <!-- 0: as fast as possible -->
+  <arg name="randomise" default="false"/>
+  <arg name="manager" default="sim_manager"/>
+  <arg name="start_manager" default="true"/>     <!-- false: load into a manager someone else started -->
+  <arg name="render_unsubscribed" default="false"/>
+
+  <!-- The simulator owns the clock: everything runs on simulated time. -->
+  <param name="/use_sim_time" value="true"/>
+
+  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+    <param name="num_worker_threads" value="2"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="simulator" args="load gesture_learning/Simulator $(arg manager)" output="screen">
+    <rosparam file="$(find gesture_learning)/config/sim.yaml" command="load"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="distance" value="$(arg distance)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="randomise" value="$(arg randomise)"/>
+    <param name="render_unsubscribed" value="$(arg render_unsubscribed)"/>
+    <param name="urdf_file" value="$(find gesture_learning)/urdf/nao.urdf"/>
+    <param name="primitives_file" value="$(find gesture_learning)/config/primitives.yaml"/>
+  </node>
+  <node if="$(arg gui)" pkg="rviz" type="rviz" name="sim_rviz" args="-d $(find gesture_learning)/rviz/sim.rviz"/>
+</launch>

@@ -1,0 +1,352 @@
+// Simulator: the two-NAO world (src/sim) as a nodelet. Steps the core in its own thread at a fixed rate, paced by
+// ~real_time_factor (0 = as fast as possible), and publishes, per robot <r> in {demonstrator, learner}:
+//   /<r>/camera/image_raw, /<r>/camera/camera_info (30 Hz sim time; images are fresh shared_ptrs, registered in
+//   ImageProvenance and never touched after publish, so consumers in the same manager get them without a copy),
+//   /<r>/joint_states, /<r>/leds (LedState), tf (frames "<r>/<link>"), /<r>/robot_description (parameter);
+// and /clock, /primitive_events (ground truth), /led_markers (rviz). Serves /<r>/execute_primitive
+// (ExecutePrimitive action: a goal that arrives while one runs is rejected, never queued or preempting) and
+// /<r>/set_leds (SetLeds). Bad requests get a clear result; the simulation keeps running.
+#include "conversions.h"
+#include "gesture_learning/ExecutePrimitiveAction.h"
+#include "gesture_learning/SetLeds.h"
+#include "gesture_learning/common/image_provenance.h"
+#include "gesture_learning/sim/config.h"
+#include "gesture_learning/sim/world.h"
+
+#include <actionlib/server/action_server.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/image_encodings.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <boost/bind/bind.hpp>
+#include <boost/make_shared.hpp>
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <pluginlib/class_list_macros.hpp>
+#include <thread>
+
+namespace gesture_learning {
+
+namespace {
+
+using ActionServer = actionlib::ActionServer<ExecutePrimitiveAction>;
+using GoalHandle = ActionServer::GoalHandle;
+
+geometry_msgs::Transform toTransform(const Eigen::Isometry3d& t) {
+  geometry_msgs::Transform m;
+  m.translation.x = t.translation().x();
+  m.translation.y = t.translation().y();
+  m.translation.z = t.translation().z();
+  const Eigen::Quaterniond q(t.linear());
+  m.rotation.x = q.x();
+  m.rotation.y = q.y();
+  m.rotation.z = q.z();
+  m.rotation.w = q.w();
+  return m;
+}
+
+}  // namespace
+
+class SimulatorNodelet : public nodelet::Nodelet {
+ public:
+  ~SimulatorNodelet() override {
+    running_ = false;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  struct RobotIo {
+    std::string name;
+    ros::Publisher image, info, joints, leds;
+    std::string image_topic;
+    std::uint32_t seq = 0;
+    std::unique_ptr<ActionServer> server;
+    ros::ServiceServer set_leds;
+    std::optional<GoalHandle> goal;     // the running goal, if any
+    std::uint32_t goal_execution = 0;
+    int last_led = -1;
+  };
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    sim::SimConfig c;
+    pnh.param("distance", c.distance, c.distance);
+    pnh.param("physics_rate", c.physics_rate, c.physics_rate);
+    pnh.param("camera_rate", c.camera_rate, c.camera_rate);
+    pnh.param("image_width", c.image_width, c.image_width);
+    pnh.param("image_height", c.image_height, c.image_height);
+    pnh.param("hfov_deg", c.hfov_deg, c.hfov_deg);
+    pnh.param("vfov_deg", c.vfov_deg, c.vfov_deg);
+    pnh.param("head_pitch", c.head_pitch, c.head_pitch);
+    pnh.param("start_time", c.start_time, 1.0);
+    int seed = static_cast<int>(c.seed);
+    pnh.param("seed", seed, seed);
+    c.seed = static_cast<std::uint32_t>(seed);
+    pnh.param("randomise", c.randomise, c.randomise);
+    pnh.param("light_direction_jitter", c.light_direction_jitter, c.light_direction_jitter);
+    pnh.param("light_intensity_jitter", c.light_intensity_jitter, c.light_intensity_jitter);
+    pnh.param("colour_jitter", c.colour_jitter, c.colour_jitter);
+    pnh.param("pixel_noise", c.pixel_noise, c.pixel_noise);
+    pnh.param("camera_jitter_rotation", c.camera_jitter_rotation, c.camera_jitter_rotation);
+    pnh.param("camera_jitter_translation", c.camera_jitter_translation, c.camera_jitter_translation);
+    pnh.param("ik_tolerance", c.ik_tolerance, c.ik_tolerance);
+    pnh.param("tracking_tolerance", c.tracking_tolerance, c.tracking_tolerance);
+    pnh.param("room_half_size", c.room_half_size, c.room_half_size);
+    pnh.param("room_height", c.room_height, c.room_height);
+    pnh.getParam("rest_posture", c.rest_posture);
+    pnh.param("real_time_factor", real_time_factor_, 1.0);
+    pnh.param("render_unsubscribed", render_unsubscribed_, false);
+    std::string urdf_file = sim::packagePath("urdf/nao.urdf"), primitives_file = sim::packagePath("config/primitives.yaml");
+    pnh.param("urdf_file", urdf_file, urdf_file);
+    pnh.param("primitives_file", primitives_file, primitives_file);
+    try {
+      model_ = std::make_unique<sim::RobotModel>(sim::RobotModel::fromFile(urdf_file));
+      library_ = std::make_unique<sim::PrimitiveLibrary>(sim::PrimitiveLibrary::fromFile(primitives_file));
+      world_ = std::make_unique<sim::World>(c, *model_, *library_);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("Simulator: cannot start: %s", e.what());
+      return;
+    }
+
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    events_pub_ = nh.advertise<PrimitiveEvent>("primitive_events", 50, true);
+    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("led_markers", 2);
+    robots_.resize(2);
+    for (int r = 0; r < 2; ++r) {
+      RobotIo& io = robots_[static_cast<std::size_t>(r)];
+      io.name = sim::World::robotNames()[static_cast<std::size_t>(r)];
+      ros::NodeHandle rnh(nh, io.name);
+      io.image = rnh.advertise<sensor_msgs::Image>("camera/image_raw", 5);
+      io.image_topic = io.image.getTopic();
+      io.info = rnh.advertise<sensor_msgs::CameraInfo>("camera/camera_info", 5);
+      io.joints = rnh.advertise<sensor_msgs::JointState>("joint_states", 10);
+      io.leds = rnh.advertise<LedState>("leds", 10, true);
+      rnh.setParam("robot_description", model_->xml());
+      io.server = std::make_unique<ActionServer>(rnh, "execute_primitive",
+                                                 boost::bind(&SimulatorNodelet::onGoal, this, r, boost::placeholders::_1),
+                                                 boost::bind(&SimulatorNodelet::onCancel, this, r, boost::placeholders::_1), false);
+      io.server->start();
+      io.set_leds = rnh.advertiseService<SetLeds::Request, SetLeds::Response>(
+          "set_leds", boost::bind(&SimulatorNodelet::onSetLeds, this, r, boost::placeholders::_1, boost::placeholders::_2));
+    }
+    // The robots' start poses never change: world -> <robot>/odom is static.
+    std::vector<geometry_msgs::TransformStamped> statics;
+    for (int r = 0; r < 2; ++r) {
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = ros::Time(world_->time());
+      t.header.frame_id = "world";
+      t.child_frame_id = robots_[static_cast<std::size_t>(r)].name + "/odom";
+      t.transform = toTransform(world_->startPose(r));
+      statics.push_back(t);
+    }
+    static_tf_.sendTransform(statics);
+    NODELET_INFO("Simulator: %s and %s %.2f m apart, physics %.0f Hz, cameras %dx%d at %.0f Hz, real-time factor %.2f%s",
+                 robots_[0].name.c_str(), robots_[1].name.c_str(), c.distance, c.physics_rate, c.image_width,
+                 c.image_height, c.camera_rate, real_time_factor_, real_time_factor_ <= 0 ? " (as fast as possible)" : "");
+    running_ = true;
+    thread_ = std::thread(&SimulatorNodelet::loop, this);
+  }
+
+  void onGoal(int r, GoalHandle gh) {
+    RobotIo& io = robots_[static_cast<std::size_t>(r)];
+    const auto goal = gh.getGoal();
+    std::string error;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (io.goal) {
+        error = "robot '" + io.name + "' is already executing '" + world_->status(r).primitive +
+                "'; goals are not queued, send '" + goal->name + "' after that one ends";
+      } else {
+        error = world_->startPrimitive(r, goal->name, goal->seed, goal->perturb);
+      }
+      if (error.empty()) {
+        gh.setAccepted("executing " + goal->name);
+        io.goal = gh;
+        io.goal_execution = world_->status(r).execution_id;
+        return;
+      }
+    }
+    ExecutePrimitiveResult result;
+    result.success = false;
+    result.message = error;
+    NODELET_WARN_THROTTLE(1.0, "Simulator: %s: goal '%s' rejected: %s", io.name.c_str(), goal->name.c_str(), error.c_str());
+    gh.setRejected(result, error);
+  }
+
+  void onCancel(int r, GoalHandle gh) {
+    RobotIo& io = robots_[static_cast<std::size_t>(r)];
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!io.goal || !(*io.goal == gh)) return;
+    world_->cancelPrimitive(r, "canceled by the client");
+    ExecutePrimitiveResult result;
+    result.success = false;
+    result.message = "canceled by the client";
+    gh.setCanceled(result, result.message);
+    io.goal.reset();
+  }
+
+  bool onSetLeds(int r, SetLeds::Request& req, SetLeds::Response& res) {
+    sim::LedColour colour;
+    if (!fromMsg(req.colour, colour)) {
+      res.success = false;
+      res.message = "unknown colour " + std::to_string(req.colour) + " (OFF=0, RED=1, GREEN=2, BLUE=3, WHITE=4)";
+      return true;
+    }
+    if (req.duration.toSec() < 0) {
+      res.success = false;
+      res.message = "negative duration";
+      return true;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    world_->setLeds(r, colour, req.duration.toSec());
+    res.success = true;
+    return true;
+  }
+
+  void loop() {
+    using Clock = std::chrono::steady_clock;
+    const auto wall0 = Clock::now();
+    const double sim0 = world_->time();
+    std::vector<std::pair<GoalHandle, ExecutePrimitiveResult>> finished;
+    while (running_ && ros::ok()) {
+      finished.clear();
+      std::vector<sim::PrimitiveEventData> events;
+      bool frame = false;
+      double now = 0;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        world_->step();
+        now = world_->time();
+        events = world_->takeEvents();
+        for (const auto& e : events) {
+          if (e.started) continue;
+          RobotIo& io = robots_[static_cast<std::size_t>(world_->robotIndex(e.robot))];
+          if (!io.goal || io.goal_execution != e.execution_id) continue;
+          ExecutePrimitiveResult result;
+          const sim::ExecutionStatus& st = world_->status(world_->robotIndex(e.robot));
+          result.success = e.success;
+          result.message = e.message;
+          result.start = ros::Time(st.start);
+          result.end = ros::Time(st.end);
+          result.duration = result.end - result.start;
+          finished.emplace_back(*io.goal, result);
+          io.goal.reset();
+        }
+        frame = world_->cameraDue();
+        if (frame) publishFrame(now);
+      }
+      rosgraph_msgs::Clock clock;
+      clock.clock = ros::Time(now);
+      clock_pub_.publish(clock);
+      for (const auto& e : events) events_pub_.publish(toMsg(e));
+      for (auto& f : finished) {
+        if (f.second.success) f.first.setSucceeded(f.second, f.second.message);
+        else f.first.setAborted(f.second, f.second.message);
+      }
+      if (real_time_factor_ > 0) {
+        const double wall_due = (now - sim0) / real_time_factor_;
+        std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wall_due)));
+      }
+    }
+  }
+
+  // Called with the mutex held, once per camera frame.
+  void publishFrame(double now) {
+    const ros::Time stamp(now);
+    const auto& links = model_->links();
+    std::vector<geometry_msgs::TransformStamped> tfs;
+    visualization_msgs::MarkerArray markers;
+    for (int r = 0; r < 2; ++r) {
+      RobotIo& io = robots_[static_cast<std::size_t>(r)];
+      if (render_unsubscribed_ || io.image.getNumSubscribers() > 0 || io.info.getNumSubscribers() > 0) {
+        const sim::PinholeCamera cam = world_->camera(r);
+        auto image = boost::make_shared<sensor_msgs::Image>();
+        image->header.stamp = stamp;
+        image->header.frame_id = io.name + "/CameraTop_optical_frame";
+        image->header.seq = ++io.seq;
+        image->width = static_cast<std::uint32_t>(cam.width);
+        image->height = static_cast<std::uint32_t>(cam.height);
+        image->encoding = sensor_msgs::image_encodings::RGB8;
+        image->step = static_cast<std::uint32_t>(cam.width * 3);
+        image->data.resize(static_cast<std::size_t>(image->step) * cam.height);
+        world_->renderCamera(r, image->data.data());   // straight into the message: no copy
+        common::ImageProvenance::instance().registerPublished(io.image_topic, image->header.seq, image.get(),
+                                                              image->data.data());
+        io.image.publish(image);   // never touched again
+        io.info.publish(toCameraInfo(cam, image->header));
+      }
+      // joint states and tf (frames "<robot>/<link>", parents before children)
+      auto js = boost::make_shared<sensor_msgs::JointState>();
+      js->header.stamp = stamp;
+      const auto& q = world_->jointPositions(r);
+      for (std::size_t j = 0; j < q.size(); ++j) {
+        js->name.push_back(model_->joints()[j].name);
+        js->position.push_back(q[j]);
+      }
+      io.joints.publish(js);
+      for (std::size_t l = 0; l < links.size(); ++l) {
+        if (links[l].parent < 0) continue;
+        const double qi = links[l].joint >= 0 ? q[static_cast<std::size_t>(links[l].joint)] : 0.0;
+        geometry_msgs::TransformStamped t;
+        t.header.stamp = stamp;
+        t.header.frame_id = io.name + "/" + links[static_cast<std::size_t>(links[l].parent)].name;
+        t.child_frame_id = io.name + "/" + links[l].name;
+        t.transform = toTransform(sim::toEigen(links[l].segment.pose(qi)));
+        tfs.push_back(t);
+      }
+      const sim::LedColour led = world_->leds(r);
+      if (static_cast<int>(led) != io.last_led || io.seq % 30 == 0) {
+        io.leds.publish(toLedMsg(io.name, led, world_->ledsUntil(r), now));
+        io.last_led = static_cast<int>(led);
+      }
+      visualization_msgs::Marker m;
+      m.header.stamp = stamp;
+      m.header.frame_id = io.name + "/Head";
+      m.ns = "leds";
+      m.id = r;
+      m.type = visualization_msgs::Marker::SPHERE;
+      m.pose.position.z = 0.16;
+      m.pose.orientation.w = 1;
+      m.scale.x = m.scale.y = m.scale.z = 0.05;
+      const Eigen::Vector3f rgb = led == sim::LedColour::Off ? Eigen::Vector3f(0.3f, 0.3f, 0.3f) : sim::ledRgb(led);
+      m.color.r = rgb.x(), m.color.g = rgb.y(), m.color.b = rgb.z(), m.color.a = 1.0;
+      markers.markers.push_back(m);
+      if (io.goal) {
+        ExecutePrimitiveFeedback fb;
+        fb.progress = static_cast<float>(world_->status(r).progress);
+        fb.waypoint = static_cast<std::uint32_t>(world_->status(r).waypoint);
+        io.goal->publishFeedback(fb);
+      }
+    }
+    tf_.sendTransform(tfs);
+    markers_pub_.publish(markers);
+  }
+
+  std::unique_ptr<sim::RobotModel> model_;
+  std::unique_ptr<sim::PrimitiveLibrary> library_;
+  std::unique_ptr<sim::World> world_;
+  std::vector<RobotIo> robots_;
+  std::mutex mutex_;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  double real_time_factor_ = 1.0;
+  bool render_unsubscribed_ = false;
+  ros::Publisher clock_pub_, events_pub_, markers_pub_;
+  tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+};
+
+}  // namespace gesture_learning
+
+PLUGINLIB_EXPORT_CLASS(gesture_learning::SimulatorNodelet, nodelet::Nodelet)

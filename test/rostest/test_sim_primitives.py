@@ -1,0 +1,106 @@
+#!/usr/bin/python3
+"""rostest: each primitive of config/primitives.yaml runs through the simulator's ExecutePrimitive action and
+succeeds; its PrimitiveEvent STARTED/ENDED pair brackets the action's [start, end]; a second goal while one runs,
+an unknown primitive and a bad LED colour get clear refusals; the simulator keeps running throughout."""
+import os
+import threading
+import unittest
+
+import actionlib
+import rospy
+import rostest
+import yaml
+from actionlib_msgs.msg import GoalStatus
+from gesture_learning.msg import ExecutePrimitiveAction, ExecutePrimitiveGoal, PrimitiveEvent
+from gesture_learning.srv import SetLeds
+from rosgraph_msgs.msg import Clock
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+class SimPrimitives(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('test_sim_primitives')
+        cls.events = []
+        cls.lock = threading.Lock()
+        cls.sub = rospy.Subscriber('/primitive_events', PrimitiveEvent, cls.on_event, queue_size=100)
+        cls.clients = {}
+        for robot in ('demonstrator', 'learner'):
+            c = actionlib.SimpleActionClient(f'/{robot}/execute_primitive', ExecutePrimitiveAction)
+            assert c.wait_for_server(rospy.Duration(30)), f'no action server for {robot}'
+            cls.clients[robot] = c
+        with open(os.path.join(ROOT, 'config', 'primitives.yaml')) as f:
+            cls.primitives = yaml.safe_load(f)['primitives']
+
+    @classmethod
+    def on_event(cls, msg):
+        with cls.lock:
+            cls.events.append(msg)
+
+    def events_of(self, robot, execution_id):
+        with self.lock:
+            return [e for e in self.events if e.robot == robot and e.execution_id == execution_id]
+
+    def run_goal(self, robot, name, seed=1, perturb=True):
+        c = self.clients[robot]
+        c.send_goal(ExecutePrimitiveGoal(name=name, seed=seed, perturb=perturb))
+        self.assertTrue(c.wait_for_result(rospy.Duration(30)), f'{name}: no result')
+        return c.get_state(), c.get_result()
+
+    def test_1_every_primitive_succeeds_and_events_bracket_it(self):
+        for i, (name, spec) in enumerate(sorted(self.primitives.items())):
+            robot = 'learner' if spec['role'] == 'reaction' else 'demonstrator'
+            state, result = self.run_goal(robot, name, seed=i)
+            self.assertEqual(state, GoalStatus.SUCCEEDED, f'{name}: {result.message if result else None}')
+            self.assertTrue(result.success, result.message)
+            self.assertGreater(result.duration.to_sec(), 0.5, name)
+            rospy.sleep(0.2)  # events are published right after the step that ended the primitive
+            with self.lock:
+                mine = [e for e in self.events if e.robot == robot and e.primitive == name]
+            started = [e for e in mine if e.phase == PrimitiveEvent.STARTED]
+            ended = [e for e in mine if e.phase == PrimitiveEvent.ENDED]
+            self.assertEqual(len(started), 1, name)
+            self.assertEqual(len(ended), 1, name)
+            self.assertEqual(started[0].execution_id, ended[0].execution_id)
+            self.assertEqual(started[0].seed, i)
+            self.assertTrue(ended[0].success)
+            self.assertLessEqual(started[0].header.stamp, result.start)
+            self.assertGreaterEqual(ended[0].header.stamp, result.end)
+            self.assertAlmostEqual((ended[0].header.stamp - started[0].header.stamp).to_sec(),
+                                   result.duration.to_sec(), delta=0.02)
+
+    def test_2_second_goal_while_running_is_rejected(self):
+        first = self.clients['demonstrator']
+        first.send_goal(ExecutePrimitiveGoal(name='hug', seed=3, perturb=False))
+        first.wait_for_server()
+        rospy.sleep(0.1)
+        second = actionlib.SimpleActionClient('/demonstrator/execute_primitive', ExecutePrimitiveAction)
+        self.assertTrue(second.wait_for_server(rospy.Duration(10)))
+        second.send_goal(ExecutePrimitiveGoal(name='hit', seed=4, perturb=False))
+        self.assertTrue(second.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(second.get_state(), GoalStatus.REJECTED)
+        self.assertIn("already executing 'hug'", second.get_result().message)
+        self.assertTrue(first.wait_for_result(rospy.Duration(30)))
+        self.assertEqual(first.get_state(), GoalStatus.SUCCEEDED, 'the running goal is not disturbed')
+
+    def test_3_unknown_primitive_and_bad_led_colour(self):
+        state, result = self.run_goal('learner', 'moonwalk')
+        self.assertEqual(state, GoalStatus.REJECTED)
+        self.assertIn("unknown primitive 'moonwalk'", result.message)
+        set_leds = rospy.ServiceProxy('/demonstrator/set_leds', SetLeds)
+        set_leds.wait_for_service(10)
+        bad = set_leds(colour=17, duration=rospy.Duration(1))
+        self.assertFalse(bad.success)
+        self.assertIn('unknown colour', bad.message)
+        self.assertTrue(set_leds(colour=2, duration=rospy.Duration(1)).success)
+        # still running: the clock advances and a primitive still works
+        t0 = rospy.wait_for_message('/clock', Clock, timeout=10).clock
+        state, result = self.run_goal('learner', 'evade', perturb=False)
+        self.assertEqual(state, GoalStatus.SUCCEEDED, result.message)
+        t1 = rospy.wait_for_message('/clock', Clock, timeout=10).clock
+        self.assertGreater(t1, t0)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('gesture_learning', 'sim_primitives', SimPrimitives)
