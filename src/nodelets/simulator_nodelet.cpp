@@ -264,6 +264,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
   // Called with the mutex held, once per camera frame.
   void publishFrame(double now) {
     const ros::Time stamp(now);
+    ++frames_;
     const auto& links = model_->links();
     std::vector<geometry_msgs::TransformStamped> tfs;
     visualization_msgs::MarkerArray markers;
@@ -306,7 +307,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
         tfs.push_back(t);
       }
       const sim::LedColour led = world_->leds(r);
-      if (static_cast<int>(led) != io.last_led || io.seq % 30 == 0) {
+      if (static_cast<int>(led) != io.last_led || frames_ % 30 == 0) {   // on change, and once a second
         io.leds.publish(toLedMsg(io.name, led, world_->ledsUntil(r), now));
         io.last_led = static_cast<int>(led);
       }
@@ -342,6 +343,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::atomic<bool> running_{false};
   double real_time_factor_ = 1.0;
   bool render_unsubscribed_ = false;
+  std::uint64_t frames_ = 0;
   ros::Publisher clock_pub_, events_pub_, markers_pub_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
