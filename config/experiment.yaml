@@ -1,7 +1,7 @@
 # The integrated two-robot experiment (thesis §4.1). Loaded by launch/experiment.launch into the
 # demonstrator node and the experiment monitor.
 experiment:
-  gesture_set: two                 # which set of gesture_sets below the demonstrator uses
+  gesture_set: two                 # config/gesture_sets/<name>.yaml: states, gestures, reactions
   interactions: 20                 # interactions before the monitor writes the report and the run ends
   seed: 1                          # seeds the demonstrator's choices and the primitives' perturbations
   feedback_duration: 2.0           # s (simulated): how long the demonstrator keeps its LEDs lit
@@ -9,15 +9,3 @@ experiment:
   reaction_perception: vision      # vision | oracle | noisy:P (P = probability the reaction is seen right)
   pause_between: 1.0               # s (simulated): idle time between interactions (lets segmentation close)
 
-# Emotional states -> the gesture that shows them -> the reactions that are right for them (any of them earns
-# green). Reactions and gestures are primitive names of config/primitives.yaml.
-gesture_sets:
-  two:
-    angry: {gesture: hit, reactions: [evade, block]}
-    happy: {gesture: hug, reactions: [hug_back]}
-  five:
-    angry: {gesture: hit, reactions: [block]}
-    happy: {gesture: hug, reactions: [hug_back]}
-    greeting: {gesture: wave, reactions: [wave_back]}
-    scared: {gesture: stop_sign, reactions: [evade]}
-    playful: {gesture: clap, reactions: [clap_back]}

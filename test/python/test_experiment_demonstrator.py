@@ -3,11 +3,23 @@ import collections
 
 import pytest
 
-from gesture_learning.experiment.demonstrator import (Demonstrator, EmotionalState, ExperimentConfigError,
-                                                      gesture_set, parse_reaction_perception)
+import glob
+import os
 
-CONFIG = {'gesture_sets': {'two': {'angry': {'gesture': 'hit', 'reactions': ['evade', 'block']},
-                                   'happy': {'gesture': 'hug', 'reactions': ['hug_back']}}}}
+from gesture_learning.experiment.demonstrator import (Demonstrator, EmotionalState, ExperimentConfigError,
+                                                      load_gesture_set, parse_reaction_perception, read_states)
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+TWO = {'gestures': ['hit', 'hug'], 'reactions': ['evade', 'block', 'hug_back'],
+       'states': {'angry': {'gesture': 'hit', 'reactions': ['evade', 'block']},
+                  'happy': {'gesture': 'hug', 'reactions': ['hug_back']}}}
+
+
+def gesture_set(spec, _name):
+    return read_states(spec, 'two.yaml')
+
+
+CONFIG = TWO
 
 
 def test_gesture_set_reads_states_in_order():
@@ -15,18 +27,30 @@ def test_gesture_set_reads_states_in_order():
     assert states == [EmotionalState('angry', 'hit', ('evade', 'block')), EmotionalState('happy', 'hug', ('hug_back',))]
 
 
-@pytest.mark.parametrize('config,field', [
-    ({'gesture_sets': {}}, 'gesture_sets.two'),
-    ({'gesture_sets': {'two': {'a': {'gesture': 'hit', 'reactions': []}, 'b': {'gesture': 'hug', 'reactions': ['x']}}}},
-     'gesture_sets.two.a.reactions'),
-    ({'gesture_sets': {'two': {'a': {'reactions': ['x']}, 'b': {'gesture': 'hug', 'reactions': ['x']}}}},
-     'gesture_sets.two.a'),
-    ({'gesture_sets': {'two': {'a': {'gesture': 'hit', 'reactions': ['x']},
-                               'b': {'gesture': 'hit', 'reactions': ['y']}}}}, 'same gesture'),
+@pytest.mark.parametrize('states,field', [
+    ({}, "two.yaml: 'states'"),
+    ({'a': {'gesture': 'hit', 'reactions': []}, 'b': {'gesture': 'hug', 'reactions': ['x']}}, 'states.a.reactions'),
+    ({'a': {'reactions': ['x']}, 'b': {'gesture': 'hug', 'reactions': ['x']}}, 'states.a: needs a gesture'),
+    ({'a': {'gesture': 'hit', 'reactions': ['evade']}, 'b': {'gesture': 'hit', 'reactions': ['block']}}, 'same gesture'),
+    ({'a': {'gesture': 'hit', 'reactions': ['fly']}, 'b': {'gesture': 'hug', 'reactions': ['evade']}}, "not in 'reactions'"),
 ])
-def test_bad_configs_name_the_field(config, field):
+def test_bad_configs_name_the_field(states, field):
     with pytest.raises(ExperimentConfigError, match=field):
-        gesture_set(config, 'two')
+        read_states(dict(TWO, states=states), 'two.yaml')
+
+
+def test_shipped_gesture_sets_are_consistent_with_the_primitives():
+    import yaml
+    primitives = yaml.safe_load(open(os.path.join(ROOT, 'config', 'primitives.yaml')))['primitives']
+    files = sorted(glob.glob(os.path.join(ROOT, 'config', 'gesture_sets', '*.yaml')))
+    assert {os.path.basename(f) for f in files} >= {'two.yaml', 'four.yaml', 'ten.yaml'}
+    for f in files:
+        spec = load_gesture_set(f)
+        assert set(spec['gestures']) <= set(primitives), f
+        assert set(spec.get('reactions', [])) <= set(primitives), f
+        if 'states' in spec:
+            assert [s.gesture for s in read_states(spec, f)] == spec['gestures'], f
+    assert len(load_gesture_set(os.path.join(ROOT, 'config', 'gesture_sets', 'ten.yaml'))['gestures']) == 10
 
 
 def test_states_are_uniform_and_seeded():

@@ -18,32 +18,50 @@ class EmotionalState:
     reactions: tuple  # every reaction that earns green
 
 
-def gesture_set(config: dict, name: str) -> List[EmotionalState]:
-    """The states of gesture set `name` from config/experiment.yaml's `gesture_sets`."""
-    sets = config.get('gesture_sets')
-    if not isinstance(sets, dict) or name not in sets:
-        known = ', '.join(sorted(sets)) if isinstance(sets, dict) else 'none'
-        raise ExperimentConfigError(f"gesture_sets.{name}: no such gesture set (known: {known})")
+def read_states(spec: dict, source: str) -> List[EmotionalState]:
+    """The demonstrator's states from a gesture-set file's contents (config/gesture_sets/<name>.yaml).
+
+    `source` names the file (or parameter namespace) in error messages."""
+    states_spec = spec.get('states') if isinstance(spec, dict) else None
+    if not isinstance(states_spec, dict) or not states_spec:
+        raise ExperimentConfigError(f"{source}: 'states' must map emotional states to a gesture and reactions")
+    reactions_known = spec.get('reactions')
     states = []
-    for state, spec in sets[name].items():
-        where = f'gesture_sets.{name}.{state}'
-        if not isinstance(spec, dict) or not isinstance(spec.get('gesture'), str):
+    for state, s in states_spec.items():
+        where = f'{source}: states.{state}'
+        if not isinstance(s, dict) or not isinstance(s.get('gesture'), str):
             raise ExperimentConfigError(f'{where}: needs a gesture name')
-        reactions = spec.get('reactions')
+        reactions = s.get('reactions')
         if not isinstance(reactions, list) or not reactions or not all(isinstance(r, str) for r in reactions):
             raise ExperimentConfigError(f'{where}.reactions: needs a non-empty list of reaction names')
-        states.append(EmotionalState(state, spec['gesture'], tuple(reactions)))
+        if isinstance(reactions_known, list) and not set(reactions) <= set(reactions_known):
+            raise ExperimentConfigError(f"{where}.reactions: {sorted(set(reactions) - set(reactions_known))} not in "
+                                        f"'reactions' {reactions_known}")
+        states.append(EmotionalState(state, s['gesture'], tuple(reactions)))
     gestures = [s.gesture for s in states]
     if len(set(gestures)) != len(gestures):
-        raise ExperimentConfigError(f'gesture_sets.{name}: two states show the same gesture ({gestures})')
+        raise ExperimentConfigError(f'{source}: two states show the same gesture ({gestures})')
     if len(states) < 2:
-        raise ExperimentConfigError(f'gesture_sets.{name}: needs at least two states')
+        raise ExperimentConfigError(f'{source}: needs at least two states')
     return states
+
+
+def load_gesture_set(path: str) -> dict:
+    """Reads config/gesture_sets/<name>.yaml (YAML, safe loader); raises ExperimentConfigError naming the file."""
+    import yaml
+    try:
+        with open(path) as f:
+            spec = yaml.safe_load(f)
+    except (OSError, yaml.YAMLError) as e:
+        raise ExperimentConfigError(f'{path}: cannot read gesture set: {e}') from None
+    if not isinstance(spec, dict) or not isinstance(spec.get('gestures'), list):
+        raise ExperimentConfigError(f"{path}: a gesture set needs a 'gestures' list")
+    return spec
 
 
 def parse_reaction_perception(spec: str):
     """'vision' | 'oracle' | 'noisy:P' -> (mode, P)."""
-    if spec in ('vision', 'oracle'):
+    if spec in ("vision", "oracle"):
         return spec, 1.0
     if spec.startswith('noisy:'):
         try:

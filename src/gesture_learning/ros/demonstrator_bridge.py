@@ -9,7 +9,7 @@ import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
 
-from gesture_learning.experiment.demonstrator import Demonstrator, ExperimentConfigError, gesture_set
+from gesture_learning.experiment.demonstrator import Demonstrator, ExperimentConfigError, read_states
 from gesture_learning.msg import (ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight, GestureClassification,
                                   Interaction, PrimitiveEvent)
 from gesture_learning.srv import SetLeds, SetLedsRequest
@@ -20,7 +20,7 @@ class DemonstratorBridge:
         p = rospy.get_param('~')
         exp = p.get('experiment', {}) or {}
         try:
-            self.states = gesture_set(p, str(exp.get('gesture_set', 'two')))
+            self.states = read_states(p.get('gesture_set_spec', {}), f"gesture set parameters {rospy.resolve_name('~gesture_set_spec')}")
             self.demonstrator = Demonstrator(self.states, int(exp.get('seed', 1)),
                                              str(exp.get('reaction_perception', 'vision')))
         except ExperimentConfigError as e:
@@ -36,7 +36,7 @@ class DemonstratorBridge:
         self.classifications = []   # the demonstrator's own recognitions of the learner's reactions
         self.learner_events = []    # ground truth, used only by the oracle / noisy modes
         rospy.Subscriber('gesture', GestureClassification, self.on_classification, queue_size=10)
-        rospy.Subscriber(p.get('events_topic', '/sim/primitive_events'), PrimitiveEvent, self.on_event, queue_size=50)
+        rospy.Subscriber(p.get('events_topic', '/primitive_events'), PrimitiveEvent, self.on_event, queue_size=50)
         self.interaction_pub = rospy.Publisher('/experiment/interaction', Interaction, queue_size=10, latch=True)
         self.client = actionlib.SimpleActionClient('execute_primitive', ExecutePrimitiveAction)
         self.set_leds = rospy.ServiceProxy('set_leds', SetLeds)

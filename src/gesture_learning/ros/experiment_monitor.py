@@ -8,7 +8,7 @@ import time
 
 import rospy
 
-from gesture_learning.experiment.demonstrator import ExperimentConfigError, gesture_set
+from gesture_learning.experiment.demonstrator import ExperimentConfigError, read_states
 from gesture_learning.experiment.report import Interaction as Record
 from gesture_learning.experiment.report import summarise, write_report
 from gesture_learning.msg import ConfidenceTable, GestureClassification, Interaction, PrimitiveEvent
@@ -26,7 +26,7 @@ class ExperimentMonitor:
         p = rospy.get_param('~')
         exp = p.get('experiment', {}) or {}
         try:
-            states = gesture_set(p, str(exp.get('gesture_set', 'two')))
+            states = read_states(p.get('gesture_set_spec', {}), f"gesture set parameters {rospy.resolve_name('~gesture_set_spec')}")
         except ExperimentConfigError as e:
             rospy.logfatal(f'experiment_monitor: {e}')
             raise SystemExit(2)
@@ -55,7 +55,7 @@ class ExperimentMonitor:
                          self.on_recognition, queue_size=10)
         rospy.Subscriber(p.get('learner_table_topic', '/learner/confidence_table'), ConfidenceTable, self.on_table,
                          queue_size=10)
-        rospy.Subscriber(p.get('events_topic', '/sim/primitive_events'), PrimitiveEvent, self.on_event, queue_size=50)
+        rospy.Subscriber(p.get('events_topic', '/primitive_events'), PrimitiveEvent, self.on_event, queue_size=50)
         rospy.Timer(rospy.Duration(0.5), self.on_timer)
 
     def on_recognition(self, msg):
