@@ -1,0 +1,107 @@
+<!-- The integrated two-robot experiment (thesis §4.1): the demonstrator shows emotional states by gestures, the
+     learner recognises them by vision and learns which reaction fits from green and red lights.
+     roslaunch gesture_learning experiment.launch [gesture_set:=two] [learner:=bayes] [interactions:=20] [seed:=1]
+         [gui:=false] [real_time_factor:=0] [models:=DIR] [record:=false] [reaction_perception:=vision]
+     Everything runs on simulated time; real_time_factor 0 = as fast as the machine goes.
+     More than one machine: learner_host / demonstrator_host name the hosts (one ROS master), and
+     demonstrator_manager:=demonstrator_manager gives the demonstrator's pipeline a manager of its own there
+     (its camera images then cross the network; on one host everything shares one manager, zero-copy). -->
+<launch>
+  <arg name="gesture_set" default="two"/>
+  <arg name="learner" default="bayes"/>
+  <arg name="interactions" default="20"/>
+  <arg name="seed" default="1"/>
+  <arg name="gui" default="false"/>
+  <arg name="real_time_factor" default="0"/>
+  <arg name="models" default="$(find gesture_learning)/models"/>
+  <arg name="record" default="false"/>
+  <arg name="reaction_perception" default="vision"/>   <!-- vision | oracle | noisy:P -->
+  <arg name="segmentation" default="motion"/>          <!-- motion | oracle (ablation) -->
+  <arg name="results_dir" default="$(find gesture_learning)/results"/>
+  <arg name="run" default=""/>
+  <arg name="state_file" default="$(env ROS_HOME)/gesture_learning/learner_state_$(arg gesture_set).json"/>
+  <arg name="fresh" default="true"/>                   <!-- true: the learner starts from an empty table -->
+  <arg name="randomise" default="true"/>               <!-- domain randomisation of the rendering -->
+  <arg name="manager" default="experiment_manager"/>
+  <arg name="demonstrator_manager" default="$(arg manager)"/>
+  <arg name="learner_host" default="localhost"/>
+  <arg name="demonstrator_host" default="localhost"/>
+
+  <machine name="learner_host" address="$(arg learner_host)" env-loader="$(find gesture_learning)/scripts/setup/env_loader.sh"/>
+  <machine name="demonstrator_host" address="$(arg demonstrator_host)" env-loader="$(find gesture_learning)/scripts/setup/env_loader.sh"/>
+
+  <include file="$(find gesture_learning)/launch/sim.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="randomise" value="$(arg randomise)"/>
+  </include>
+  <node if="$(eval demonstrator_manager != manager)" machine="demonstrator_host" pkg="nodelet" type="nodelet"
+        name="$(arg demonstrator_manager)" args="manager" output="screen">
+    <param name="num_worker_threads" value="2"/>
+  </node>
+
+  <!-- the learner: sees the demonstrator, recognises its gesture, reacts, learns -->
+  <group ns="learner">
+    <include file="$(find gesture_learning)/launch/perception.launch">
+      <arg name="manager" value="/$(arg manager)"/>
+      <arg name="detector_file" value="$(arg models)/nao_detector.yaml"/>
+      <arg name="segmenter_mode" value="$(arg segmentation)"/>
+    </include>
+    <node pkg="nodelet" type="nodelet" name="recognition" args="load gesture_learning/Recognition /$(arg manager)" output="screen">
+      <rosparam command="load" file="$(find gesture_learning)/config/recognition.yaml"/>
+      <param name="nodelet/detectors_file" value="$(arg models)/$(arg gesture_set)/detectors.yaml"/>
+      <param name="nodelet/classifier_file" value="$(arg models)/$(arg gesture_set)/classifier.yaml"/>
+      <param name="nodelet/marker_frame" value="demonstrator/base_link"/>
+    </node>
+    <node machine="learner_host" pkg="gesture_learning" type="learner_node" name="learner" output="screen">
+      <rosparam command="load" file="$(find gesture_learning)/config/learning.yaml"/>
+      <!-- rows and columns only; the learner node never reads the states (the mapping) -->
+      <rosparam command="load" file="$(find gesture_learning)/config/gesture_sets/$(arg gesture_set).yaml"/>
+      <param name="learner/kind" value="$(arg learner)"/>
+      <param name="learner/seed" value="$(arg seed)"/>
+      <param name="persistence/path" value="$(arg state_file)"/>
+      <param name="persistence/fresh" value="$(arg fresh)"/>
+    </node>
+  </group>
+
+  <!-- the demonstrator: shows gestures, sees the learner's reaction, lights green or red -->
+  <group ns="demonstrator">
+    <include file="$(find gesture_learning)/launch/perception.launch">
+      <arg name="manager" value="/$(arg demonstrator_manager)"/>
+      <arg name="detector_file" value="$(arg models)/nao_detector.yaml"/>
+      <arg name="segmenter_mode" value="$(arg segmentation)"/>
+    </include>
+    <node pkg="nodelet" type="nodelet" name="recognition" args="load gesture_learning/Recognition /$(arg demonstrator_manager)" output="screen">
+      <rosparam command="load" file="$(find gesture_learning)/config/recognition.yaml"/>
+      <param name="nodelet/detectors_file" value="$(arg models)/$(arg gesture_set)_reactions/detectors.yaml"/>
+      <param name="nodelet/classifier_file" value="$(arg models)/$(arg gesture_set)_reactions/classifier.yaml"/>
+      <param name="nodelet/marker_frame" value="learner/base_link"/>
+    </node>
+    <node machine="demonstrator_host" pkg="gesture_learning" type="demonstrator_node" name="demonstrator" output="screen" required="true">
+      <rosparam command="load" file="$(find gesture_learning)/config/experiment.yaml"/>
+      <rosparam command="load" file="$(find gesture_learning)/config/gesture_sets/$(arg gesture_set).yaml" ns="gesture_set_spec"/>
+      <param name="experiment/gesture_set" value="$(arg gesture_set)"/>
+      <param name="experiment/interactions" value="$(arg interactions)"/>
+      <param name="experiment/seed" value="$(arg seed)"/>
+      <param name="experiment/reaction_perception" value="$(arg reaction_perception)"/>
+    </node>
+  </group>
+
+  <node pkg="gesture_learning" type="experiment_monitor" name="experiment_monitor" output="screen" required="true">
+    <rosparam command="load" file="$(find gesture_learning)/config/experiment.yaml"/>
+    <rosparam command="load" file="$(find gesture_learning)/config/gesture_sets/$(arg gesture_set).yaml" ns="gesture_set_spec"/>
+    <param name="experiment/gesture_set" value="$(arg gesture_set)"/>
+    <param name="experiment/interactions" value="$(arg interactions)"/>
+    <param name="experiment/seed" value="$(arg seed)"/>
+    <param name="experiment/reaction_perception" value="$(arg reaction_perception)"/>
+    <param name="learner_kind" value="$(arg learner)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="results_dir" value="$(arg results_dir)"/>
+    <param name="run" value="$(arg run)"/>
+  </node>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder"
+        args="-O $(arg results_dir)/experiment_$(arg gesture_set)_seed$(arg seed).bag /learner/camera/image_raw /demonstrator/camera/image_raw /learner/gesture /demonstrator/gesture /learner/confidence_table /primitive_events /experiment/interaction /clock /demonstrator/leds /learner/feedback_light"/>
+  <node if="$(arg gui)" pkg="rviz" type="rviz" name="experiment_rviz" args="-d $(find gesture_learning)/rviz/experiment.rviz"/>
+</launch>
