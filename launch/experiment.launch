@@ -19,8 +19,8 @@
   <arg name="segmentation" default="motion"/>          <!-- motion | oracle (ablation) -->
   <arg name="results_dir" default="$(find gesture_learning)/results"/>
   <arg name="run" default=""/>
-  <arg name="state_file" default="$(env ROS_HOME)/gesture_learning/learner_state_$(arg gesture_set).json"/>
-  <arg name="fresh" default="true"/>                   <!-- true: the learner starts from an empty table -->
+  <!-- the learner's persisted state: it resumes from this file when restarted (delete it for a fresh table) -->
+  <arg name="state_file" default="$(env ROS_HOME)/gesture_learning/learner_state_$(arg gesture_set)_seed$(arg seed).json"/>
   <arg name="randomise" default="true"/>               <!-- domain randomisation of the rendering -->
   <arg name="manager" default="experiment_manager"/>
   <arg name="demonstrator_manager" default="$(arg manager)"/>
@@ -61,7 +61,7 @@
       <param name="learner/kind" value="$(arg learner)"/>
       <param name="learner/seed" value="$(arg seed)"/>
       <param name="persistence/path" value="$(arg state_file)"/>
-      <param name="persistence/fresh" value="$(arg fresh)"/>
+      <rosparam param="expected_mapping">{}</rosparam>  <!-- nobody tells the learner the mapping -->
     </node>
   </group>
 
