@@ -49,7 +49,8 @@ add_dependencies(gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} $
 target_link_libraries(gesture_learning_nodelets ${GL_NODELET_LIBRARIES} ${catkin_LIBRARIES})
 
 # Python executables (thin mains over src/gesture_learning); each part appends its own.
-set(GL_PYTHON_SCRIPTS scripts/check_dataset scripts/demonstrator_node scripts/experiment_monitor)
+set(GL_PYTHON_SCRIPTS scripts/check_dataset scripts/demonstrator_node scripts/experiment_monitor
+  scripts/perform_gestures)
 include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

@@ -1,0 +1,32 @@
+<!-- Records a gesture dataset from the simulator: one robot performs every gesture of a set, the other robot's
+     camera and the ground-truth events are recorded into a bag (input of extract_dataset).
+     roslaunch gesture_learning record_gestures.launch set:=two trials:=20 seed:=1 randomise:=true bag:=/tmp/two.bag
+     perform:=reactions records the learner performing the set's reactions, seen by the demonstrator (the
+     demonstrator's reaction recogniser is trained on those). -->
+<launch>
+  <arg name="set" default="two"/>
+  <arg name="trials" default="20"/>
+  <arg name="seed" default="1"/>
+  <arg name="randomise" default="true"/>
+  <arg name="perform" default="gestures"/>   <!-- gestures: the demonstrator performs; reactions: the learner -->
+  <arg name="bag" default="$(find gesture_learning)/results/record_$(arg set)_$(arg perform)_seed$(arg seed).bag"/>
+  <arg name="real_time_factor" default="0"/>
+  <arg name="pause" default="1.5"/>          <!-- s (simulated) of stillness between executions -->
+  <arg name="performer" value="$(eval 'demonstrator' if perform == 'gestures' else 'learner')"/>
+  <arg name="observer" value="$(eval 'learner' if perform == 'gestures' else 'demonstrator')"/>
+
+  <include file="$(find gesture_learning)/launch/sim.launch">
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="randomise" value="$(arg randomise)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+  </include>
+  <node pkg="gesture_learning" type="perform_gestures" name="performer" ns="$(arg performer)" output="screen" required="true">
+    <param name="gesture_set_file" value="$(find gesture_learning)/config/gesture_sets/$(arg set).yaml"/>
+    <param name="perform" value="$(arg perform)"/>
+    <param name="trials" value="$(arg trials)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="pause" value="$(arg pause)"/>
+  </node>
+  <node pkg="rosbag" type="record" name="recorder" output="log"
+        args="--lz4 -O $(arg bag) /$(arg observer)/camera/image_raw /$(arg observer)/camera/camera_info /primitive_events /clock /demonstrator/leds /learner/leds"/>
+</launch>

@@ -1,0 +1,59 @@
+"""Makes one simulated robot perform every gesture of a gesture set, trial after trial, for recording datasets.
+
+The order is shuffled per round from the seed, so classes interleave in the recording; every execution gets its own
+perturbation seed (thesis: uniform +-2 cm per waypoint coordinate)."""
+import random
+
+import actionlib
+import rospy
+from actionlib_msgs.msg import GoalStatus
+
+from gesture_learning.experiment.demonstrator import ExperimentConfigError, load_gesture_set
+from gesture_learning.msg import ExecutePrimitiveAction, ExecutePrimitiveGoal
+
+
+def schedule(primitives, trials, seed):
+    """[(round, primitive)] with each round a seeded shuffle of all primitives."""
+    rng = random.Random(seed)
+    order = []
+    for t in range(trials):
+        names = list(primitives)
+        rng.shuffle(names)
+        order += [(t, n) for n in names]
+    return order
+
+
+def run():
+    p = rospy.get_param('~')
+    try:
+        spec = load_gesture_set(p['gesture_set_file'])
+    except KeyError:
+        rospy.logfatal('performer: parameter ~gesture_set_file is required')
+        raise SystemExit(2)
+    except ExperimentConfigError as e:
+        rospy.logfatal(f'performer: {e}')
+        raise SystemExit(2)
+    what = p.get('perform', 'gestures')
+    if what not in ('gestures', 'reactions') or not isinstance(spec.get(what), list):
+        rospy.logfatal(f"performer: ~perform is '{what}'; the gesture set {p['gesture_set_file']} has no such list")
+        raise SystemExit(2)
+    trials, seed = int(p.get('trials', 20)), int(p.get('seed', 1))
+    pause, perturb = float(p.get('pause', 1.5)), bool(p.get('perturb', True))
+    client = actionlib.SimpleActionClient('execute_primitive', ExecutePrimitiveAction)
+    rospy.loginfo(f'performer: waiting for {rospy.resolve_name("execute_primitive")}')
+    client.wait_for_server()
+    rospy.sleep(pause)  # an idle start: background models and segmentation settle
+    order = schedule(spec[what], trials, seed)
+    failures = 0
+    for k, (t, name) in enumerate(order, start=1):
+        if rospy.is_shutdown():
+            return
+        client.send_goal(ExecutePrimitiveGoal(name=name, seed=seed * 100003 + k, perturb=perturb))
+        client.wait_for_result()
+        ok = client.get_state() == GoalStatus.SUCCEEDED and client.get_result().success
+        failures += not ok
+        rospy.loginfo(f'performer: [{k}/{len(order)}] trial {t + 1} {name}: {"ok" if ok else "FAILED " + client.get_goal_status_text()}')
+        rospy.sleep(pause)
+    rospy.loginfo(f'performer: done, {len(order)} executions, {failures} failed')
+    if p.get('shutdown_when_done', True):
+        rospy.signal_shutdown('all gestures performed')
