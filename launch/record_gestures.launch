@@ -10,7 +10,8 @@
   <arg name="randomise" default="true"/>
   <arg name="perform" default="gestures"/>   <!-- gestures: the demonstrator performs; reactions: the learner -->
   <arg name="bag" default="$(find gesture_learning)/results/record_$(arg set)_$(arg perform)_seed$(arg seed).bag"/>
-  <arg name="real_time_factor" default="0"/>
+  <!-- the recorder is another process: every image is serialised to it, so do not outrun it (2 is safe here) -->
+  <arg name="real_time_factor" default="2"/>
   <arg name="pause" default="1.5"/>          <!-- s (simulated) of stillness between executions -->
   <arg name="performer" value="$(eval 'demonstrator' if perform == 'gestures' else 'learner')"/>
   <arg name="observer" value="$(eval 'learner' if perform == 'gestures' else 'demonstrator')"/>
@@ -26,6 +27,7 @@
     <param name="trials" value="$(arg trials)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="pause" value="$(arg pause)"/>
+    <param name="wait_for_subscriber" value="/$(arg observer)/camera/image_raw"/>
   </node>
   <node pkg="rosbag" type="record" name="recorder" output="log"
         args="--lz4 -O $(arg bag) /$(arg observer)/camera/image_raw /$(arg observer)/camera/camera_info /primitive_events /clock /demonstrator/leds /learner/leds"/>

@@ -42,6 +42,16 @@ def run():
     client = actionlib.SimpleActionClient('execute_primitive', ExecutePrimitiveAction)
     rospy.loginfo(f'performer: waiting for {rospy.resolve_name("execute_primitive")}')
     client.wait_for_server()
+    watched = p.get('wait_for_subscriber')  # e.g. the recorded camera: start only once the recorder listens
+    if watched:
+        import rosgraph
+        master = rosgraph.Master(rospy.get_name())
+        rospy.loginfo(f'performer: waiting for a subscriber on {watched}')
+        while not rospy.is_shutdown():
+            _, subscribers, _ = master.getSystemState()
+            if any(topic == watched and nodes for topic, nodes in subscribers):
+                break
+            rospy.sleep(0.1)
     rospy.sleep(pause)  # an idle start: background models and segmentation settle
     order = schedule(spec[what], trials, seed)
     failures = 0
