@@ -5,4 +5,7 @@
   <class name="gesture_learning/ImageCopyCheck" type="gesture_learning::ImageCopyCheckNodelet" base_class_type="nodelet::Nodelet">
     <description>Subscribes to an image topic and publishes CopyStats: how many images arrived without a copy.</description>
   </class>
+  <class name="gesture_learning/Recognition" type="gesture_learning::RecognitionNodelet" base_class_type="nodelet::Nodelet">
+    <description>Buffers feature graphs and classifies every ended gesture segment (affinity matrix, detector bank, classifier); publishes GestureClassification, an rviz text marker and, on request, the affinity matrix image.</description>
+  </class>
 </library>

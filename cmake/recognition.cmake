@@ -1,1 +1,23 @@
 # The recognition part: its ROS-free core library, its nodelets (appended to GL_NODELET_SOURCES) and its tools.
+add_library(gesture_learning_recognition
+  src/recognition/affinity.cpp
+  src/recognition/model.cpp
+  src/recognition/config.cpp
+  src/recognition/sequences.cpp
+  src/recognition/synthetic.cpp)
+target_link_libraries(gesture_learning_recognition gesture_learning_common ${OpenCV_LIBRARIES} ${YAML_CPP_LIBRARIES})
+
+list(APPEND GL_NODELET_SOURCES src/nodelets/recognition_nodelet.cpp)
+list(APPEND GL_NODELET_LIBRARIES gesture_learning_recognition)
+
+# DTW-1NN baseline over a dataset's feature-graph sequences; the recognition latency benchmark.
+add_executable(dtw_baseline src/tools/dtw_baseline.cpp)
+target_link_libraries(dtw_baseline gesture_learning_recognition)
+add_executable(recognition_bench src/tools/recognition_bench.cpp)
+target_link_libraries(recognition_bench gesture_learning_recognition)
+add_executable(synthetic_dataset src/tools/synthetic_dataset.cpp)
+target_link_libraries(synthetic_dataset gesture_learning_recognition)
+install(TARGETS gesture_learning_recognition dtw_baseline recognition_bench synthetic_dataset
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

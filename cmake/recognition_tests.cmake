@@ -1,1 +1,9 @@
 # Tests of the recognition part (gtest via gl_add_gtest, rostest via add_rostest / add_rostest_gtest).
+gl_add_gtest(test_affinity test/cpp/test_affinity.cpp gesture_learning_recognition)
+gl_add_gtest(test_recognition_model test/cpp/test_recognition_model.cpp gesture_learning_recognition)
+gl_add_gtest(test_sequences test/cpp/test_sequences.cpp gesture_learning_recognition)
+
+add_rostest_gtest(test_recognition_nodelet test/rostest/recognition_nodelet.test
+  test/rostest/test_recognition_nodelet.cpp)
+add_dependencies(test_recognition_nodelet ${${PROJECT_NAME}_EXPORTED_TARGETS} gesture_learning_nodelets)
+target_link_libraries(test_recognition_nodelet gesture_learning_recognition ${catkin_LIBRARIES})

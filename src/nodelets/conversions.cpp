@@ -51,3 +51,26 @@ FeatureGraphPtr toMsg(const common::FeatureGraph& g, const std_msgs::Header& hea
 }
 
 }  // namespace gesture_learning
+
+namespace gesture_learning {
+
+GestureClassificationPtr toMsg(const GestureSegment& segment, const recognition::Classification* result,
+                               const std::string& error, const std::vector<std::string>& class_names) {
+  auto msg = boost::make_shared<GestureClassification>();
+  msg->header.frame_id = segment.header.frame_id;
+  msg->segment = segment;
+  msg->class_names = class_names;
+  if (!result) {
+    msg->valid = false;
+    msg->error = error;
+    return msg;
+  }
+  msg->valid = true;
+  msg->label = result->label;
+  msg->confidence = static_cast<float>(result->confidence);
+  msg->class_names = result->class_names;
+  msg->probabilities.assign(result->probabilities.begin(), result->probabilities.end());
+  return msg;
+}
+
+}  // namespace gesture_learning

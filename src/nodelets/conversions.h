@@ -11,3 +11,16 @@ common::FeatureGraph fromMsg(const FeatureGraph& msg);
 FeatureGraphPtr toMsg(const common::FeatureGraph& graph, const std_msgs::Header& header);
 
 }  // namespace gesture_learning
+
+// Recognition (appended by the recognition part).
+#include "gesture_learning/GestureClassification.h"
+#include "gesture_learning/recognition/model.h"
+
+namespace gesture_learning {
+
+// A GestureClassification for `segment`: valid with label/probabilities when `result` is given, else
+// valid = false with `error` (class names still listed when known).
+GestureClassificationPtr toMsg(const GestureSegment& segment, const recognition::Classification* result,
+                               const std::string& error, const std::vector<std::string>& class_names);
+
+}  // namespace gesture_learning

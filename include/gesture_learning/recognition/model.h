@@ -1,0 +1,98 @@
+// Inference with an evolved detector bank and a trained classifier, loaded from the files of
+// docs/MODEL_FORMATS.md (version 1): affinity matrix -> detector outputs -> class probabilities.
+#pragma once
+
+#include "gesture_learning/recognition/affinity.h"
+
+#include <Eigen/Dense>
+#include <opencv2/core.hpp>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gesture_learning::recognition {
+
+// A model file that cannot be used: the message names the file and the field.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// detectors.yaml: D single-layer detectors over an S x S substrate, y_d = tanh(bias_d + w_d . x).
+struct DetectorBank {
+  std::string source;  // file it was read from (for messages)
+  int substrate_size = 0;
+  Preprocessing preprocessing;
+  int seed = 0;
+  Eigen::MatrixXd weights;  // D x (S*S), row-major substrate index row * S + col
+  Eigen::VectorXd bias;     // D
+  std::vector<int> ids;
+
+  int size() const { return static_cast<int>(bias.size()); }
+  // x: a preprocessed S x S matrix (CV_32F). Throws InputError when it is not S x S or not finite.
+  Eigen::VectorXd evaluate(const cv::Mat& preprocessed) const;
+};
+
+// classifier.yaml: an OpenCV ANN_MLP-equivalent perceptron.
+struct Layer {
+  enum class Activation { SigmoidSym, Identity } activation = Activation::SigmoidSym;
+  double alpha = 1.0, beta = 1.0;
+  Eigen::MatrixXd weights;  // n_out x n_in
+  Eigen::VectorXd bias;     // n_out
+};
+
+struct Classifier {
+  std::string source;
+  std::vector<std::string> class_names;
+  int inputs = 0;
+  Eigen::VectorXd input_a, input_b;    // x' = a .* x + b
+  std::vector<Layer> layers;
+  Eigen::VectorXd output_a, output_b;  // o = a .* f(u) + b
+  double temperature = 1.0;            // softmax p = exp(t o) / sum exp(t o)
+
+  // Raw scaled outputs o (what ANN_MLP::predict returns).
+  Eigen::VectorXd outputs(const Eigen::VectorXd& detector_outputs) const;
+  // Class probabilities (softmax of t * o, computed stably). Throws InputError on a wrong input size or NaN.
+  Eigen::VectorXd probabilities(const Eigen::VectorXd& detector_outputs) const;
+};
+
+// Readers: every field of the format is checked (format, version, sizes, finiteness, names); ModelError otherwise.
+DetectorBank loadDetectorBank(const std::string& path);
+Classifier loadClassifier(const std::string& path);
+
+// What one classification produced (and the intermediate results for debugging / the debug image).
+struct Classification {
+  std::string label;
+  double confidence = 0;
+  std::vector<std::string> class_names;
+  std::vector<double> probabilities;
+  cv::Mat affinity;      // N x N
+  cv::Mat preprocessed;  // S x S
+  Eigen::VectorXd detector_outputs;
+};
+
+// Checks that a bank and a classifier belong together. expected_class_names / expected_substrate_size come from
+// the configuration (empty / 0 = accept what the model says). Throws ModelError naming both files.
+void checkModel(const DetectorBank& bank, const Classifier& classifier,
+                const std::vector<std::string>& expected_class_names = {}, int expected_substrate_size = 0);
+
+// The whole chain. min_frames: segments shorter than this are refused (InputError) because their matrix carries no
+// temporal pattern (a 1 x 1 matrix normalises to all zeros).
+class Recogniser {
+ public:
+  Recogniser(AffinityParams params, DetectorBank bank, Classifier classifier, int min_frames = 2);
+  Classification classify(const common::FeatureGraphSequence& sequence) const;
+  Classification classifyMatrix(const cv::Mat& affinity) const;  // from an N x N affinity matrix
+  const DetectorBank& bank() const { return bank_; }
+  const Classifier& classifier() const { return classifier_; }
+  const AffinityParams& params() const { return params_; }
+
+ private:
+  AffinityParams params_;
+  DetectorBank bank_;
+  Classifier classifier_;
+  int min_frames_;
+};
+
+}  // namespace gesture_learning::recognition

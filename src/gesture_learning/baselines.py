@@ -1,0 +1,116 @@
+"""Baselines on the same data as the evolved recogniser: DTW with 1-nearest-neighbour over feature-graph sequences
+(the standard method of the Gesture Recognition Toolkit). numpy only; mirrors src/recognition/sequences.cpp.
+
+A dataset folder written by the extraction tool holds, beside the affinity matrices and ``labels.csv``, one
+sequence file per gesture: ``sequences/<stem>.yaml`` for the matrix file ``<stem>.yaml`` (format in
+docs/RECOGNITION.md, "Sequence files"): OpenCV FileStorage YAML with ``format: gesture_learning/sequence``,
+``version: 1``, ``label``, ``columns`` and node ``mat`` (one row per frame, 34 float32 columns).
+
+DTW (same definition as the C++ ``dtwDistance``): per-frame cost = Euclidean distance between rows; Sakoe-Chiba
+band ``|i - j| <= max(ceil(band_fraction * max(n, m)), |n - m|)``; distance = accumulated cost / (n + m);
+1-NN ties go to the earlier training sequence.
+"""
+import dataclasses
+import math
+import os
+from typing import List, Sequence, Tuple
+
+import cv2
+import numpy as np
+
+from gesture_learning.datasets import DatasetError, read_dataset
+
+SEQUENCE_FORMAT = 'gesture_learning/sequence'
+SEQUENCE_COLUMNS = 34
+DEFAULT_BAND_FRACTION = 0.2  # config/recognition.yaml dtw.band_fraction (GRT's default warping radius)
+
+
+@dataclasses.dataclass
+class SequenceSet:
+    """The sequences of a dataset folder, in labels.csv order."""
+    files: List[str]
+    labels: List[str]
+    splits: List[str]
+    sequences: List[np.ndarray]
+
+
+def read_sequence(path: str) -> Tuple[np.ndarray, str]:
+    """Reads one sequence file; returns (N x 34 float32 array, label). Raises DatasetError naming file and field."""
+    if not os.path.isfile(path):
+        raise DatasetError(f'{path}: cannot open (missing)')
+    try:
+        fs = cv2.FileStorage(path, cv2.FILE_STORAGE_READ | cv2.FILE_STORAGE_FORMAT_YAML)
+    except (cv2.error, SystemError) as e:
+        raise DatasetError(f'{path}: FileStorage could not parse it: {getattr(e, "err", e)}') from None
+    try:
+        fmt = fs.getNode('format').string()
+        if fmt != SEQUENCE_FORMAT:
+            raise DatasetError(f"{path}: field 'format': expected '{SEQUENCE_FORMAT}', got '{fmt}'")
+        version = fs.getNode('version')
+        if version.isNone() or int(version.real()) != 1:
+            raise DatasetError(f"{path}: field 'version': this reader knows version 1")
+        label = fs.getNode('label').string()
+        mat = fs.getNode('mat').mat()
+    finally:
+        fs.release()
+    if mat is None or mat.size == 0:
+        raise DatasetError(f"{path}: field 'mat': missing or empty")
+    mat = np.asarray(mat, dtype=np.float32)
+    if mat.ndim == 1:
+        mat = mat.reshape(1, -1)
+    if mat.shape[1] != SEQUENCE_COLUMNS:
+        raise DatasetError(f"{path}: field 'mat': {mat.shape[1]} columns, expected {SEQUENCE_COLUMNS}")
+    if not np.all(np.isfinite(mat)):
+        raise DatasetError(f"{path}: field 'mat': holds NaN or infinite values")
+    return mat, label
+
+
+def load_sequence_set(dataset_dir: str) -> SequenceSet:
+    """Reads labels.csv of a dataset folder and sequences/<stem>.yaml for every entry."""
+    ds = read_dataset(dataset_dir)
+    seqs = []
+    for f in ds.files:
+        stem = os.path.splitext(os.path.basename(f))[0]
+        seqs.append(read_sequence(os.path.join(dataset_dir, 'sequences', stem + '.yaml'))[0])
+    return SequenceSet(list(ds.files), list(ds.labels), list(ds.splits), seqs)
+
+
+def load_sequences(dataset_dir: str) -> Tuple[List[np.ndarray], List[str]]:
+    """(sequences, labels) of a dataset folder, in labels.csv order (see load_sequence_set for files and splits)."""
+    s = load_sequence_set(dataset_dir)
+    return s.sequences, s.labels
+
+
+def dtw_distance(a: np.ndarray, b: np.ndarray, band_fraction: float = DEFAULT_BAND_FRACTION) -> float:
+    """DTW distance of two sequences (rows = frames), as the C++ dtwDistance."""
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    if a.ndim != 2 or b.ndim != 2 or a.shape[0] == 0 or b.shape[0] == 0:
+        raise ValueError('dtw: sequences must be non-empty 2-D arrays (frames x columns)')
+    if a.shape[1] != b.shape[1]:
+        raise ValueError(f'dtw: sequences of different widths ({a.shape[1]} vs {b.shape[1]} columns)')
+    n, m = a.shape[0], b.shape[0]
+    band = max(int(math.ceil(band_fraction * max(n, m))), abs(n - m))
+    cost = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=2))
+    i_idx, j_idx = np.indices((n, m))
+    cost[np.abs(i_idx - j_idx) > band] = np.inf
+    # Accumulated cost, padded: acc[i + 1, j + 1] = D[i][j]. Filled one anti-diagonal at a time (vectorised).
+    acc = np.full((n + 1, m + 1), np.inf)
+    acc[0, 0] = 0.0
+    for k in range(n + m - 1):
+        i = np.arange(max(0, k - m + 1), min(n - 1, k) + 1)
+        j = k - i
+        acc[i + 1, j + 1] = cost[i, j] + np.minimum(np.minimum(acc[i, j], acc[i, j + 1]), acc[i + 1, j])
+    return float(acc[n, m] / (n + m))
+
+
+def dtw_1nn_predict(train_seqs: Sequence[np.ndarray], train_labels: Sequence[str], test_seqs: Sequence[np.ndarray],
+                    band_fraction: float = DEFAULT_BAND_FRACTION) -> List[str]:
+    """The label of each test sequence's nearest training sequence under dtw_distance."""
+    if len(train_seqs) == 0 or len(train_seqs) != len(train_labels):
+        raise ValueError('dtw 1-NN: need as many training labels as training sequences, and at least one')
+    out = []
+    for t in test_seqs:
+        d = [dtw_distance(t, s, band_fraction) for s in train_seqs]
+        out.append(train_labels[int(np.argmin(d))])  # argmin: first of equal minima, as the C++ side
+    return out

@@ -1,0 +1,317 @@
+#include "gesture_learning/recognition/model.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace gesture_learning::recognition {
+namespace {
+
+// Small helpers that turn every yaml-cpp surprise into a ModelError naming the file and the field.
+struct Reader {
+  std::string file;
+
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+    throw ModelError(file + ": field '" + field + "': " + what);
+  }
+
+  YAML::Node require(const YAML::Node& parent, const std::string& key, const std::string& field) const {
+    if (!parent.IsMap()) fail(field, "expected a mapping");
+    const YAML::Node n = parent[key];
+    if (!n) fail(field, "missing");
+    return n;
+  }
+
+  double real(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) fail(field, "expected a number");
+    double v = 0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(field, "'" + n.Scalar() + "' is not a number");
+    }
+    if (!std::isfinite(v)) fail(field, "is not finite (" + n.Scalar() + ")");
+    return v;
+  }
+
+  long integer(const YAML::Node& n, const std::string& field) const {
+    const double v = real(n, field);
+    if (std::floor(v) != v) fail(field, "expected an integer, got " + n.Scalar());
+    return static_cast<long>(v);
+  }
+
+  std::string text(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) fail(field, "expected a string");
+    return n.Scalar();
+  }
+
+  Eigen::VectorXd vector(const YAML::Node& n, const std::string& field, long expected = -1) const {
+    if (!n.IsSequence()) fail(field, "expected a list of numbers");
+    if (expected >= 0 && static_cast<long>(n.size()) != expected) {
+      std::ostringstream s;
+      s << "expected " << expected << " numbers, got " << n.size();
+      fail(field, s.str());
+    }
+    Eigen::VectorXd v(n.size());
+    for (std::size_t i = 0; i < n.size(); ++i) v[i] = real(n[i], field + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+  // A list of [a, b] pairs -> two vectors.
+  void pairs(const YAML::Node& n, const std::string& field, long expected, Eigen::VectorXd& a,
+             Eigen::VectorXd& b) const {
+    if (!n.IsSequence()) fail(field, "expected a list of [a, b] pairs");
+    if (static_cast<long>(n.size()) != expected) {
+      std::ostringstream s;
+      s << "expected " << expected << " [a, b] pairs, got " << n.size();
+      fail(field, s.str());
+    }
+    a.resize(expected);
+    b.resize(expected);
+    for (long i = 0; i < expected; ++i) {
+      const Eigen::VectorXd p = vector(n[i], field + "[" + std::to_string(i) + "]", 2);
+      a[i] = p[0];
+      b[i] = p[1];
+    }
+  }
+
+  void header(const YAML::Node& root, const std::string& format) const {
+    if (!root.IsMap()) throw ModelError(file + ": not a YAML mapping (is it a " + format + " file?)");
+    const std::string f = text(require(root, "format", "format"), "format");
+    if (f != format) fail("format", "expected '" + format + "', got '" + f + "'");
+    const long v = integer(require(root, "version", "version"), "version");
+    if (v != 1) fail("version", "this reader knows version 1, the file has version " + std::to_string(v));
+  }
+};
+
+YAML::Node loadYaml(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ModelError(path + ": cannot open (missing or unreadable)");
+  } catch (const YAML::Exception& e) {
+    throw ModelError(path + ": not valid YAML: " + e.what());
+  }
+}
+
+void requireFinite(const Eigen::VectorXd& v, const std::string& what) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) throw InputError(what + ": value " + std::to_string(i) + " is not finite");
+}
+
+}  // namespace
+
+DetectorBank loadDetectorBank(const std::string& path) {
+  const Reader r{path};
+  const YAML::Node root = loadYaml(path);
+  r.header(root, "gesture_learning/detectors");
+  DetectorBank bank;
+  bank.source = path;
+  const long s = r.integer(r.require(root, "substrate_size", "substrate_size"), "substrate_size");
+  if (s < 1 || s > 1024) r.fail("substrate_size", "must be in 1..1024, got " + std::to_string(s));
+  bank.substrate_size = static_cast<int>(s);
+
+  const YAML::Node pre = r.require(root, "preprocessing", "preprocessing");
+  const std::string resize = r.text(r.require(pre, "resize", "preprocessing.resize"), "preprocessing.resize");
+  if (resize != "inter_area") r.fail("preprocessing.resize", "only 'inter_area' is known, got '" + resize + "'");
+  const std::string norm =
+      r.text(r.require(pre, "normalisation", "preprocessing.normalisation"), "preprocessing.normalisation");
+  if (norm == "minmax") bank.preprocessing.normalisation = Normalisation::MinMax;
+  else if (norm == "none") bank.preprocessing.normalisation = Normalisation::None;
+  else r.fail("preprocessing.normalisation", "expected 'minmax' or 'none', got '" + norm + "'");
+
+  const std::string act = r.text(r.require(root, "activation", "activation"), "activation");
+  if (act != "tanh") r.fail("activation", "only 'tanh' is known, got '" + act + "'");
+  if (root["seed"]) bank.seed = static_cast<int>(r.integer(root["seed"], "seed"));
+
+  const YAML::Node dets = r.require(root, "detectors", "detectors");
+  if (!dets.IsSequence() || dets.size() == 0) r.fail("detectors", "expected a non-empty list of detectors");
+  const long inputs = s * s;
+  bank.weights.resize(static_cast<Eigen::Index>(dets.size()), inputs);
+  bank.bias.resize(static_cast<Eigen::Index>(dets.size()));
+  std::set<int> seen;
+  for (std::size_t d = 0; d < dets.size(); ++d) {
+    const std::string field = "detectors[" + std::to_string(d) + "]";
+    const YAML::Node det = dets[d];
+    const int id = static_cast<int>(r.integer(r.require(det, "id", field + ".id"), field + ".id"));
+    if (!seen.insert(id).second) r.fail(field + ".id", "id " + std::to_string(id) + " appears twice");
+    bank.ids.push_back(id);
+    bank.bias[d] = r.real(r.require(det, "bias", field + ".bias"), field + ".bias");
+    const YAML::Node w = r.require(det, "weights", field + ".weights");
+    if (w.IsSequence() && static_cast<long>(w.size()) != inputs) {
+      std::ostringstream m;
+      m << "holds " << w.size() << " weights but substrate_size " << s << " needs " << inputs
+        << " (S x S): the detector was evolved for another substrate size";
+      r.fail(field + ".weights", m.str());
+    }
+    bank.weights.row(d) = r.vector(w, field + ".weights", inputs).transpose();
+  }
+  return bank;
+}
+
+Classifier loadClassifier(const std::string& path) {
+  const Reader r{path};
+  const YAML::Node root = loadYaml(path);
+  r.header(root, "gesture_learning/classifier");
+  Classifier c;
+  c.source = path;
+  const YAML::Node names = r.require(root, "class_names", "class_names");
+  if (!names.IsSequence() || names.size() == 0) r.fail("class_names", "expected a non-empty list of names");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string n = r.text(names[i], "class_names[" + std::to_string(i) + "]");
+    if (n.empty()) r.fail("class_names[" + std::to_string(i) + "]", "empty name");
+    if (!seen.insert(n).second) r.fail("class_names", "'" + n + "' appears twice");
+    c.class_names.push_back(n);
+  }
+  const long k = static_cast<long>(c.class_names.size());
+  const long inputs = r.integer(r.require(root, "inputs", "inputs"), "inputs");
+  if (inputs < 1) r.fail("inputs", "must be positive");
+  c.inputs = static_cast<int>(inputs);
+  r.pairs(r.require(root, "input_scale", "input_scale"), "input_scale", inputs, c.input_a, c.input_b);
+
+  const YAML::Node layers = r.require(root, "layers", "layers");
+  if (!layers.IsSequence() || layers.size() == 0) r.fail("layers", "expected a non-empty list of layers");
+  long n_in = inputs;
+  for (std::size_t l = 0; l < layers.size(); ++l) {
+    const std::string field = "layers[" + std::to_string(l) + "]";
+    const YAML::Node ln = layers[l];
+    Layer layer;
+    const std::string act = r.text(r.require(ln, "activation", field + ".activation"), field + ".activation");
+    if (act == "sigmoid_sym") layer.activation = Layer::Activation::SigmoidSym;
+    else if (act == "identity") layer.activation = Layer::Activation::Identity;
+    else r.fail(field + ".activation", "expected 'sigmoid_sym' or 'identity', got '" + act + "'");
+    if (layer.activation == Layer::Activation::SigmoidSym) {
+      layer.alpha = r.real(r.require(ln, "alpha", field + ".alpha"), field + ".alpha");
+      layer.beta = r.real(r.require(ln, "beta", field + ".beta"), field + ".beta");
+    }
+    const YAML::Node w = r.require(ln, "weights", field + ".weights");
+    if (!w.IsSequence() || w.size() == 0) r.fail(field + ".weights", "expected a list of rows (n_out x n_in)");
+    const long n_out = static_cast<long>(w.size());
+    layer.weights.resize(n_out, n_in);
+    for (long j = 0; j < n_out; ++j) {
+      const std::string rf = field + ".weights[" + std::to_string(j) + "]";
+      if (w[j].IsSequence() && static_cast<long>(w[j].size()) != n_in) {
+        std::ostringstream m;
+        m << "has " << w[j].size() << " columns but the layer's input has " << n_in
+          << (l == 0 ? " (= inputs)" : " (= outputs of the previous layer)");
+        r.fail(rf, m.str());
+      }
+      layer.weights.row(j) = r.vector(w[j], rf, n_in).transpose();
+    }
+    layer.bias = r.vector(r.require(ln, "bias", field + ".bias"), field + ".bias", n_out);
+    c.layers.push_back(std::move(layer));
+    n_in = n_out;
+  }
+  if (n_in != k) {
+    std::ostringstream m;
+    m << "the last layer has " << n_in << " outputs but class_names lists " << k << " classes";
+    r.fail("layers", m.str());
+  }
+  r.pairs(r.require(root, "output_scale", "output_scale"), "output_scale", k, c.output_a, c.output_b);
+  const YAML::Node prob = r.require(root, "probabilities", "probabilities");
+  const std::string method = r.text(r.require(prob, "method", "probabilities.method"), "probabilities.method");
+  if (method != "softmax") r.fail("probabilities.method", "only 'softmax' is known, got '" + method + "'");
+  c.temperature = r.real(r.require(prob, "temperature", "probabilities.temperature"), "probabilities.temperature");
+  if (c.temperature <= 0) r.fail("probabilities.temperature", "must be positive");
+  return c;
+}
+
+Eigen::VectorXd DetectorBank::evaluate(const cv::Mat& x) const {
+  if (x.rows != substrate_size || x.cols != substrate_size || x.type() != CV_32F) {
+    std::ostringstream s;
+    s << source << ": the detectors take a " << substrate_size << " x " << substrate_size
+      << " float matrix, got " << x.rows << " x " << x.cols << " (type " << x.type() << ")";
+    throw InputError(s.str());
+  }
+  const cv::Mat cont = x.isContinuous() ? x : x.clone();
+  const Eigen::Map<const Eigen::VectorXf> in(cont.ptr<float>(), static_cast<Eigen::Index>(cont.total()));
+  const Eigen::VectorXd xd = in.cast<double>();
+  requireFinite(xd, "detector input");
+  return (weights * xd + bias).array().tanh().matrix();
+}
+
+Eigen::VectorXd Classifier::outputs(const Eigen::VectorXd& x) const {
+  if (x.size() != inputs) {
+    std::ostringstream s;
+    s << source << ": the classifier takes " << inputs << " inputs (one per detector), got " << x.size();
+    throw InputError(s.str());
+  }
+  requireFinite(x, "classifier input");
+  Eigen::VectorXd v = input_a.cwiseProduct(x) + input_b;
+  for (const Layer& l : layers) {
+    Eigen::VectorXd u = l.weights * v + l.bias;
+    if (l.activation == Layer::Activation::SigmoidSym) {
+      // OpenCV SIGMOID_SYM: beta * (1 - e^{-alpha u}) / (1 + e^{-alpha u}) == beta * tanh(alpha u / 2);
+      // the tanh form does not overflow for large |u|.
+      u = l.beta * (0.5 * l.alpha * u).array().tanh();
+    }
+    v = std::move(u);
+  }
+  return output_a.cwiseProduct(v) + output_b;
+}
+
+Eigen::VectorXd Classifier::probabilities(const Eigen::VectorXd& x) const {
+  const Eigen::VectorXd o = temperature * outputs(x);
+  const Eigen::VectorXd e = (o.array() - o.maxCoeff()).exp();
+  return e / e.sum();
+}
+
+void checkModel(const DetectorBank& bank, const Classifier& c, const std::vector<std::string>& expected_names,
+                int expected_size) {
+  if (c.inputs != bank.size()) {
+    std::ostringstream s;
+    s << c.source << ": field 'inputs': the classifier takes " << c.inputs << " inputs but " << bank.source
+      << " holds " << bank.size() << " detectors: they were not trained together";
+    throw ModelError(s.str());
+  }
+  if (expected_size > 0 && expected_size != bank.substrate_size) {
+    std::ostringstream s;
+    s << bank.source << ": field 'substrate_size': the model is for S = " << bank.substrate_size
+      << " but the configuration expects S = " << expected_size;
+    throw ModelError(s.str());
+  }
+  if (!expected_names.empty() && expected_names != c.class_names) {
+    std::ostringstream s;
+    s << c.source << ": field 'class_names': the model knows [";
+    for (std::size_t i = 0; i < c.class_names.size(); ++i) s << (i ? ", " : "") << c.class_names[i];
+    s << "] but the configuration expects [";
+    for (std::size_t i = 0; i < expected_names.size(); ++i) s << (i ? ", " : "") << expected_names[i];
+    s << "] (same names, same order)";
+    throw ModelError(s.str());
+  }
+}
+
+Recogniser::Recogniser(AffinityParams params, DetectorBank bank, Classifier classifier, int min_frames)
+    : params_(params), bank_(std::move(bank)), classifier_(std::move(classifier)), min_frames_(min_frames) {
+  checkModel(bank_, classifier_);
+}
+
+Classification Recogniser::classify(const common::FeatureGraphSequence& sequence) const {
+  if (sequence.empty()) throw InputError("the segment holds no feature graphs (empty segment)");
+  if (static_cast<int>(sequence.size()) < min_frames_) {
+    throw InputError("the segment holds " + std::to_string(sequence.size()) + " feature graph(s), fewer than " +
+                     "min_frames = " + std::to_string(min_frames_) +
+                     ": its affinity matrix has no temporal pattern to classify");
+  }
+  return classifyMatrix(affinityMatrix(sequence, params_));
+}
+
+Classification Recogniser::classifyMatrix(const cv::Mat& affinity) const {
+  Classification out;
+  out.affinity = affinity;
+  out.preprocessed = preprocess(affinity, bank_.substrate_size, bank_.preprocessing);
+  out.detector_outputs = bank_.evaluate(out.preprocessed);
+  const Eigen::VectorXd p = classifier_.probabilities(out.detector_outputs);
+  out.class_names = classifier_.class_names;
+  out.probabilities.assign(p.data(), p.data() + p.size());
+  Eigen::Index best = 0;
+  p.maxCoeff(&best);
+  out.label = classifier_.class_names[best];
+  out.confidence = p[best];
+  return out;
+}
+
+}  // namespace gesture_learning::recognition

@@ -1,0 +1,60 @@
+"""The DTW 1-NN baseline in Python: hand-computed distances, and agreement with the C++ side on a dataset written
+by the C++ dataset writer (test/data/recognition/tiny_dataset, made by
+`synthetic_dataset test/data/recognition/tiny_dataset --gestures hit,hug --trials 3 --frames 12 --noise 0.1 --seed 2`)."""
+import os
+
+import numpy as np
+import pytest
+
+from gesture_learning import baselines
+from gesture_learning.datasets import DatasetError
+
+TINY = os.path.join(os.path.dirname(__file__), '..', 'data', 'recognition', 'tiny_dataset')
+
+
+def test_dtw_hand_computed():
+    a = np.array([[0.0], [1.0], [2.0]])
+    b = np.array([[0.0], [2.0]])
+    assert baselines.dtw_distance(a, b, 1.0) == pytest.approx(0.2, abs=1e-15)
+    assert baselines.dtw_distance(b, a, 1.0) == pytest.approx(0.2, abs=1e-15)
+    assert baselines.dtw_distance(a, a) == 0.0
+    f = np.array([[9.0], [0], [0], [0], [0], [0], [0], [0]])
+    g = np.array([[9.0], [9], [9], [9], [9], [0], [0], [0]])
+    assert baselines.dtw_distance(f, g, 1.0) == 0.0
+    assert baselines.dtw_distance(f, g, 0.1) == pytest.approx(27.0 / 16.0)  # band 1
+    with pytest.raises(ValueError):
+        baselines.dtw_distance(a, np.zeros((2, 2)))
+    with pytest.raises(ValueError):
+        baselines.dtw_distance(np.zeros((0, 1)), a)
+
+
+def test_reads_the_cpp_dataset_and_agrees_with_cpp_dtw():
+    seqs, labels = baselines.load_sequences(TINY)
+    assert labels == ['hit'] * 3 + ['hug'] * 3
+    assert all(s.shape[1] == baselines.SEQUENCE_COLUMNS and s.dtype == np.float32 for s in seqs)
+    full = baselines.load_sequence_set(TINY)
+    assert full.files[0] == 'hit_000.yaml'
+    # Values printed by `dtw_baseline tiny_dataset --distances` (C++ dtwDistance, band 0.2).
+    assert baselines.dtw_distance(seqs[0], seqs[3]) == pytest.approx(1.5376381941036479, rel=1e-12)
+    assert baselines.dtw_distance(seqs[1], seqs[2]) == pytest.approx(0.31258927455323737, rel=1e-12)
+    # Leave-one-out 1-NN, as `dtw_baseline tiny_dataset` (6 / 6).
+    predicted = [baselines.dtw_1nn_predict(seqs[:i] + seqs[i + 1:], labels[:i] + labels[i + 1:], [seqs[i]])[0]
+                 for i in range(len(seqs))]
+    assert predicted == labels
+
+
+def test_nearest_neighbour_can_be_wrong():
+    train = [np.zeros((5, 2)), np.ones((5, 2))]
+    assert baselines.dtw_1nn_predict(train, ['zero', 'one'], [np.full((4, 2), 0.9), np.full((6, 2), 0.1)]) == \
+        ['one', 'zero']
+    with pytest.raises(ValueError):
+        baselines.dtw_1nn_predict([], [], [np.zeros((1, 2))])
+
+
+def test_bad_sequence_files(tmp_path):
+    with pytest.raises(DatasetError, match='missing'):
+        baselines.read_sequence(str(tmp_path / 'nope.yaml'))
+    p = tmp_path / 'other.yaml'
+    p.write_text('%YAML:1.0\n---\nformat: "something/else"\n')
+    with pytest.raises(DatasetError, match="field 'format'"):
+        baselines.read_sequence(str(p))
