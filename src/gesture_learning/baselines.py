@@ -114,3 +114,16 @@ def dtw_1nn_predict(train_seqs: Sequence[np.ndarray], train_labels: Sequence[str
         d = [dtw_distance(t, s, band_fraction) for s in train_seqs]
         out.append(train_labels[int(np.argmin(d))])  # argmin: first of equal minima, as the C++ side
     return out
+
+
+def dtw_1nn_leave_one_out(seqs: Sequence[np.ndarray], labels: Sequence[str],
+                          band_fraction: float = DEFAULT_BAND_FRACTION) -> List[str]:
+    """Leave-one-out predictions of DTW 1-NN (it has no training, so each pair is computed once)."""
+    n = len(seqs)
+    if n < 2 or n != len(labels):
+        raise ValueError('dtw leave-one-out: need at least two sequences and one label each')
+    d = np.full((n, n), np.inf)
+    for i in range(n):
+        for k in range(i + 1, n):
+            d[i, k] = d[k, i] = dtw_distance(seqs[i], seqs[k], band_fraction)
+    return [labels[int(np.argmin(d[i]))] for i in range(n)]

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -25,10 +26,10 @@ struct Point {
 
 // One frame reduced to what the distance compares, so the N^2/2 comparisons of a matrix are tight loops.
 struct FrameFeatures {
-  std::array<bool, kBodyKinds> has{};
+  std::uint32_t has = 0;  // bit k: a vertex of kind k is present
   std::array<Point, kBodyKinds> pos{};
-  // Edges between body parts, keyed by (min kind, max kind): index lo * 8 + hi.
-  std::array<bool, kBodyKinds * kBodyKinds> has_edge{};
+  // Edges between body parts, keyed by (min kind, max kind): index lo * 8 + hi, bit `key` of edges.
+  std::uint64_t edges = 0;
   std::array<double, kBodyKinds * kBodyKinds> length{};
   std::array<double, kBodyKinds * kBodyKinds> angle{};  // direction from the lower to the higher kind
   // DETAIL vertices in 3 groups: attached to the left hand, to the right hand, unattached. Positions relative to
@@ -47,22 +48,22 @@ FrameFeatures reduce(const FeatureGraph& g, const AffinityParams& p) {
   FrameFeatures f;
   for (const auto& v : g.vertices) {
     const int k = static_cast<int>(v.kind);
-    if (k < kBodyKinds && !f.has[k]) {  // the first vertex of a kind counts, as FeatureGraph::find
-      f.has[k] = true;
+    if (k < kBodyKinds && !(f.has >> k & 1u)) {  // the first vertex of a kind counts, as FeatureGraph::find
+      f.has |= 1u << k;
       f.pos[k] = {v.x, v.y};
     }
   }
   for (const auto& e : g.edges) {
     int ka = static_cast<int>(g.vertices[e.source].kind), kb = static_cast<int>(g.vertices[e.target].kind);
     if (ka >= kBodyKinds || kb >= kBodyKinds) continue;  // edges to details: the detail vertices carry that
-    double angle = e.angle;
+    double angle = wrapAngle(e.angle);  // the message promises (-pi, pi]; do not rely on it
     if (ka > kb) {
       std::swap(ka, kb);
       angle = wrapAngle(angle + kPi);
     }
     const int key = ka * kBodyKinds + kb;
-    if (f.has_edge[key]) continue;
-    f.has_edge[key] = true;
+    if (f.edges >> key & 1u) continue;
+    f.edges |= std::uint64_t{1} << key;
     f.length[key] = e.length;
     f.angle[key] = angle;
   }
@@ -130,27 +131,20 @@ double matchDetails(const std::vector<Point>& a, const std::vector<Point>& b, co
 }
 
 double distance(const FrameFeatures& a, const FrameFeatures& b, const AffinityParams& p) {
-  double cost = 0, terms = 0;
-  for (int k = 0; k < kBodyKinds; ++k) {
-    if (a.has[k] && b.has[k]) {
-      cost += p.position_weight * dist(a.pos[k], b.pos[k]);
-      terms += 1;
-    } else if (a.has[k] || b.has[k]) {
-      cost += p.missing_vertex_cost;
-      terms += 1;
-    }
+  // Elements present in one frame only cost their missing cost; elements present in both are compared.
+  const std::uint32_t both = a.has & b.has, one = a.has ^ b.has;
+  const std::uint64_t both_e = a.edges & b.edges, one_e = a.edges ^ b.edges;
+  double cost = p.missing_vertex_cost * __builtin_popcount(one) + p.missing_edge_cost * __builtin_popcountll(one_e);
+  double terms = __builtin_popcount(both | one) + __builtin_popcountll(both_e | one_e);
+  for (std::uint32_t m = both; m; m &= m - 1) {
+    const int k = __builtin_ctz(m);
+    cost += p.position_weight * dist(a.pos[k], b.pos[k]);
   }
-  for (int key = 0; key < kBodyKinds * kBodyKinds; ++key) {
-    if (a.has_edge[key] && b.has_edge[key]) {
-      double da = std::fabs(a.angle[key] - b.angle[key]);
-      da = std::fmod(da, 2 * kPi);
-      if (da > kPi) da = 2 * kPi - da;
-      cost += p.length_weight * std::fabs(a.length[key] - b.length[key]) + p.angle_weight * da;
-      terms += 1;
-    } else if (a.has_edge[key] || b.has_edge[key]) {
-      cost += p.missing_edge_cost;
-      terms += 1;
-    }
+  for (std::uint64_t m = both_e; m; m &= m - 1) {
+    const int key = __builtin_ctzll(m);
+    double da = std::fabs(a.angle[key] - b.angle[key]);
+    if (da > kPi) da = 2 * kPi - da;  // both angles in (-pi, pi]: |difference| < 2 pi
+    cost += p.length_weight * std::fabs(a.length[key] - b.length[key]) + p.angle_weight * da;
   }
   for (int gi = 0; gi < 3; ++gi) {
     const auto& da = a.details[gi];

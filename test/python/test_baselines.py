@@ -41,6 +41,7 @@ def test_reads_the_cpp_dataset_and_agrees_with_cpp_dtw():
     predicted = [baselines.dtw_1nn_predict(seqs[:i] + seqs[i + 1:], labels[:i] + labels[i + 1:], [seqs[i]])[0]
                  for i in range(len(seqs))]
     assert predicted == labels
+    assert baselines.dtw_1nn_leave_one_out(seqs, labels) == predicted
 
 
 def test_nearest_neighbour_can_be_wrong():
