@@ -3,7 +3,9 @@
 
 Runs the C++ tool recognition_bench (src/tools/recognition_bench.cpp): affinity matrix of a 60-frame synthetic
 gesture + INTER_AREA resize + minmax + 50 detectors + a 50-20-4 classifier, median over repeats, for S = 10 and
-S = 32. Writes recognition.ms_per_classification (value = the S = 10 median, the target's case)."""
+S = 32. Writes recognition.ms_per_classification (value = the S = 10 median, the target's case).
+Then (unless --no-nodelet) the same through the Recognition nodelet: its processing_ms per segment
+(recognition.nodelet_processing_ms), from receiving the ENDED segment to publishing the classification."""
 import argparse
 import json
 import os
@@ -23,6 +25,8 @@ def main():
     ap.add_argument('--frames', type=int, default=60, help='feature graphs per segment (2 s at 30 Hz)')
     ap.add_argument('--detectors', type=int, default=50)
     ap.add_argument('--no-write', action='store_true', help='do not update bench/results.json')
+    ap.add_argument('--no-nodelet', action='store_true', help='skip the nodelet stage (needs roslaunch)')
+    ap.add_argument('--segments', type=int, default=30, help='segments sent to the nodelet per substrate size')
     a = ap.parse_args()
     if not os.path.exists(TOOL):
         print(f'[recognition] {TOOL} missing: run make build first', file=sys.stderr)
@@ -37,13 +41,34 @@ def main():
         print(f'[recognition] S = {s}: median {r["median_ms"]:.3f} ms per classification '
               f'(affinity matrix alone {r["affinity_median_ms"]:.3f} ms, p90 {r["p90_ms"]:.3f} ms; '
               f'{r["frames"]} frames, {r["detectors"]} detectors, {r["repeats"]} repeats)')
+    nodelet = {}
+    if not a.no_nodelet:
+        for s in (10, 32):
+            run = subprocess.run([sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                                               'recognition_nodelet.py'), '--size', str(s),
+                                  '--detectors', str(a.detectors), '--frames', str(a.frames),
+                                  '--segments', str(a.segments)], capture_output=True, text=True)
+            last = (run.stdout.strip().splitlines() or ['{}'])[-1]
+            r = json.loads(last) if last.startswith('{') else {}
+            nodelet[s] = (r.get('median_ms'), r.get('segments', 0))
+            print(f'[recognition] nodelet S = {s}: median processing_ms {nodelet[s][0]} over {nodelet[s][1]} segments')
+            if nodelet[s][0] is None:
+                print(run.stdout[-2000:], run.stderr[-2000:], file=sys.stderr)
     if not a.no_write:
+        if nodelet and nodelet[10][0] is not None:
+            merge({'recognition.nodelet_processing_ms': metric(
+                nodelet[10][0], 'ms (median GestureClassification.processing_ms, S = 10)',
+                'target < 1 ms at S = 10 (issue 5); core alone: recognition.ms_per_classification',
+                s32_ms=nodelet[32][0], segments=nodelet[10][1], frames=a.frames, detectors=a.detectors,
+                measured_by='bench/recognition_nodelet.py (Recognition nodelet, models written by yaml.safe_dump)')})
         merge({'recognition.ms_per_classification': metric(
             rows[10]['median_ms'], 'ms (median, segment end to class probabilities, S = 10)',
             'target < 1 ms at S = 10 (issue 5)',
             s32_ms=rows[32]['median_ms'], s10_affinity_ms=rows[10]['affinity_median_ms'],
             s32_affinity_ms=rows[32]['affinity_median_ms'], frames=a.frames, detectors=a.detectors,
             repeats=a.repeats, measured_by='src/tools/recognition_bench.cpp (core, no ROS transport)')})
+    if nodelet and any(v[0] is None for v in nodelet.values()):
+        return 1
     return 0  # non-zero only when nothing could be measured (run_benchmarks.py convention)
 
 
