@@ -4,7 +4,8 @@ add_library(gesture_learning_recognition
   src/recognition/model.cpp
   src/recognition/config.cpp
   src/recognition/sequences.cpp
-  src/recognition/synthetic.cpp)
+  src/recognition/synthetic.cpp
+  src/recognition/segment_buffer.cpp)
 target_link_libraries(gesture_learning_recognition gesture_learning_common ${OpenCV_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
 list(APPEND GL_NODELET_SOURCES src/nodelets/recognition_nodelet.cpp)

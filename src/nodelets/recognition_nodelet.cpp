@@ -12,6 +12,7 @@
 #include "gesture_learning/GestureSegment.h"
 #include "gesture_learning/recognition/config.h"
 #include "gesture_learning/recognition/model.h"
+#include "gesture_learning/recognition/segment_buffer.h"
 
 #include <cv_bridge/cv_bridge.h>
 #include <nodelet/nodelet.h>
@@ -34,10 +35,6 @@ namespace rec = recognition;
 
 class RecognitionNodelet : public nodelet::Nodelet {
  private:
-  struct Buffered {
-    ros::Time stamp;
-    common::FeatureGraph graph;
-  };
   struct Pending {
     GestureSegment segment;
     ros::WallTime received;
@@ -67,6 +64,7 @@ class RecognitionNodelet : public nodelet::Nodelet {
     pnh.param("nodelet/expected_substrate_size", expected_size, 0);
     pnh.param("nodelet/buffer_seconds", buffer_seconds_, 30.0);
     pnh.param("nodelet/segment_wait_s", segment_wait_s_, 0.5);
+    buffer_ = std::make_unique<rec::SegmentBuffer>(buffer_seconds_);
     pnh.param<std::string>("nodelet/marker_frame", marker_frame_, "demonstrator/base_link");
     pnh.param("nodelet/marker_height", marker_height_, 0.75);
     pnh.param("nodelet/marker_lifetime", marker_lifetime_, 5.0);
@@ -101,15 +99,9 @@ class RecognitionNodelet : public nodelet::Nodelet {
 
   void onGraph(const FeatureGraphConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!buffer_.empty() && msg->header.stamp < buffer_.back().stamp) {
-      NODELET_WARN_THROTTLE(5.0, "Recognition: feature graph on %s went back in time (%.3f < %.3f): buffer reset",
-                            graph_sub_.getTopic().c_str(), msg->header.stamp.toSec(), buffer_.back().stamp.toSec());
-      buffer_.clear();
-    }
-    buffer_.push_back({msg->header.stamp, fromMsg(*msg)});
-    // Differences in seconds: a ros::Time minus a long duration would throw near time zero (simulated clocks).
-    while (!buffer_.empty() && (msg->header.stamp.toSec() - buffer_.front().stamp.toSec()) > buffer_seconds_)
-      buffer_.pop_front();
+    if (!buffer_->add(fromMsg(*msg)))
+      NODELET_WARN_THROTTLE(5.0, "Recognition: feature graph on %s went back in time (%.3f): buffer reset",
+                            graph_sub_.getTopic().c_str(), msg->header.stamp.toSec());
     processPending(false);
   }
 
@@ -130,7 +122,7 @@ class RecognitionNodelet : public nodelet::Nodelet {
   void processPending(bool timer) {
     while (!pending_.empty()) {
       const Pending& p = pending_.front();
-      const bool complete = !buffer_.empty() && buffer_.back().stamp >= p.segment.end;
+      const bool complete = buffer_->covers(p.segment.end.toSec());
       const bool late = (ros::WallTime::now() - p.received).toSec() >= segment_wait_s_;
       if (!complete && !(timer && late)) return;
       classify(p);
@@ -140,9 +132,7 @@ class RecognitionNodelet : public nodelet::Nodelet {
 
   void classify(const Pending& p) {
     const GestureSegment& seg = p.segment;
-    common::FeatureGraphSequence graphs;
-    for (const auto& b : buffer_)
-      if (b.stamp >= seg.start && b.stamp <= seg.end) graphs.push_back(b.graph);
+    const common::FeatureGraphSequence graphs = buffer_->take(seg.start.toSec(), seg.end.toSec());
 
     GestureClassificationPtr out;
     rec::Classification result;
@@ -208,7 +198,7 @@ class RecognitionNodelet : public nodelet::Nodelet {
   std::unique_ptr<rec::Recogniser> recogniser_;
   std::string model_error_;
   std::vector<std::string> class_names_;
-  std::deque<Buffered> buffer_;
+  std::unique_ptr<rec::SegmentBuffer> buffer_;
   std::deque<Pending> pending_;
   double buffer_seconds_ = 30.0, segment_wait_s_ = 0.5;
   std::string marker_frame_;

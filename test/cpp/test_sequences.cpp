@@ -1,6 +1,7 @@
 // Sequence encoding and files, the dataset-writing half of the extraction tool (deterministic), and the DTW 1-NN
 // baseline against a hand-computed example.
 #include "gesture_learning/common/dataset.h"
+#include "gesture_learning/recognition/segment_buffer.h"
 #include "gesture_learning/recognition/sequences.h"
 #include "gesture_learning/recognition/synthetic.h"
 
@@ -148,4 +149,39 @@ TEST(Dtw, OneNearestNeighbourSeparatesSyntheticGestures) {
     }
   EXPECT_EQ(rec::dtw1nnPredict(train, labels, test, 0.2), truth);
   EXPECT_THROW(rec::dtw1nnPredict({}, {}, test, 0.2), rec::InputError);
+}
+
+TEST(SegmentBuffer, CutsTheSameFramesLiveAndOffline) {
+  const auto stream = rec::syntheticGesture("wave", 90, 0.0, 1, 10.0);  // 3 s at 30 Hz from t = 10 s
+  rec::SegmentBuffer live(1.0);
+  EXPECT_FALSE(live.covers(10.5));
+  for (const auto& g : stream) live.add(g);
+  EXPECT_LE(live.newest() - 1.0, stream[60].stamp);  // older than 1 s dropped
+  EXPECT_EQ(live.size(), 31u);
+  EXPECT_TRUE(live.covers(stream.back().stamp));
+  EXPECT_FALSE(live.covers(stream.back().stamp + 0.001));
+  const double start = stream[70].stamp, end = stream[80].stamp;
+  const auto a = live.take(start, end);
+  const auto b = rec::selectSegment(stream, start, end);
+  ASSERT_EQ(a.size(), 11u);  // both ends included
+  ASSERT_EQ(b.size(), 11u);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].stamp, b[i].stamp);
+  EXPECT_TRUE(live.take(stream[10].stamp, stream[20].stamp).empty());  // dropped from the live buffer
+  // A stream going back in time (bag loop) resets the buffer.
+  EXPECT_FALSE(live.add(stream[0]));
+  EXPECT_EQ(live.size(), 1u);
+
+  const auto cut = rec::cutSegments(stream, {{stream[0].stamp, stream[29].stamp, "wave_000", "wave", ""},
+                                             {stream[30].stamp, stream[89].stamp, "wave_001", "wave", "test"}});
+  ASSERT_EQ(cut.size(), 2u);
+  EXPECT_EQ(cut[0].graphs.size(), 30u);
+  EXPECT_EQ(cut[1].graphs.size(), 60u);
+  EXPECT_EQ(cut[1].split, "test");
+  try {
+    rec::cutSegments(stream, {{100.0, 101.0, "late", "wave", ""}});
+    FAIL() << "empty segment accepted";
+  } catch (const rec::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'late'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(rec::cutSegments(stream, {{12.0, 11.0, "reversed", "wave", ""}}), rec::InputError);
 }
