@@ -1,7 +1,8 @@
 // Scripted feature graphs and gesture segments -> Recognition nodelets in one manager.
 // /learner has a test model: a hit must come back classified exactly as the core library classifies it, with a
 // marker and (subscribed) the affinity image; a one-frame and an empty segment come back valid = false with the
-// reason. /nomodel has a missing model file: it keeps running and answers valid = false naming the file.
+// reason. /nomodel has a missing model file: it keeps running and answers valid = false naming the file; /wrongnames
+// expects other class names than its model's and answers likewise.
 #include "gesture_learning/FeatureGraph.h"
 #include "gesture_learning/GestureClassification.h"
 #include "gesture_learning/GestureSegment.h"
@@ -24,12 +25,13 @@ using gesture_learning::GestureSegment;
 
 namespace {
 
-std::vector<GestureClassification> g_learner, g_nomodel;
+std::vector<GestureClassification> g_learner, g_nomodel, g_wrong;
 std::vector<visualization_msgs::Marker> g_markers;
 std::vector<sensor_msgs::Image> g_images;
 
 void onLearner(const GestureClassificationConstPtr& m) { g_learner.push_back(*m); }
 void onNoModel(const GestureClassificationConstPtr& m) { g_nomodel.push_back(*m); }
+void onWrong(const GestureClassificationConstPtr& m) { g_wrong.push_back(*m); }
 void onMarker(const visualization_msgs::MarkerConstPtr& m) { g_markers.push_back(*m); }
 void onImage(const sensor_msgs::ImageConstPtr& m) { g_images.push_back(*m); }
 
@@ -92,9 +94,12 @@ TEST(RecognitionNodelet, ClassifiesEndedSegmentsAndReportsWhatItCannot) {
   ros::Subscriber s2 = nh.subscribe("/nomodel/gesture", 10, onNoModel);
   ros::Subscriber s3 = nh.subscribe("/learner/gesture_marker", 10, onMarker);
   ros::Subscriber s4 = nh.subscribe("/learner/affinity_image", 10, onImage);
+  ros::Publisher ws = nh.advertise<GestureSegment>("/wrongnames/segment", 10);
+  ros::Subscriber s5 = nh.subscribe("/wrongnames/gesture", 10, onWrong);
   ASSERT_TRUE(waitFor([&] {
     return lf.getNumSubscribers() && ls.getNumSubscribers() && nf.getNumSubscribers() && ns.getNumSubscribers() &&
-           s1.getNumPublishers() && s2.getNumPublishers() && s3.getNumPublishers() && s4.getNumPublishers();
+           s1.getNumPublishers() && s2.getNumPublishers() && s3.getNumPublishers() && s4.getNumPublishers() &&
+           ws.getNumSubscribers() && s5.getNumPublishers();
   }, 20.0)) << "the Recognition nodelets did not come up";
 
   const auto hit = rec::syntheticGesture("hit", 30, 0.02, 4, 1.0);
@@ -154,6 +159,11 @@ TEST(RecognitionNodelet, ClassifiesEndedSegmentsAndReportsWhatItCannot) {
   EXPECT_NE(g_learner[1].error.find("min_frames"), std::string::npos) << g_learner[1].error;
   EXPECT_FALSE(g_learner[2].valid);
   EXPECT_NE(g_learner[2].error.find("empty segment"), std::string::npos) << g_learner[2].error;
+  // Configured for other class names than the model's: refused at start, reported per segment.
+  ws.publish(segment(1, GestureSegment::ENDED, start, end, 30));
+  ASSERT_TRUE(waitFor([] { return !g_wrong.empty(); }, 10.0));
+  EXPECT_FALSE(g_wrong.front().valid);
+  EXPECT_NE(g_wrong.front().error.find("class_names"), std::string::npos) << g_wrong.front().error;
   // The nodelet is still alive: a second model-less answer comes back too.
   ns.publish(segment(2, GestureSegment::ENDED, t1, t1, 1));
   EXPECT_TRUE(waitFor([] { return g_nomodel.size() >= 2; }, 10.0));
