@@ -1,0 +1,57 @@
+// classify_dataset: runs the C++ recogniser (preprocessing from detectors.yaml, detector bank, classifier) over every
+// affinity matrix of a dataset folder and prints CSV: file,label,predicted,<p_class...>; then the accuracy on stderr.
+// The Python evaluation can compare its own inference with this output for the same model files.
+//   rosrun gesture_learning classify_dataset <dataset_dir> <detectors.yaml> <classifier.yaml> [--split test]
+#include "gesture_learning/common/dataset.h"
+#include "gesture_learning/recognition/model.h"
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+namespace rec = gesture_learning::recognition;
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: classify_dataset <dataset_dir> <detectors.yaml> <classifier.yaml> [--split S]\n");
+    return 2;
+  }
+  std::string split;
+  for (int i = 4; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--split" && i + 1 < argc) split = argv[++i];
+    else {
+      std::fprintf(stderr, "classify_dataset: unknown argument '%s'\n", a.c_str());
+      return 2;
+    }
+  }
+  try {
+    const auto ds = gesture_learning::common::readDataset(argv[1]);
+    const rec::Recogniser r(rec::AffinityParams{}, rec::loadDetectorBank(argv[2]), rec::loadClassifier(argv[3]));
+    std::printf("file,label,predicted");
+    for (const auto& n : r.classifier().class_names) std::printf(",p_%s", n.c_str());
+    std::printf("\n");
+    int correct = 0, total = 0;
+    for (std::size_t i = 0; i < ds.entries.size(); ++i) {
+      if (!split.empty() && ds.entries[i].split != split) continue;
+      rec::Classification c;
+      try {
+        c = r.classifyMatrix(ds.matrices[i]);
+      } catch (const rec::InputError& e) {
+        throw rec::InputError(ds.folder + "/" + ds.entries[i].file + ": " + e.what());
+      }
+      std::printf("%s,%s,%s", ds.entries[i].file.c_str(), ds.entries[i].label.c_str(), c.label.c_str());
+      for (double p : c.probabilities) std::printf(",%.17g", p);
+      std::printf("\n");
+      ++total;
+      correct += c.label == ds.entries[i].label;
+    }
+    if (total == 0) throw rec::InputError(std::string(argv[1]) + ": no entries" + (split.empty() ? "" : " in split " + split));
+    std::fprintf(stderr, "classify_dataset: accuracy %.4f (%d / %d)\n", static_cast<double>(correct) / total, correct,
+                 total);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "classify_dataset: %s\n", e.what());
+    return 1;
+  }
+}

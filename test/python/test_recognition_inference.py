@@ -1,0 +1,70 @@
+"""The C++ recogniser (tool classify_dataset) against an independent numpy reading of docs/MODEL_FORMATS.md on the
+same model files and matrices: preprocessing (cv2 INTER_AREA + minmax), detectors, classifier, softmax."""
+import math
+import os
+import subprocess
+
+import cv2
+import numpy as np
+import pytest
+import yaml
+
+from gesture_learning.datasets import read_dataset
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DATA = os.path.join(ROOT, 'test', 'data', 'recognition')
+TOOL = os.path.join(ROOT, '.ws', 'devel', 'lib', 'gesture_learning', 'classify_dataset')
+
+
+def reference_probabilities(matrix, det, clf):
+    s = det['substrate_size']
+    m = np.asarray(matrix, dtype=np.float32)
+    if m.shape[0] != s:
+        m = cv2.resize(m, (s, s), interpolation=cv2.INTER_AREA)
+    lo, hi = float(m.min()), float(m.max())
+    m = np.zeros_like(m) if not hi - lo > 1e-6 else (m - np.float32(lo)) / np.float32(hi - lo)
+    x = m.astype(np.float64).ravel()
+    y = np.array([math.tanh(d['bias'] + float(np.dot(d['weights'], x))) for d in det['detectors']])
+    v = np.array([a for a, _ in clf['input_scale']]) * y + np.array([b for _, b in clf['input_scale']])
+    for layer in clf['layers']:
+        u = np.array(layer['weights']) @ v + np.array(layer['bias'])
+        a, b = layer['alpha'], layer['beta']
+        v = b * (1 - np.exp(-a * u)) / (1 + np.exp(-a * u))
+    o = np.array([a for a, _ in clf['output_scale']]) * v + np.array([b for _, b in clf['output_scale']])
+    t = clf['probabilities']['temperature'] * o
+    e = np.exp(t - t.max())
+    return e / e.sum()
+
+
+@pytest.mark.skipif(not os.path.exists(TOOL), reason='classify_dataset not built (make build)')
+def test_cpp_recogniser_matches_numpy_reference():
+    dataset = os.path.join(DATA, 'tiny_dataset')
+    det_path, clf_path = os.path.join(DATA, 'detectors.yaml'), os.path.join(DATA, 'classifier.yaml')
+    with open(det_path) as f:
+        det = yaml.safe_load(f)
+    with open(clf_path) as f:
+        clf = yaml.safe_load(f)
+    out = subprocess.run([TOOL, dataset, det_path, clf_path], capture_output=True, text=True, check=True)
+    rows = [line.split(',') for line in out.stdout.strip().splitlines()]
+    assert rows[0] == ['file', 'label', 'predicted', 'p_hit', 'p_hug']
+    ds = read_dataset(dataset)
+    assert [r[0] for r in rows[1:]] == ds.files
+    for row, matrix in zip(rows[1:], ds.matrices):
+        assert matrix.shape[0] != det['substrate_size']  # the resize is exercised
+        ref = reference_probabilities(matrix, det, clf)
+        cpp = np.array([float(p) for p in row[3:]])
+        np.testing.assert_allclose(cpp, ref, atol=1e-6)
+        assert row[2] == clf['class_names'][int(np.argmax(ref))]
+
+
+@pytest.mark.skipif(not os.path.exists(TOOL), reason='classify_dataset not built (make build)')
+def test_cpp_recogniser_refuses_a_model_of_another_size(tmp_path):
+    with open(os.path.join(DATA, 'detectors.yaml')) as f:
+        det = yaml.safe_load(f)
+    det['substrate_size'] = 5  # the weights are for 4 x 4
+    bad = tmp_path / 'detectors.yaml'
+    bad.write_text(yaml.safe_dump(det))
+    out = subprocess.run([TOOL, os.path.join(DATA, 'tiny_dataset'), str(bad), os.path.join(DATA, 'classifier.yaml')],
+                         capture_output=True, text=True)
+    assert out.returncode == 1
+    assert 'another substrate size' in out.stderr and str(bad) in out.stderr
