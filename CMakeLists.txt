@@ -21,14 +21,14 @@ catkin_python_setup()
 
 add_message_files(FILES
   FeatureVertex.msg FeatureEdge.msg FeatureGraph.msg GestureSegment.msg GestureClassification.msg
-  FeedbackLight.msg LedState.msg PrimitiveEvent.msg ConfidenceTable.msg CopyStats.msg)
+  FeedbackLight.msg LedState.msg PrimitiveEvent.msg ConfidenceTable.msg CopyStats.msg Interaction.msg)
 add_service_files(FILES SetLeds.srv)
 add_action_files(FILES ExecutePrimitive.action)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs actionlib_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES gesture_learning_common gesture_learning_recognition gesture_learning_nodelets
+  LIBRARIES gesture_learning_common gesture_learning_sim gesture_learning_recognition gesture_learning_nodelets
   CATKIN_DEPENDS ${GL_CATKIN_COMPONENTS} message_runtime
   DEPENDS BULLET OpenCV EIGEN3 YAML_CPP)
 
@@ -49,7 +49,8 @@ add_dependencies(gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} $
 target_link_libraries(gesture_learning_nodelets ${GL_NODELET_LIBRARIES} ${catkin_LIBRARIES})
 
 # Python executables (thin mains over src/gesture_learning); each part appends its own.
-set(GL_PYTHON_SCRIPTS scripts/check_dataset)
+set(GL_PYTHON_SCRIPTS scripts/check_dataset scripts/demonstrator_node scripts/experiment_monitor)
+include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS gesture_learning_common gesture_learning_nodelets
@@ -66,4 +67,5 @@ if(CATKIN_ENABLE_TESTING)
   include(cmake/sim_tests.cmake)
   include(cmake/vision_tests.cmake)
   include(cmake/recognition_tests.cmake)
+  include(cmake/learning_tests.cmake)
 endif()
