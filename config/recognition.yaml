@@ -23,7 +23,7 @@ nodelet:
   expected_substrate_size: 0  # 0 = accept the model's S; else the model must have this S
   buffer_seconds: 30.0        # feature graphs older than this (relative to the newest) are dropped (s; default 30)
   segment_wait_s: 0.5         # wait this long for the segment's last feature graph to arrive (s; default 0.5)
-  marker_frame: demonstrator/base_link  # tf frame of the text marker (the observed robot)
+  marker_frame: demonstrator/base_footprint  # tf frame of the text marker: the observed robot (sim: on the floor under it)
   marker_height: 0.75         # marker z in marker_frame (m; default 0.75, above a 0.58 m NAO)
   marker_lifetime: 5.0        # seconds the marker stays in rviz (default 5)
   text_size: 0.08             # marker text height (m; default 0.08)

@@ -9,7 +9,7 @@
   <arg name="detectors" default=""/>    <!-- detectors.yaml (docs/MODEL_FORMATS.md); "" = reports valid=false -->
   <arg name="classifier" default=""/>   <!-- classifier.yaml -->
   <arg name="class_names" default="[]"/>  <!-- e.g. "[hit, hug]": the model must list exactly these -->
-  <arg name="marker_frame" default="demonstrator/base_link"/>  <!-- the observed robot's frame -->
+  <arg name="marker_frame" default="demonstrator/base_footprint"/>  <!-- the observed robot's frame -->
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(eval arg('manager').strip('/'))" args="manager"
         output="screen"/>
   <group ns="$(arg robot)">

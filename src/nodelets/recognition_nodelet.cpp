@@ -65,7 +65,7 @@ class RecognitionNodelet : public nodelet::Nodelet {
     pnh.param("nodelet/buffer_seconds", buffer_seconds_, 30.0);
     pnh.param("nodelet/segment_wait_s", segment_wait_s_, 0.5);
     buffer_ = std::make_unique<rec::SegmentBuffer>(buffer_seconds_);
-    pnh.param<std::string>("nodelet/marker_frame", marker_frame_, "demonstrator/base_link");
+    pnh.param<std::string>("nodelet/marker_frame", marker_frame_, "demonstrator/base_footprint");
     pnh.param("nodelet/marker_height", marker_height_, 0.75);
     pnh.param("nodelet/marker_lifetime", marker_lifetime_, 5.0);
     pnh.param("nodelet/text_size", text_size_, 0.08);

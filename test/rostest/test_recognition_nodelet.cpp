@@ -134,7 +134,7 @@ TEST(RecognitionNodelet, ClassifiesEndedSegmentsAndReportsWhatItCannot) {
 
   const visualization_msgs::Marker& mk = g_markers.front();
   EXPECT_EQ(mk.type, visualization_msgs::Marker::TEXT_VIEW_FACING);
-  EXPECT_EQ(mk.header.frame_id, "demonstrator/base_link");
+  EXPECT_EQ(mk.header.frame_id, "demonstrator/base_footprint");
   EXPECT_NE(mk.text.find(expected.label), std::string::npos) << mk.text;
   EXPECT_GT(mk.pose.position.z, 0.0);
 
