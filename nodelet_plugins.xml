@@ -8,4 +8,7 @@
   <class name="gesture_learning/Simulator" type="gesture_learning::SimulatorNodelet" base_class_type="nodelet::Nodelet">
     <description>Two simulated NAOs (Bullet, IK primitives, LEDs): head cameras as zero-copy images, /clock, tf, joint states, ground-truth primitive events, ExecutePrimitive action and SetLeds service per robot.</description>
   </class>
+  <class name="gesture_learning/Recognition" type="gesture_learning::RecognitionNodelet" base_class_type="nodelet::Nodelet">
+    <description>Buffers feature graphs and classifies every ended gesture segment (affinity matrix, detector bank, classifier); publishes GestureClassification, an rviz text marker and, on request, the affinity matrix image.</description>
+  </class>
 </library>

@@ -11,6 +11,7 @@ BENCHMARKS = [
     ('zero_copy.py', ['--seconds', '5']),
     ('sim.py', []),
     ('learning.py', []),
+    ('recognition.py', []),
 ]
 
 

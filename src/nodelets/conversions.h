@@ -29,3 +29,16 @@ sensor_msgs::CameraInfoPtr toCameraInfo(const sim::PinholeCamera& camera, const 
 bool fromMsg(std::uint8_t colour, sim::LedColour& out);
 
 }  // namespace gesture_learning
+
+// --- recognition part: recognition core -> GestureClassification ---
+#include "gesture_learning/GestureClassification.h"
+#include "gesture_learning/recognition/model.h"
+
+namespace gesture_learning {
+
+// A GestureClassification for `segment`: valid with label/probabilities when `result` is given, else
+// valid = false with `error` (class names still listed when known).
+GestureClassificationPtr toMsg(const GestureSegment& segment, const recognition::Classification* result,
+                               const std::string& error, const std::vector<std::string>& class_names);
+
+}  // namespace gesture_learning
