@@ -28,7 +28,7 @@ generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs actionlib_msgs
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES gesture_learning_common gesture_learning_nodelets
+  LIBRARIES gesture_learning_common gesture_learning_vision gesture_learning_nodelets
   CATKIN_DEPENDS ${GL_CATKIN_COMPONENTS} message_runtime
   DEPENDS BULLET OpenCV EIGEN3 YAML_CPP)
 

@@ -1,1 +1,3 @@
 # Tests of the vision part (gtest via gl_add_gtest, rostest via add_rostest / add_rostest_gtest).
+gl_add_gtest(test_vision_stages test/cpp/test_vision_stages.cpp gesture_learning_vision)
+target_compile_definitions(test_vision_stages PRIVATE GL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

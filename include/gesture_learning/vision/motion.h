@@ -1,0 +1,34 @@
+// Moving parts (thesis §2.8.1): background subtraction with OpenCV's MOG2, then an opening (erosion + dilation)
+// that removes speckle and a closing that fills small holes, both sized relative to the image.
+#pragma once
+
+#include "gesture_learning/vision/options.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/video/background_segm.hpp>
+
+namespace gesture_learning::vision {
+
+class MotionExtractor {
+ public:
+  explicit MotionExtractor(MotionOptions options);
+  // Updates the background model with `image` (8-bit, 1 or 3 channels) taken at `stamp` seconds and returns the
+  // cleaned foreground mask (CV_8UC1, 0 or 255). During warm-up the model learns fast (mean of the frames so far);
+  // afterwards at 1/history per frame, so a pose held for about 0.1*history frames fades into the background.
+  const cv::Mat& apply(const cv::Mat& image, double stamp);
+  const cv::Mat& foreground() const { return foreground_; }
+  bool warmingUp() const { return warming_up_; }
+  // Grey background image of the model for the current frame (computed on first use per frame).
+  const cv::Mat& backgroundGrey();
+  void reset();
+
+ private:
+  MotionOptions options_;
+  cv::Ptr<cv::BackgroundSubtractorMOG2> mog_;
+  cv::Mat raw_, foreground_, open_kernel_, close_kernel_, background_, background_grey_;
+  bool background_valid_ = false, warming_up_ = true;
+  double start_stamp_ = 0;
+  long frames_ = 0;
+};
+
+}  // namespace gesture_learning::vision

@@ -1,0 +1,59 @@
+#include "gesture_learning/vision/options.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+
+namespace gesture_learning::vision {
+
+void validate(const PerceptionOptions& o) {
+  auto require = [](bool ok, const char* key, const char* why) {
+    if (!ok) throw std::invalid_argument(std::string("perception option ") + key + ": " + why);
+  };
+  require(o.working_width >= 0, "working_width", "must be >= 0 (0 = keep the input size)");
+  require(o.detector.min_head_fraction > 0 && o.detector.min_head_fraction < o.detector.max_head_fraction,
+          "detector/min_head_fraction", "must be > 0 and < detector/max_head_fraction");
+  require(o.detector.scale_step > 1.0, "detector/scale_step", "must be > 1");
+  require(o.detector.head_region_top < o.detector.head_region_bottom, "detector/head_region_top",
+          "must be < head_region_bottom");
+  require(o.detector.head_region_left < o.detector.head_region_right, "detector/head_region_left",
+          "must be < head_region_right");
+  require(o.motion.history > 0, "motion/history", "must be > 0 frames");
+  require(o.segmenter.stop_threshold <= o.segmenter.start_threshold, "segmenter/stop_threshold",
+          "must be <= start_threshold (hysteresis)");
+  require(o.segmenter.mode == "motion" || o.segmenter.mode == "oracle", "segmenter/mode", "must be motion or oracle");
+  require(o.light.min_lit_fraction > 0 && o.light.full_lit_fraction >= o.light.min_lit_fraction,
+          "feedback_light/min_lit_fraction", "must be > 0 and <= full_lit_fraction");
+}
+
+PerceptionOptions loadOptionsFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot read perception options (" + e.what() + ")");
+  }
+  PerceptionOptions o;
+  visitOptions(o, [&](const std::string& key, auto& field) {
+    YAML::Node n;
+    n.reset(root);  // reset, not assignment: assigning a Node writes through to the tree
+    std::stringstream ss(key);
+    std::string part;
+    while (std::getline(ss, part, '/')) {
+      const YAML::Node& cn = n;
+      if (!cn.IsMap() || !cn[part]) return;  // missing: keep the default
+      n.reset(cn[part]);
+    }
+    try {
+      field = n.as<std::decay_t<decltype(field)>>();
+    } catch (const YAML::Exception& e) {
+      throw std::runtime_error(path + ": field '" + key + "' has a bad value (" + e.what() + ")");
+    }
+  });
+  validate(o);
+  return o;
+}
+
+}  // namespace gesture_learning::vision

@@ -1,0 +1,255 @@
+#include "gesture_learning/vision/perception.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace gesture_learning::vision {
+namespace {
+
+using common::FeatureEdge;
+using common::FeatureVertex;
+using common::VertexKind;
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+cv::Point2d centre(const cv::Rect2d& r) { return {r.x + r.width / 2, r.y + r.height / 2}; }
+double dist(const cv::Point2d& a, const cv::Point2d& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+}  // namespace
+
+// --- feature graph -------------------------------------------------------------------------------------------------
+void FeatureGraphBuilder::setReference(const SubjectDetection& s) {
+  if (!s.found) return;
+  origin_ = centre(s.torso);
+  unit_ = std::max(1.0, s.head.height);
+  has_reference_ = true;
+}
+
+common::FeatureGraph FeatureGraphBuilder::build(const SubjectDetection& s, Limbs& limbs, double stamp,
+                                                std::uint32_t seq, double motion_energy) {
+  common::FeatureGraph g;
+  g.stamp = stamp;
+  g.image_seq = seq;
+  g.motion_energy = static_cast<float>(motion_energy);
+  g.subject_found = s.found;
+  if (!s.found) return g;
+  // Stable hand identity: a hand that crossed to the other side keeps its name when swapping explains the
+  // positions much better than keeping the sides.
+  if (limbs[0].found && limbs[1].found && last_found_[0] && last_found_[1]) {
+    const double keep = dist(limbs[0].hand, last_hands_[0]) + dist(limbs[1].hand, last_hands_[1]);
+    const double swap = dist(limbs[0].hand, last_hands_[1]) + dist(limbs[1].hand, last_hands_[0]);
+    if (swap < 0.5 * keep && keep > s.head.height) {
+      std::swap(limbs[0].hand, limbs[1].hand);
+      std::swap(limbs[0].elbow, limbs[1].elbow);
+      std::swap(limbs[0].details, limbs[1].details);
+    }
+  }
+  for (int i = 0; i < 2; ++i) {
+    last_found_[i] = limbs[i].found;
+    if (limbs[i].found) last_hands_[i] = limbs[i].hand;
+  }
+  const cv::Point2d origin = has_reference_ ? origin_ : centre(s.torso);
+  const double unit = has_reference_ ? unit_ : std::max(1.0, s.head.height);
+  g.head_size_px = static_cast<float>(unit);
+  auto add = [&](VertexKind kind, const cv::Point2d& p, double confidence, int parent = -1) {
+    FeatureVertex v;
+    v.kind = kind;
+    v.x = static_cast<float>((p.x - origin.x) / unit);
+    v.y = static_cast<float>(-(p.y - origin.y) / unit);  // y up
+    v.confidence = static_cast<float>(std::clamp(confidence, 0.0, 1.0));
+    v.parent = parent;
+    g.vertices.push_back(v);
+    return static_cast<int>(g.vertices.size()) - 1;
+  };
+  auto edge = [&](int a, int b) {
+    if (a < 0 || b < 0) return;
+    const auto& va = g.vertices[a];
+    const auto& vb = g.vertices[b];
+    const double dx = vb.x - va.x, dy = vb.y - va.y;
+    g.edges.push_back({a, b, static_cast<float>(std::hypot(dx, dy)), static_cast<float>(std::atan2(dy, dx))});
+  };
+  const int head = add(VertexKind::Head, centre(s.head), s.head_confidence);
+  const int torso = add(VertexKind::Torso, centre(s.torso), s.torso_confidence);
+  edge(torso, head);
+  const VertexKind shoulder_kind[2] = {VertexKind::LeftShoulder, VertexKind::RightShoulder};
+  const VertexKind elbow_kind[2] = {VertexKind::LeftElbow, VertexKind::RightElbow};
+  const VertexKind hand_kind[2] = {VertexKind::LeftHand, VertexKind::RightHand};
+  int hands[2] = {-1, -1};
+  for (int i = 0; i < 2; ++i) {
+    const Limb& l = limbs[i];
+    const cv::Point2d shoulder = l.found ? l.shoulder : cv::Point2d();
+    if (!l.found) continue;
+    const int sh = add(shoulder_kind[i], shoulder, 0.8 * s.torso_confidence);
+    edge(torso, sh);
+    const int el = add(elbow_kind[i], l.elbow, l.elbow_confidence * l.hand_confidence);
+    edge(sh, el);
+    hands[i] = add(hand_kind[i], l.hand, l.hand_confidence);
+    edge(el, hands[i]);
+    edge(head, hands[i]);  // the thesis' face-hand edges
+    for (const auto& d : l.details) edge(hands[i], add(VertexKind::Detail, d, 0.5 * l.hand_confidence, hands[i]));
+  }
+  edge(hands[0], hands[1]);
+  if (has_reference_) {
+    const cv::Point2d c = centre(s.torso);
+    g.displacement_x = static_cast<float>((c.x - origin_.x) / unit_);
+    g.displacement_y = static_cast<float>(-(c.y - origin_.y) / unit_);
+  }
+  return g;
+}
+
+// --- pipeline ------------------------------------------------------------------------------------------------------
+cv::Rect motionRegion(const SubjectDetection& s, const cv::Size& size) {
+  const cv::Rect all(0, 0, size.width, size.height);
+  if (!s.found) return all;
+  const double h = s.head.height;
+  const cv::Rect2d r(s.torso.x - 2.5 * h, s.head.y - 1.5 * h, s.torso.width + 5 * h,
+                     s.torso.y + s.torso.height + 0.5 * h - (s.head.y - 1.5 * h));
+  return cv::Rect(static_cast<int>(r.x), static_cast<int>(r.y), static_cast<int>(r.width),
+                  static_cast<int>(r.height)) & all;
+}
+
+Perception::Perception(PerceptionOptions options, std::unique_ptr<SubjectDetector> detector)
+    : options_(std::move(options)),
+      detector_(detector ? std::move(detector) : makeSubjectDetector(options_.detector)),
+      motion_(options_.motion),
+      limbs_(options_.limbs, options_.subject_faces_camera),
+      motion_segmenter_(options_.segmenter),
+      oracle_segmenter_(options_.segmenter.oracle_robot),
+      light_(options_.light) {
+  validate(options_);
+  oracle_ = options_.segmenter.mode == "oracle";
+}
+
+void Perception::reset() {
+  detector_->reset();
+  motion_.reset();
+  motion_segmenter_.reset();
+  graph_.clearReference();
+  was_moving_ = false;
+}
+
+void Perception::addPrimitiveEvent(const std::string& robot, const std::string& primitive, bool started,
+                                   double stamp) {
+  oracle_segmenter_.addEvent(robot, primitive, started, stamp);
+}
+
+PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stamp, std::uint32_t seq) {
+  PerceptionResult r;
+  const auto t0 = Clock::now();
+  if (input.empty() || input.depth() != CV_8U || (input.channels() != 1 && input.channels() != 3 &&
+                                                  input.channels() != 4)) {
+    r.error = "expected an 8-bit image with 1, 3 or 4 channels";
+    return r;
+  }
+  if (input.cols < options_.min_input_size || input.rows < options_.min_input_size) {
+    r.error = "image " + std::to_string(input.cols) + "x" + std::to_string(input.rows) + " is smaller than " +
+              "min_input_size " + std::to_string(options_.min_input_size);
+    return r;
+  }
+  // Working image: colour without alpha, at the working width. Both steps only run for unusual inputs.
+  cv::Mat img = input;
+  if (img.channels() == 4) cv::cvtColor(img, img, rgb ? cv::COLOR_RGBA2RGB : cv::COLOR_BGRA2BGR);
+  if (options_.working_width > 0 && img.cols != options_.working_width) {
+    r.scale = static_cast<double>(options_.working_width) / img.cols;
+    cv::resize(img, img, cv::Size(), r.scale, r.scale, r.scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  }
+  r.image = img;
+  r.rgb = rgb;
+  if (img.channels() == 3)
+    cv::cvtColor(img, grey_, rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+  else
+    grey_ = img;
+  auto t = Clock::now();
+  r.times.convert = msSince(t0);
+
+  r.subject = detector_->detect(grey_);
+  r.times.detect = msSince(t);
+  t = Clock::now();
+
+  const cv::Mat& fg = motion_.apply(img, stamp);
+  const cv::Rect region = motionRegion(r.subject, fg.size());
+  r.motion_energy = region.area() > 0 ? cv::countNonZero(fg(region)) / static_cast<double>(region.area()) : 0.0;
+  r.times.motion = msSince(t);
+  t = Clock::now();
+
+  // Segmentation before the graph: a gesture's first frame is already drawn in the gesture's subject frame.
+  if (oracle_) {
+    r.segments = oracle_segmenter_.update(stamp);
+    r.in_gesture = oracle_segmenter_.inGesture();
+    for (const auto& e : r.segments)
+      if (e.phase == SegmentEvent::Phase::Started) graph_.setReference(r.subject);
+    if (!r.in_gesture) graph_.clearReference();
+  } else {
+    if (auto e = motion_segmenter_.update(stamp, r.motion_energy)) r.segments.push_back(*e);
+    const bool moving = motion_segmenter_.moving();
+    if (moving && !was_moving_) graph_.setReference(r.subject);  // onset = the gesture's start once confirmed
+    if (!moving) graph_.clearReference();
+    was_moving_ = moving;
+    r.in_gesture = motion_segmenter_.inGesture();
+  }
+
+  const bool any_motion = r.motion_energy > 0;
+  r.limbs = limbs_.extract(fg, r.subject, grey_, any_motion && !motion_.warmingUp() ? &motion_.backgroundGrey() : nullptr);
+  r.times.limbs = msSince(t);
+  t = Clock::now();
+  r.graph = graph_.build(r.subject, r.limbs, stamp, seq, r.motion_energy);
+  r.times.graph = msSince(t);
+  t = Clock::now();
+  r.light = light_.read(img, rgb, r.subject);
+  r.times.light = msSince(t);
+  r.times.total = msSince(t0);
+  r.ok = true;
+  return r;
+}
+
+// --- debug image ---------------------------------------------------------------------------------------------------
+cv::Mat drawDebug(const PerceptionResult& r) {
+  cv::Mat out;
+  if (r.image.empty()) return out;
+  if (r.image.channels() == 1)
+    cv::cvtColor(r.image, out, cv::COLOR_GRAY2BGR);
+  else if (r.rgb)
+    cv::cvtColor(r.image, out, cv::COLOR_RGB2BGR);
+  else
+    out = r.image.clone();
+  const cv::Scalar yellow(0, 220, 255), cyan(255, 220, 0), green(0, 200, 0), magenta(255, 0, 255), white(255, 255, 255),
+      red(0, 0, 255), blue(255, 80, 0), orange(0, 140, 255);
+  const auto& s = r.subject;
+  if (s.found) {
+    cv::rectangle(out, s.head, yellow, 1);
+    cv::rectangle(out, s.torso, s.torso_inferred ? cv::Scalar(160, 160, 0) : cyan, 1);
+  }
+  for (const Limb& l : r.limbs) {
+    if (!l.found) continue;
+    cv::polylines(out, l.contour, true, green, 1);
+    for (const auto& p : l.hull) cv::circle(out, p, 2, magenta, cv::FILLED);
+    cv::line(out, l.shoulder, l.elbow, white, 2, cv::LINE_AA);
+    cv::line(out, l.elbow, l.hand, white, 2, cv::LINE_AA);
+    cv::circle(out, l.elbow, 4, red, cv::FILLED);
+    cv::circle(out, l.hand, 4, blue, cv::FILLED);
+    for (const auto& d : l.details) cv::circle(out, d, 2, orange, cv::FILLED);
+  }
+  if (s.found) {
+    const cv::Point2d hc(s.head.x + s.head.width / 2, s.head.y + s.head.height / 2);
+    const cv::Point2d tc(s.torso.x + s.torso.width / 2, s.torso.y + s.torso.height / 2);
+    cv::line(out, hc, tc, white, 2, cv::LINE_AA);
+    for (const Limb& l : r.limbs)
+      if (l.found) cv::line(out, tc, l.shoulder, white, 2, cv::LINE_AA);
+  }
+  char text[128];
+  std::snprintf(text, sizeof text, "E %.3f %s", r.motion_energy, r.in_gesture ? "GESTURE" : "idle");
+  cv::putText(out, text, {4, 14}, cv::FONT_HERSHEY_SIMPLEX, 0.4, r.in_gesture ? red : white, 1, cv::LINE_AA);
+  const char* led = r.light.colour == LedColour::Red ? "LED red" : r.light.colour == LedColour::Green ? "LED green"
+                                                                                                      : "LED off";
+  std::snprintf(text, sizeof text, "%s %.2f", led, r.light.confidence);
+  cv::putText(out, text, {4, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.4, white, 1, cv::LINE_AA);
+  return out;
+}
+
+}  // namespace gesture_learning::vision

@@ -1,0 +1,105 @@
+#include "gesture_learning/vision/segmenter.h"
+
+namespace gesture_learning::vision {
+
+MotionSegmenter::MotionSegmenter(SegmenterOptions options) : options_(std::move(options)) {}
+
+void MotionSegmenter::reset() {
+  state_ = State::Idle;
+  frames_ = frames_at_last_active_ = 0;
+}
+
+std::optional<SegmentEvent> MotionSegmenter::update(double stamp, double energy) {
+  const SegmenterOptions& o = options_;
+  auto event = [&](SegmentEvent::Phase phase, double end, std::uint32_t frames) {
+    SegmentEvent e;
+    e.phase = phase;
+    e.source = SegmentEvent::Source::Motion;
+    e.id = next_id_;
+    e.stamp = stamp;
+    e.start = onset_;
+    e.end = end;
+    e.frames = frames;
+    return e;
+  };
+  switch (state_) {
+    case State::Idle:
+      if (energy >= o.start_threshold) {
+        state_ = State::Candidate;
+        onset_ = last_active_ = stamp;
+        frames_ = frames_at_last_active_ = 1;
+      }
+      return std::nullopt;
+    case State::Candidate:
+      ++frames_;
+      if (energy >= o.stop_threshold) {
+        last_active_ = stamp;
+        frames_at_last_active_ = frames_;
+      } else if (stamp - last_active_ >= o.min_pause_s) {
+        state_ = State::Idle;  // it stopped before it lasted long enough: not a gesture
+        return std::nullopt;
+      }
+      if (last_active_ - onset_ >= o.min_gesture_s) {
+        state_ = State::Active;
+        return event(SegmentEvent::Phase::Started, 0.0, 0);
+      }
+      return std::nullopt;
+    case State::Active:
+      ++frames_;
+      if (energy >= o.stop_threshold) {
+        last_active_ = stamp;
+        frames_at_last_active_ = frames_;
+      }
+      if (stamp - last_active_ >= o.min_pause_s || stamp - onset_ >= o.max_gesture_s) {
+        const bool timeout = stamp - last_active_ < o.min_pause_s;
+        auto e = event(SegmentEvent::Phase::Ended, timeout ? stamp : last_active_,
+                       timeout ? frames_ : frames_at_last_active_);
+        state_ = State::Idle;
+        ++next_id_;
+        return e;
+      }
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+void OracleSegmenter::addEvent(const std::string& robot, const std::string& primitive, bool started, double stamp) {
+  if (!robot_.empty() && robot != robot_) return;
+  pending_.push_back({primitive, started, stamp});
+}
+
+std::vector<SegmentEvent> OracleSegmenter::update(double stamp) {
+  std::vector<SegmentEvent> out;
+  if (active_) ++frames_;
+  while (!pending_.empty() && pending_.front().stamp <= stamp) {
+    const Pending p = pending_.front();
+    pending_.pop_front();
+    SegmentEvent e;
+    e.source = SegmentEvent::Source::Oracle;
+    e.stamp = stamp;
+    e.ground_truth = p.primitive;
+    if (p.started) {
+      if (active_) continue;  // a second start without an end: keep the first
+      active_ = true;
+      onset_ = p.stamp;
+      primitive_ = p.primitive;
+      frames_ = 1;
+      e.phase = SegmentEvent::Phase::Started;
+      e.id = next_id_;
+      e.start = p.stamp;
+    } else {
+      if (!active_) continue;  // an end without a start (started before we listened)
+      active_ = false;
+      e.phase = SegmentEvent::Phase::Ended;
+      e.id = next_id_++;
+      e.start = onset_;
+      e.end = p.stamp;
+      e.frames = frames_;
+      e.ground_truth = primitive_;
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace gesture_learning::vision
