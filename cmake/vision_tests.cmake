@@ -1,3 +1,5 @@
 # Tests of the vision part (gtest via gl_add_gtest, rostest via add_rostest / add_rostest_gtest).
 gl_add_gtest(test_vision_stages test/cpp/test_vision_stages.cpp gesture_learning_vision)
 target_compile_definitions(test_vision_stages PRIVATE GL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+gl_add_gtest(test_vision_pipeline test/cpp/test_vision_pipeline.cpp gesture_learning_vision)
+target_compile_definitions(test_vision_pipeline PRIVATE GL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
