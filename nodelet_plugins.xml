@@ -5,4 +5,7 @@
   <class name="gesture_learning/ImageCopyCheck" type="gesture_learning::ImageCopyCheckNodelet" base_class_type="nodelet::Nodelet">
     <description>Subscribes to an image topic and publishes CopyStats: how many images arrived without a copy.</description>
   </class>
+  <class name="gesture_learning/Perception" type="gesture_learning::PerceptionNodelet" base_class_type="nodelet::Nodelet">
+    <description>Vision of one camera: subject detection, limbs, feature graphs, gesture segments, feedback light, debug image.</description>
+  </class>
 </library>

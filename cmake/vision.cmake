@@ -12,3 +12,16 @@ target_link_libraries(gesture_learning_vision gesture_learning_common ${OpenCV_L
 install(TARGETS gesture_learning_vision
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+list(APPEND GL_NODELET_SOURCES src/nodelets/perception_nodelet.cpp)
+list(APPEND GL_NODELET_LIBRARIES gesture_learning_vision)
+
+# Tools: the same core over a video file; the NAO detector trainer; the perception benchmark.
+add_executable(perception_video src/tools/perception_video.cpp)
+target_link_libraries(perception_video gesture_learning_vision ${OpenCV_LIBRARIES} opencv_videoio)
+add_executable(train_subject_detector src/tools/train_subject_detector.cpp)
+target_link_libraries(train_subject_detector gesture_learning_vision ${YAML_CPP_LIBRARIES})
+add_executable(perception_bench src/tools/perception_bench.cpp)
+target_link_libraries(perception_bench gesture_learning_vision)
+install(TARGETS perception_video train_subject_detector perception_bench
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -3,3 +3,7 @@ gl_add_gtest(test_vision_stages test/cpp/test_vision_stages.cpp gesture_learning
 target_compile_definitions(test_vision_stages PRIVATE GL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gl_add_gtest(test_vision_pipeline test/cpp/test_vision_pipeline.cpp gesture_learning_vision)
 target_compile_definitions(test_vision_pipeline PRIVATE GL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_rostest_gtest(test_perception_wiring test/rostest/perception_wiring.test test/rostest/test_perception_wiring.cpp)
+add_dependencies(test_perception_wiring ${${PROJECT_NAME}_EXPORTED_TARGETS} gesture_learning_nodelets)
+target_link_libraries(test_perception_wiring ${catkin_LIBRARIES})

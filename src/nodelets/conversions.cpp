@@ -50,4 +50,29 @@ FeatureGraphPtr toMsg(const common::FeatureGraph& g, const std_msgs::Header& hea
   return msg;
 }
 
+GestureSegmentPtr toMsg(const vision::SegmentEvent& e, const std_msgs::Header& header) {
+  auto msg = boost::make_shared<GestureSegment>();
+  msg->header = header;
+  msg->header.stamp = ros::Time(e.stamp);
+  msg->id = e.id;
+  msg->phase = e.phase == vision::SegmentEvent::Phase::Started ? GestureSegment::STARTED : GestureSegment::ENDED;
+  msg->source = e.source == vision::SegmentEvent::Source::Oracle ? GestureSegment::ORACLE : GestureSegment::MOTION;
+  msg->start = ros::Time(e.start);
+  msg->end = e.phase == vision::SegmentEvent::Phase::Ended ? ros::Time(e.end) : ros::Time();
+  msg->frames = e.frames;
+  msg->ground_truth = e.ground_truth;
+  return msg;
+}
+
+FeedbackLightPtr toMsg(const vision::FeedbackLightReading& light, const std_msgs::Header& header) {
+  auto msg = boost::make_shared<FeedbackLight>();
+  msg->header = header;
+  msg->colour = light.colour == vision::LedColour::Red     ? FeedbackLight::RED
+                : light.colour == vision::LedColour::Green ? FeedbackLight::GREEN
+                                                           : FeedbackLight::OFF;
+  msg->confidence = static_cast<float>(light.confidence);
+  msg->lit_fraction = static_cast<float>(light.lit_fraction);
+  return msg;
+}
+
 }  // namespace gesture_learning

@@ -3,11 +3,19 @@
 #pragma once
 
 #include "gesture_learning/FeatureGraph.h"
+#include "gesture_learning/FeedbackLight.h"
+#include "gesture_learning/GestureSegment.h"
 #include "gesture_learning/common/feature_graph.h"
+#include "gesture_learning/vision/feedback_light.h"
+#include "gesture_learning/vision/segmenter.h"
 
 namespace gesture_learning {
 
 common::FeatureGraph fromMsg(const FeatureGraph& msg);
 FeatureGraphPtr toMsg(const common::FeatureGraph& graph, const std_msgs::Header& header);
+
+// Perception outputs (vision core -> messages); header = the camera image's header.
+GestureSegmentPtr toMsg(const vision::SegmentEvent& event, const std_msgs::Header& header);
+FeedbackLightPtr toMsg(const vision::FeedbackLightReading& light, const std_msgs::Header& header);
 
 }  // namespace gesture_learning

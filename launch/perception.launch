@@ -1,0 +1,17 @@
+<!-- Perception of one robot's camera, loaded into an existing nodelet manager (so images arrive zero-copy).
+     Topics (relative to the namespace): image in; features, segment, feedback_light, copy_stats, debug_image out. -->
+<launch>
+  <arg name="manager"/>
+  <arg name="image" default="camera/image_raw"/>
+  <arg name="config" default="$(find gesture_learning)/config/perception.yaml"/>
+  <arg name="detector_file" default="$(find gesture_learning)/models/nao_detector.yaml"/>
+  <arg name="detector_type" default="hog_svm"/>
+  <arg name="segmenter_mode" default="motion"/>
+  <node pkg="nodelet" type="nodelet" name="perception" args="load gesture_learning/Perception $(arg manager)">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="detector/hog_svm_file" value="$(arg detector_file)"/>
+    <param name="detector/type" value="$(arg detector_type)"/>
+    <param name="segmenter/mode" value="$(arg segmenter_mode)"/>
+    <remap from="image" to="$(arg image)"/>
+  </node>
+</launch>

@@ -1,0 +1,213 @@
+// perception_bench: speed and accuracy of the perception stage; prints one JSON object (bench/perception.py
+// merges it into bench/results.json).
+//
+//   perception_bench --speed [--frames 300] [--threads 0]
+//       Whole stage (Perception::process) per 320x240 frame on a synthetic gesture sequence, with a HOG-SVM detector
+//       trained on synthetic figures first (same code and window as the NAO detector), and, on the same frames,
+//       one detectMultiScale of OpenCV's stock frontal-face cascade. --threads 0 = OpenCV runs sequentially.
+//   perception_bench --eval --detector-file F [--every 1] DIR...
+//       Detection IoU, false detections and LED colour on simulator renders (render_views --sequence dirs); each
+//       (dir, viewer) is one tracked sequence.
+#include "gesture_learning/vision/perception.h"
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace gesture_learning::vision;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * v.size()))];
+}
+
+HogSvmDetectorFile syntheticDetector() {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<LabelledImage> images;
+  for (int i = 0; i < 80; ++i) {
+    SyntheticScene scene(SceneOptions{{320, 240}, static_cast<std::uint32_t>(100 + i % 4), 2.0});
+    const double head = 18 + 22 * u(rng);
+    FigurePose pose = restPose(70 + 180 * u(rng), 30 + 2.15 * head + (150 - 2.15 * head) * u(rng), head);
+    pose = gesturePose(pose, static_cast<int>(3 * u(rng)), u(rng));
+    FigureTruth t;
+    LabelledImage li;
+    cv::cvtColor(scene.render(pose, i, &t), li.grey, cv::COLOR_BGR2GRAY);
+    li.heads = {t.head_box};
+    li.torsos = {t.torso_box};
+    images.push_back(li);
+  }
+  HogSvmDetectorFile f;
+  TrainOptions o;
+  o.cell = 4;
+  f.head = trainHogSvm(images, "head", o);
+  f.torso = trainHogSvm(images, "torso", o);
+  return f;
+}
+
+int speed(int frames) {
+  SyntheticScene scene;
+  const FigurePose rest = restPose(160, 150, 30);
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < frames; ++i) {
+    const double t = std::fmod(i / 30.0, 5.0);  // 5 s cycles: 1 s still, 2 s gesture, 2 s still
+    const int kind = (i / 150) % 3;
+    images.push_back(scene.render(t >= 1 && t < 3 ? gesturePose(rest, kind, (t - 1) / 2) : rest, i));
+  }
+  PerceptionOptions o;
+  Perception p(o, std::make_unique<HogSvmSubjectDetector>(o.detector, syntheticDetector()));
+  std::vector<double> total, detect, motion, limbs, light, haar;
+  int found = 0, full = 0;
+  for (int i = 0; i < frames; ++i) {
+    const PerceptionResult r = p.process(images[i], false, i / 30.0, i);
+    if (i < 30) continue;  // warm-up second: the background model is still learning
+    total.push_back(r.times.total);
+    detect.push_back(r.times.detect);
+    motion.push_back(r.times.motion);
+    limbs.push_back(r.times.limbs);
+    light.push_back(r.times.light);
+    found += r.subject.found;
+    full += r.subject.full_search;
+  }
+  cv::CascadeClassifier face;
+  if (!face.load(DetectorOptions{}.face_cascade)) {
+    std::cerr << "perception_bench: cannot load " << DetectorOptions{}.face_cascade << "\n";
+    return 1;
+  }
+  cv::Mat grey;
+  for (int i = 30; i < frames; ++i) {
+    cv::cvtColor(images[i], grey, cv::COLOR_BGR2GRAY);
+    std::vector<cv::Rect> faces;
+    const auto t0 = Clock::now();
+    face.detectMultiScale(grey, faces);
+    haar.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  std::printf(
+      "{\"ms_per_frame\": %.4f, \"mean_ms\": %.4f, \"p95_ms\": %.4f, \"detect_ms\": %.4f, \"motion_ms\": %.4f, "
+      "\"limbs_ms\": %.4f, \"light_ms\": %.4f, \"ref_haar_face_ms_per_frame\": %.4f, \"frames\": %zu, "
+      "\"subject_found_fraction\": %.4f, \"full_search_fraction\": %.4f}\n",
+      median(total), std::accumulate(total.begin(), total.end(), 0.0) / total.size(), percentile(total, 0.95),
+      median(detect), median(motion), median(limbs), median(light), median(haar), total.size(),
+      static_cast<double>(found) / total.size(), static_cast<double>(full) / total.size());
+  return 0;
+}
+
+LedColour parseLed(const std::string& s) {
+  return s == "red" ? LedColour::Red : s == "green" ? LedColour::Green : LedColour::Off;
+}
+
+int eval(const std::string& detector_file, const std::vector<std::string>& dirs, int every) {
+  PerceptionOptions o;
+  o.detector.type = "hog_svm";
+  o.detector.hog_svm_file = detector_file;
+  const HogSvmDetectorFile models = HogSvmDetectorFile::load(detector_file);
+  int frames = 0, visible = 0, head_ok = 0, torso_ok = 0, both_ok = 0, false_det = 0, lit = 0, lit_ok = 0,
+      off = 0, off_ok = 0;
+  std::vector<double> ious, ms;
+  for (const std::string& dir : dirs) {
+    const YAML::Node gt = YAML::LoadFile(dir + "/ground_truth.yaml");
+    std::map<std::string, std::vector<YAML::Node>> by_viewer;
+    for (const auto& f : gt["frames"]) by_viewer[f["viewer"].as<std::string>()].push_back(f);
+    for (auto& [viewer, list] : by_viewer) {
+      Perception p(o, std::make_unique<HogSvmSubjectDetector>(o.detector, models));
+      for (std::size_t i = 0; i < list.size(); i += every) {
+        const YAML::Node& f = list[i];
+        const cv::Mat img = cv::imread(dir + "/" + f["image"].as<std::string>(), cv::IMREAD_COLOR);
+        if (img.empty()) throw std::runtime_error(dir + ": cannot read " + f["image"].as<std::string>());
+        const PerceptionResult r = p.process(img, false, f["time"].as<double>(), static_cast<std::uint32_t>(i));
+        ms.push_back(r.times.total);
+        ++frames;
+        const bool hv = f["head"]["visible"].as<bool>();
+        const cv::Rect2d th(f["head"]["x"].as<double>(), f["head"]["y"].as<double>(), f["head"]["width"].as<double>(),
+                            f["head"]["height"].as<double>());
+        const cv::Rect2d tt(f["torso"]["x"].as<double>(), f["torso"]["y"].as<double>(),
+                            f["torso"]["width"].as<double>(), f["torso"]["height"].as<double>());
+        if (hv) {
+          ++visible;
+          const double hi = r.subject.found ? iou(r.subject.head, th) : 0.0;
+          const double ti = r.subject.found ? iou(r.subject.torso, tt) : 0.0;
+          ious.push_back(hi);
+          head_ok += hi >= 0.6;
+          torso_ok += ti >= 0.6;
+          both_ok += hi >= 0.6 && ti >= 0.6;
+          false_det += r.subject.found && hi < 0.1;
+        } else {
+          false_det += r.subject.found;
+        }
+        const LedColour truth = parseLed(f["observed_leds"].as<std::string>());
+        if (truth != LedColour::Off) {
+          ++lit;
+          lit_ok += r.light.colour == truth;
+        } else {
+          ++off;
+          off_ok += r.light.colour == LedColour::Off;
+        }
+      }
+    }
+  }
+  auto frac = [](int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; };
+  std::printf(
+      "{\"frames\": %d, \"frames_with_head\": %d, \"head_iou06_fraction\": %.4f, \"torso_iou06_fraction\": %.4f, "
+      "\"both_iou06_fraction\": %.4f, \"median_head_iou\": %.4f, \"false_detection_fraction\": %.4f, "
+      "\"lit_frames\": %d, \"led_correct_lit_fraction\": %.4f, \"off_frames\": %d, \"led_correct_off_fraction\": %.4f, "
+      "\"ms_per_frame\": %.4f}\n",
+      frames, visible, frac(head_ok, visible), frac(torso_ok, visible), frac(both_ok, visible), median(ious),
+      frac(false_det, frames), lit, frac(lit_ok, lit), off, frac(off_ok, off), median(ms));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool do_speed = false, do_eval = false;
+  int frames = 300, threads = 0, every = 1;
+  std::string detector_file;
+  std::vector<std::string> dirs;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--speed") do_speed = true;
+      else if (a == "--eval") do_eval = true;
+      else if (a == "--frames") frames = std::stoi(next());
+      else if (a == "--threads") threads = std::stoi(next());
+      else if (a == "--every") every = std::max(1, std::stoi(next()));
+      else if (a == "--detector-file") detector_file = next();
+      else if (a.rfind("--", 0) == 0) throw std::runtime_error("unknown argument " + a);
+      else dirs.push_back(a);
+    }
+    cv::setNumThreads(threads);
+    if (do_speed) return speed(std::max(60, frames));
+    if (do_eval) {
+      if (detector_file.empty() || dirs.empty()) throw std::runtime_error("--eval needs --detector-file and DIRs");
+      return eval(detector_file, dirs, every);
+    }
+    throw std::runtime_error("give --speed or --eval");
+  } catch (const std::exception& e) {
+    std::cerr << "perception_bench: " << e.what() << "\n";
+    return 1;
+  }
+}

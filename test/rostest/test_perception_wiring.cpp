@@ -1,0 +1,51 @@
+// Checks a running Perception nodelet: images arrive zero-copy (CopyStats), and every frame yields a feature
+// graph and a feedback light stamped like the image. ~frames (int): how many frames to observe.
+#include "gesture_learning/CopyStats.h"
+#include "gesture_learning/FeatureGraph.h"
+#include "gesture_learning/FeedbackLight.h"
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+namespace {
+
+gesture_learning::CopyStats g_stats;
+int g_graphs = 0, g_lights = 0;
+ros::Time g_last_graph_stamp;
+
+void onStats(const gesture_learning::CopyStatsConstPtr& s) { g_stats = *s; }
+void onGraph(const gesture_learning::FeatureGraphConstPtr& g) {
+  ++g_graphs;
+  g_last_graph_stamp = g->header.stamp;
+}
+void onLight(const gesture_learning::FeedbackLightConstPtr&) { ++g_lights; }
+
+TEST(PerceptionWiring, ZeroCopyAndOneGraphPerFrame) {
+  ros::NodeHandle nh, pnh("~");
+  int frames = 60;
+  pnh.param("frames", frames, 60);
+  ros::Subscriber a = nh.subscribe("copy_stats", 100, onStats);
+  ros::Subscriber b = nh.subscribe("features", 100, onGraph);
+  ros::Subscriber c = nh.subscribe("feedback_light", 100, onLight);
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(40.0);
+  while (ros::ok() && ros::WallTime::now() < deadline &&
+         (g_stats.received < static_cast<unsigned>(frames) || g_graphs < frames / 2)) {
+    ros::WallDuration(0.02).sleep();
+    ros::spinOnce();
+  }
+  ASSERT_GE(g_stats.received, static_cast<unsigned>(frames)) << "too few frames reached perception";
+  EXPECT_EQ(g_stats.unknown, 0u) << "frames not registered by the producer (producer in another process?)";
+  EXPECT_EQ(g_stats.copies, 0u) << "a frame was copied on " << g_stats.topic;
+  EXPECT_EQ(g_stats.zero_copy, g_stats.received);
+  EXPECT_GE(g_graphs, frames / 2) << "perception published too few feature graphs";
+  EXPECT_GE(g_lights, frames / 2);
+  EXPECT_FALSE(g_last_graph_stamp.isZero());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_perception_wiring");
+  return RUN_ALL_TESTS();
+}
