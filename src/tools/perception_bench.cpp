@@ -8,6 +8,8 @@
 //   perception_bench --eval --detector-file F [--every 1] DIR...
 //       Detection IoU, false detections and LED colour on simulator renders (render_views --sequence dirs); each
 //       (dir, viewer) is one tracked sequence.
+//   perception_bench --segments LIST.yaml --detector-file F
+//       Gesture segmentation on simulator sequences (idle render + gesture render + idle tail, see segmentEval).
 #include "gesture_learning/vision/perception.h"
 
 #include <opencv2/core/utility.hpp>
@@ -176,10 +178,74 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
   return 0;
 }
 
+// Segmentation on simulator sequences: each entry concatenates an idle render (stand_still) and a gesture render
+// of the same seed and distance, seen by `viewer`; ground truth = the gesture render's start and its duration.
+int segmentEval(const std::string& detector_file, const std::string& list_file) {
+  PerceptionOptions o;
+  o.detector.type = "hog_svm";
+  o.detector.hog_svm_file = detector_file;
+  const HogSvmDetectorFile models = HogSvmDetectorFile::load(detector_file);
+  const YAML::Node list = YAML::LoadFile(list_file);
+  int gestures = 0, found = 0, start_ok = 0, end_ok = 0, both_ok = 0, spurious = 0;
+  std::vector<double> start_err, end_err;
+  for (const auto& seq : list["sequences"]) {
+    const std::string viewer = seq["viewer"].as<std::string>();
+    const double duration = seq["duration"].as<double>();
+    Perception p(o, std::make_unique<HogSvmSubjectDetector>(o.detector, models));
+    double offset = 0, last = 0, gt_start = 0;
+    std::uint32_t n = 0;
+    std::vector<SegmentEvent> ended;
+    for (const char* part : {"idle", "gesture", "tail"}) {
+      if (!seq[part]) continue;
+      const std::string dir = seq[part].as<std::string>();
+      const YAML::Node gt = YAML::LoadFile(dir + "/ground_truth.yaml");
+      if (std::string(part) == "gesture") gt_start = offset;
+      for (const auto& f : gt["frames"]) {
+        if (f["viewer"].as<std::string>() != viewer) continue;
+        const cv::Mat img = cv::imread(dir + "/" + f["image"].as<std::string>(), cv::IMREAD_COLOR);
+        if (img.empty()) throw std::runtime_error(dir + ": cannot read " + f["image"].as<std::string>());
+        last = offset + f["time"].as<double>();
+        for (const auto& e : p.process(img, false, last, n++).segments)
+          if (e.phase == SegmentEvent::Phase::Ended) ended.push_back(e);
+      }
+      offset = last + 1.0 / 30.0;
+    }
+    const double gt_end = gt_start + duration;
+    ++gestures;
+    bool matched = false;
+    for (const auto& e : ended) {
+      const bool overlaps = e.end >= gt_start && e.start <= gt_end;
+      if (!overlaps || matched) {
+        ++spurious;
+        continue;
+      }
+      matched = true;
+      ++found;
+      start_err.push_back(std::abs(e.start - gt_start));
+      end_err.push_back(std::abs(e.end - gt_end));
+      start_ok += std::abs(e.start - gt_start) <= 0.3;
+      end_ok += std::abs(e.end - gt_end) <= 0.3;
+      both_ok += std::abs(e.start - gt_start) <= 0.3 && std::abs(e.end - gt_end) <= 0.3;
+    }
+    std::fprintf(stderr, "  %s: truth %.2f-%.2f s, found %zu segment(s)%s\n", seq["gesture"].as<std::string>().c_str(),
+                 gt_start, gt_end, ended.size(),
+                 ended.empty() ? "" : (" first " + std::to_string(ended[0].start) + "-" + std::to_string(ended[0].end)).c_str());
+  }
+  auto frac = [](int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; };
+  std::printf(
+      "{\"gestures\": %d, \"found_fraction\": %.4f, \"start_within_03_fraction\": %.4f, "
+      "\"end_within_03_fraction\": %.4f, \"both_within_03_fraction\": %.4f, \"median_start_error_s\": %.4f, "
+      "\"median_end_error_s\": %.4f, \"spurious_segments\": %d}\n",
+      gestures, frac(found, gestures), frac(start_ok, gestures), frac(end_ok, gestures), frac(both_ok, gestures),
+      median(start_err), median(end_err), spurious);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool do_speed = false, do_eval = false;
+  std::string segment_list;
   int frames = 300, threads = 0, every = 1;
   std::string detector_file;
   std::vector<std::string> dirs;
@@ -192,6 +258,7 @@ int main(int argc, char** argv) {
       };
       if (a == "--speed") do_speed = true;
       else if (a == "--eval") do_eval = true;
+      else if (a == "--segments") segment_list = next();
       else if (a == "--frames") frames = std::stoi(next());
       else if (a == "--threads") threads = std::stoi(next());
       else if (a == "--every") every = std::max(1, std::stoi(next()));
@@ -201,6 +268,10 @@ int main(int argc, char** argv) {
     }
     cv::setNumThreads(threads);
     if (do_speed) return speed(std::max(60, frames));
+    if (!segment_list.empty()) {
+      if (detector_file.empty()) throw std::runtime_error("--segments needs --detector-file");
+      return segmentEval(detector_file, segment_list);
+    }
     if (do_eval) {
       if (detector_file.empty() || dirs.empty()) throw std::runtime_error("--eval needs --detector-file and DIRs");
       return eval(detector_file, dirs, every);
