@@ -34,6 +34,7 @@ motion:
   warmup_s: 1.0             # s of fast background learning at the start (subject assumed still). Default 1.0
   opening_fraction: 0.01    # erosion+dilation kernel, fraction of image width (3 px at 320). Default 0.01
   closing_fraction: 0.015   # hole-closing kernel, fraction of image width, 0 = off. Default 0.015
+  energy_opening: 0.2       # head heights (>= 5 px); extra opening of the mask the motion energy counts, 0 = off. Default 0.2
 
 limbs:
   min_area: 0.15            # head areas; smaller moving regions are not limbs. Default 0.15
@@ -53,7 +54,8 @@ segmenter:
   mode: motion              # motion | oracle (simulator PrimitiveEvents on `primitive_events`, ablation only). Default motion
   oracle_robot: ""          # oracle: robot whose primitives count, "" = any. Default ""
   start_threshold: 0.02     # motion energy (moving fraction of the subject region) that starts a gesture. Default 0.02
-  stop_threshold: 0.008     # motion energy below which the subject is still (hysteresis, <= start). Default 0.008
+  stop_threshold: 0.012     # motion energy below which the subject is still (hysteresis, <= start). Default 0.012
+  energy_window_s: 0.3      # s; motion energy is averaged over this window (a trembling or jittered view flickers). Default 0.3
   min_gesture_s: 0.4        # s; shorter motions are not gestures. Default 0.4
   min_pause_s: 0.5          # s of stillness that end a gesture. Default 0.5
   max_gesture_s: 20.0       # s; a segment is closed after this long in any case. Default 20

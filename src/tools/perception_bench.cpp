@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -114,12 +115,14 @@ int speed(int frames) {
   return 0;
 }
 
+PerceptionOptions g_options;  // --config (default: built-in defaults = config/perception.yaml)
+
 LedColour parseLed(const std::string& s) {
   return s == "red" ? LedColour::Red : s == "green" ? LedColour::Green : LedColour::Off;
 }
 
 int eval(const std::string& detector_file, const std::vector<std::string>& dirs, int every) {
-  PerceptionOptions o;
+  PerceptionOptions o = g_options;
   o.detector.type = "hog_svm";
   o.detector.hog_svm_file = detector_file;
   const HogSvmDetectorFile models = HogSvmDetectorFile::load(detector_file);
@@ -181,7 +184,7 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
 // Segmentation on simulator sequences: each entry concatenates an idle render (stand_still) and a gesture render
 // of the same seed and distance, seen by `viewer`; ground truth = the gesture render's start and its duration.
 int segmentEval(const std::string& detector_file, const std::string& list_file) {
-  PerceptionOptions o;
+  PerceptionOptions o = g_options;
   o.detector.type = "hog_svm";
   o.detector.hog_svm_file = detector_file;
   const HogSvmDetectorFile models = HogSvmDetectorFile::load(detector_file);
@@ -205,8 +208,14 @@ int segmentEval(const std::string& detector_file, const std::string& list_file) 
         const cv::Mat img = cv::imread(dir + "/" + f["image"].as<std::string>(), cv::IMREAD_COLOR);
         if (img.empty()) throw std::runtime_error(dir + ": cannot read " + f["image"].as<std::string>());
         last = offset + f["time"].as<double>();
-        for (const auto& e : p.process(img, false, last, n++).segments)
+        const PerceptionResult r = p.process(img, false, last, n++);
+        for (const auto& e : r.segments)
           if (e.phase == SegmentEvent::Phase::Ended) ended.push_back(e);
+        if (std::getenv("GL_TRACE"))
+          std::fprintf(stderr, "%.3f found %d head %.1f energy %.4f gesture %d\n", last, r.subject.found,
+                       r.subject.head.height, r.motion_energy, r.in_gesture);
+        if (std::getenv("GL_TRACE_DIR") && n % 5 == 0)
+          cv::imwrite(std::string(std::getenv("GL_TRACE_DIR")) + "/t" + std::to_string(n) + ".png", drawDebug(r));
       }
       offset = last + 1.0 / 30.0;
     }
@@ -263,6 +272,7 @@ int main(int argc, char** argv) {
       else if (a == "--threads") threads = std::stoi(next());
       else if (a == "--every") every = std::max(1, std::stoi(next()));
       else if (a == "--detector-file") detector_file = next();
+      else if (a == "--config") g_options = loadOptionsFile(next());
       else if (a.rfind("--", 0) == 0) throw std::runtime_error("unknown argument " + a);
       else dirs.push_back(a);
     }

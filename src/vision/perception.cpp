@@ -174,7 +174,19 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
 
   const cv::Mat& fg = motion_.apply(img, stamp);
   const cv::Rect region = motionRegion(r.subject, fg.size());
-  r.motion_energy = region.area() > 0 ? cv::countNonZero(fg(region)) / static_cast<double>(region.area()) : 0.0;
+  if (region.area() > 0) {
+    // At least 5 px: jitter flicker is 1-3 px wide at any distance.
+    const int k = r.subject.found && options_.motion.energy_opening > 0
+                      ? std::max(5, static_cast<int>(options_.motion.energy_opening * r.subject.head.height) | 1)
+                      : 1;
+    if (k >= 3) {
+      cv::morphologyEx(fg(region), energy_mask_, cv::MORPH_OPEN,
+                       cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+      r.motion_energy = cv::countNonZero(energy_mask_) / static_cast<double>(region.area());
+    } else {
+      r.motion_energy = cv::countNonZero(fg(region)) / static_cast<double>(region.area());
+    }
+  }
   r.times.motion = msSince(t);
   t = Clock::now();
 

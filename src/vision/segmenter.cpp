@@ -5,12 +5,24 @@ namespace gesture_learning::vision {
 MotionSegmenter::MotionSegmenter(SegmenterOptions options) : options_(std::move(options)) {}
 
 void MotionSegmenter::reset() {
+  window_.clear();
+  window_sum_ = 0;
+  rise_ = -1;
   state_ = State::Idle;
   frames_ = frames_at_last_active_ = 0;
 }
 
-std::optional<SegmentEvent> MotionSegmenter::update(double stamp, double energy) {
+std::optional<SegmentEvent> MotionSegmenter::update(double stamp, double raw_energy) {
   const SegmenterOptions& o = options_;
+  // Mean over the window; its delay (about half the window) is taken out of the reported onset below.
+  window_.emplace_back(stamp, raw_energy);
+  window_sum_ += raw_energy;
+  while (window_.size() > 1 && window_.front().first <= stamp - o.energy_window_s) {
+    window_sum_ -= window_.front().second;
+    window_.pop_front();
+  }
+  const double energy = window_sum_ / window_.size();
+  const double delay = window_.size() > 1 ? 0.5 * (stamp - window_.front().first) : 0.0;
   auto event = [&](SegmentEvent::Phase phase, double end, std::uint32_t frames) {
     SegmentEvent e;
     e.phase = phase;
@@ -24,9 +36,12 @@ std::optional<SegmentEvent> MotionSegmenter::update(double stamp, double energy)
   };
   switch (state_) {
     case State::Idle:
+      if (energy < o.stop_threshold) rise_ = -1;
+      else if (rise_ < 0) rise_ = stamp;  // first frame of this excursion above the low threshold
       if (energy >= o.start_threshold) {
         state_ = State::Candidate;
-        onset_ = last_active_ = stamp;
+        onset_ = (rise_ >= 0 ? rise_ : stamp) - delay;  // the motion began when it left the still band
+        last_active_ = stamp;
         frames_ = frames_at_last_active_ = 1;
       }
       return std::nullopt;
@@ -37,6 +52,7 @@ std::optional<SegmentEvent> MotionSegmenter::update(double stamp, double energy)
         frames_at_last_active_ = frames_;
       } else if (stamp - last_active_ >= o.min_pause_s) {
         state_ = State::Idle;  // it stopped before it lasted long enough: not a gesture
+        rise_ = -1;
         return std::nullopt;
       }
       if (last_active_ - onset_ >= o.min_gesture_s) {
@@ -52,9 +68,10 @@ std::optional<SegmentEvent> MotionSegmenter::update(double stamp, double energy)
       }
       if (stamp - last_active_ >= o.min_pause_s || stamp - onset_ >= o.max_gesture_s) {
         const bool timeout = stamp - last_active_ < o.min_pause_s;
-        auto e = event(SegmentEvent::Phase::Ended, timeout ? stamp : last_active_,
+        auto e = event(SegmentEvent::Phase::Ended, timeout ? stamp : last_active_ - delay,
                        timeout ? frames_ : frames_at_last_active_);
         state_ = State::Idle;
+        rise_ = -1;
         ++next_id_;
         return e;
       }

@@ -120,6 +120,7 @@ TEST(Segmenter, HysteresisAndMinimumDurations) {
   o.stop_threshold = 0.05;
   o.min_gesture_s = 0.3;
   o.min_pause_s = 0.4;
+  o.energy_window_s = 0.0;  // raw energies: this test is about the hysteresis itself
   MotionSegmenter s(o);
   std::vector<SegmentEvent> events;
   auto energy = [](double t) {
@@ -140,6 +141,26 @@ TEST(Segmenter, HysteresisAndMinimumDurations) {
   EXPECT_NEAR(events[2].start, 5.0, 0.04);
   EXPECT_NEAR(events[3].end, 6.0, 0.05);
   EXPECT_EQ(events[3].id, 2u);
+}
+
+TEST(Segmenter, TheAveragingWindowEndsAGestureDespiteFlicker) {
+  // After the gesture the view flickers (camera jitter, a trembling robot): single frames above the low threshold.
+  auto energy = [](int i) { return i >= 30 && i < 90 ? 0.1 : (i % 4 == 0 ? 0.03 : 0.0); };
+  for (double window : {0.0, 0.3}) {
+    SegmenterOptions o;
+    o.energy_window_s = window;
+    MotionSegmenter s(o);
+    int ended = 0;
+    double end = 0;
+    for (int i = 0; i < 200; ++i)
+      if (auto e = s.update(i / 30.0, energy(i)); e && e->phase == SegmentEvent::Phase::Ended) ++ended, end = e->end;
+    if (window == 0.0) {
+      EXPECT_EQ(ended, 0) << "without averaging the flicker keeps the gesture open";
+    } else {
+      EXPECT_EQ(ended, 1);
+      EXPECT_NEAR(end, 3.0, 0.15);
+    }
+  }
 }
 
 TEST(Segmenter, OracleFollowsGroundTruthEventsOfItsRobot) {

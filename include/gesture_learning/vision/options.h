@@ -37,6 +37,8 @@ struct MotionOptions {
   double warmup_s = 1.0;          // seconds of fast background learning at the start (subject assumed idle)
   double opening_fraction = 0.01; // erosion/dilation kernel as a fraction of image width (3 px at 320)
   double closing_fraction = 0.015; // dilation/erosion that closes holes in limbs (0 = off); 5 px at 320
+  double energy_opening = 0.2;    // extra opening of the mask the motion energy counts, head heights (0 = off):
+                                  // flicker at edges from camera jitter is thin, a moving limb is not
 };
 
 struct LimbOptions {
@@ -57,7 +59,8 @@ struct SegmenterOptions {
   std::string mode = "motion";    // "motion" or "oracle" (ground-truth PrimitiveEvents, ablation only)
   std::string oracle_robot;       // oracle: the robot whose primitives count (empty: any)
   double start_threshold = 0.02;  // motion energy that starts a gesture (fraction of the subject region)
-  double stop_threshold = 0.008;  // motion energy below which the subject is still (hysteresis)
+  double stop_threshold = 0.012;  // motion energy below which the subject is still (hysteresis)
+  double energy_window_s = 0.3;   // motion energy is averaged over this window (camera jitter flickers edges)
   double min_gesture_s = 0.4;     // shorter motions are not gestures
   double min_pause_s = 0.5;       // stillness that ends a gesture
   double max_gesture_s = 20.0;    // a segment is closed after this long in any case
@@ -117,6 +120,7 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("motion/warmup_s", m.warmup_s);
   f("motion/opening_fraction", m.opening_fraction);
   f("motion/closing_fraction", m.closing_fraction);
+  f("motion/energy_opening", m.energy_opening);
   auto& l = o.limbs;
   f("limbs/min_area", l.min_area);
   f("limbs/touch_margin", l.touch_margin);
@@ -135,6 +139,7 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("segmenter/oracle_robot", s.oracle_robot);
   f("segmenter/start_threshold", s.start_threshold);
   f("segmenter/stop_threshold", s.stop_threshold);
+  f("segmenter/energy_window_s", s.energy_window_s);
   f("segmenter/min_gesture_s", s.min_gesture_s);
   f("segmenter/min_pause_s", s.min_pause_s);
   f("segmenter/max_gesture_s", s.max_gesture_s);

@@ -82,7 +82,7 @@ class Perception {
   OracleSegmenter oracle_segmenter_;
   FeedbackLightDetector light_;
   bool oracle_ = false, was_moving_ = false;
-  cv::Mat grey_;
+  cv::Mat grey_, energy_mask_;
 };
 
 // The subject region whose moving fraction is the motion energy (whole image when nobody is found).

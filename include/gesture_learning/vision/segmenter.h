@@ -40,8 +40,10 @@ class MotionSegmenter {
   enum class State { Idle, Candidate, Active };
   SegmenterOptions options_;
   State state_ = State::Idle;
-  double onset_ = 0, last_active_ = 0;
+  double onset_ = 0, last_active_ = 0, rise_ = -1;
   std::uint32_t frames_ = 0, frames_at_last_active_ = 0, next_id_ = 1;
+  std::deque<std::pair<double, double>> window_;  // (stamp, energy) of the averaging window
+  double window_sum_ = 0;
 };
 
 class OracleSegmenter {

@@ -26,7 +26,7 @@ def primitive_duration(name: str, primitives_file: str = os.path.join(ROOT, 'con
     except KeyError:
         raise KeyError(f'{primitives_file}: no primitive {name!r}') from None
     peak = max((w['t'] for track in p.get('tracks', []) for w in track.get('waypoints', [])), default=0.0)
-    return (peak + float(p.get('return', 0.0))) * float(lib.get('time_scale', 1.0))
+    return (peak + float(p.get('return', 1.0))) * float(lib.get('time_scale', 1.0))  # the simulator's default return: 1 s
 
 
 def render(out: str, primitive: str, seed: int, distance: float, leds: str = 'off', seconds: float = 2.0,
