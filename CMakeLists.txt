@@ -28,7 +28,8 @@ generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs actionlib_msgs
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES gesture_learning_common gesture_learning_sim gesture_learning_recognition gesture_learning_nodelets
+  LIBRARIES gesture_learning_common gesture_learning_sim gesture_learning_vision gesture_learning_recognition
+    gesture_learning_nodelets
   CATKIN_DEPENDS ${GL_CATKIN_COMPONENTS} message_runtime
   DEPENDS BULLET OpenCV EIGEN3 YAML_CPP)
 
@@ -50,7 +51,7 @@ target_link_libraries(gesture_learning_nodelets ${GL_NODELET_LIBRARIES} ${catkin
 
 # Python executables (thin mains over src/gesture_learning); each part appends its own.
 set(GL_PYTHON_SCRIPTS scripts/check_dataset scripts/demonstrator_node scripts/experiment_monitor
-  scripts/perform_gestures)
+  scripts/perform_gestures scripts/train_nao_detector)
 include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

@@ -11,4 +11,7 @@
   <class name="gesture_learning/Recognition" type="gesture_learning::RecognitionNodelet" base_class_type="nodelet::Nodelet">
     <description>Buffers feature graphs and classifies every ended gesture segment (affinity matrix, detector bank, classifier); publishes GestureClassification, an rviz text marker and, on request, the affinity matrix image.</description>
   </class>
+  <class name="gesture_learning/Perception" type="gesture_learning::PerceptionNodelet" base_class_type="nodelet::Nodelet">
+    <description>Vision of one camera: subject detection, limbs, feature graphs, gesture segments, feedback light, debug image.</description>
+  </class>
 </library>
