@@ -62,8 +62,8 @@ install(TARGETS gesture_learning_common gesture_learning_nodelets
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # roslaunch <machine env-loader=...>: remote hosts run nodes in the environment of scripts/setup/env.sh
-install(PROGRAMS scripts/setup/env_loader.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts/setup)
-install(FILES scripts/setup/env.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts/setup)
+install(PROGRAMS scripts/setup/env_loader.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES scripts/setup/env.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch config urdf rviz models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
