@@ -1,6 +1,7 @@
 # Tests of the recognition part (gtest via gl_add_gtest, rostest via add_rostest / add_rostest_gtest).
 gl_add_gtest(test_affinity test/cpp/test_affinity.cpp gesture_learning_recognition)
 gl_add_gtest(test_recognition_model test/cpp/test_recognition_model.cpp gesture_learning_recognition)
+target_compile_definitions(test_recognition_model PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gl_add_gtest(test_sequences test/cpp/test_sequences.cpp gesture_learning_recognition)
 
 add_rostest_gtest(test_recognition_nodelet test/rostest/recognition_nodelet.test

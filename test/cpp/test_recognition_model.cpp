@@ -1,5 +1,6 @@
 // Detector bank + classifier inference against numbers computed independently here, against OpenCV's own
 // ANN_MLP, and every bad model file / bad segment the recogniser must refuse with a clear message.
+#include "gesture_learning/recognition/config.h"
 #include "gesture_learning/recognition/model.h"
 #include "gesture_learning/recognition/synthetic.h"
 
@@ -271,4 +272,33 @@ TEST_F(ModelFiles, BadSegmentsAreClearErrors) {
   EXPECT_NEAR(c.probabilities[0] + c.probabilities[1], 1.0, 1e-12);
   EXPECT_EQ(c.affinity.rows, 20);
   EXPECT_EQ(c.preprocessed.rows, 2);
+}
+
+// config/recognition.yaml is the one place of the constants: it must load, and its values must be the code's
+// defaults (so a tool without --config and the nodelet with the file loaded agree).
+TEST_F(ModelFiles, ShippedConfigLoadsAndMatchesTheDefaults) {
+  const std::string path = std::string(GL_SOURCE_DIR) + "/config/recognition.yaml";
+  const rec::RecognitionConfig c = rec::loadRecognitionConfig(path);
+  const rec::AffinityParams d;
+  EXPECT_EQ(c.affinity.position_weight, d.position_weight);
+  EXPECT_EQ(c.affinity.length_weight, d.length_weight);
+  EXPECT_EQ(c.affinity.angle_weight, d.angle_weight);
+  EXPECT_EQ(c.affinity.missing_vertex_cost, d.missing_vertex_cost);
+  EXPECT_EQ(c.affinity.missing_edge_cost, d.missing_edge_cost);
+  EXPECT_EQ(c.affinity.detail_weight, d.detail_weight);
+  EXPECT_EQ(c.affinity.max_details_per_hand, d.max_details_per_hand);
+  EXPECT_EQ(c.affinity.sigma, d.sigma);
+  EXPECT_EQ(c.affinity.threshold, d.threshold);
+  EXPECT_EQ(c.min_frames, rec::RecognitionConfig{}.min_frames);
+  EXPECT_EQ(c.dtw_band_fraction, rec::RecognitionConfig{}.dtw_band_fraction);
+
+  expectModelError([&] { rec::loadRecognitionConfig(write("r.yaml", "affinity: {sigma: 0}\n")); },
+                   {"r.yaml", "affinity.sigma"});
+  expectModelError([&] { rec::loadRecognitionConfig(write("r.yaml", "affinity: {threshold: abc}\n")); },
+                   {"r.yaml", "'threshold'"});
+  expectModelError([&] { rec::loadRecognitionConfig(write("r.yaml", "affinity: {max_details_per_hand: 20}\n")); },
+                   {"max_details_per_hand"});
+  expectModelError([&] { rec::loadRecognitionConfig(write("r.yaml", "dtw: {band_fraction: -1}\n")); },
+                   {"dtw.band_fraction"});
+  expectModelError([&] { rec::loadRecognitionConfig((dir_ / "none.yaml").string()); }, {"cannot open"});
 }
