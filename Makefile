@@ -7,7 +7,7 @@ SETUP := scripts/setup
 help:
 	@echo "make demo    install what is missing, build, run the main job"
 	@echo "make test    install what is missing, build, run every test (gtest, rostest, pytest)"
-	@echo "make build   install what is missing and build the workspace .ws/"
+	@echo "make build   install what is missing and build the workspace build/ws/"
 	@echo "make bench   run the benchmarks, write bench/results.json"
 	@echo "make clean   remove the workspace and generated outputs"
 
@@ -27,4 +27,4 @@ bench: build
 	@bash $(SETUP)/bench.sh
 
 clean:
-	rm -rf .ws results
+	rm -rf build results

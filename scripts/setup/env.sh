@@ -4,7 +4,7 @@
 # - ROS_HOME / ROS_LOG_DIR inside the workspace, so nothing is written to ~/.ros.
 # - devel/setup.bash is not `set -u` safe: it is sourced with nounset switched off.
 GL_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-GL_WS="$GL_ROOT/.ws"
+GL_WS="$GL_ROOT/build/ws"  # under build/: rosrun skips <package>/build/, so it finds each tool once
 export GL_ROOT GL_WS
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"
 export PYENV_VERSION=system
