@@ -24,8 +24,6 @@ KINDS = {
 
 @pytest.mark.parametrize('kind', sorted(KINDS))
 def test_same_seed_same_choices_and_state_round_trip(kind):
-    rng = np.random.default_rng(5)
-
     def drive(learner, steps, rng):
         out = []
         for _ in range(steps):
@@ -43,7 +41,6 @@ def test_same_seed_same_choices_and_state_round_trip(kind):
     assert c.updates == a.updates == 30
     np.testing.assert_array_equal(c.values(), a.values())
     np.testing.assert_array_equal(drive(c, 20, np.random.default_rng(2)), drive(a, 20, np.random.default_rng(2)))
-    del rng
 
 
 def test_state_of_another_learner_is_refused():
@@ -241,3 +238,17 @@ def test_cli_writes_the_issue_keys(tmp_path, capsys):
 
 def test_every_kind_is_in_the_registry():
     assert set(LEARNERS) == {'confidence_table', 'thompson', 'elimination', 'bayes'}
+
+
+def test_a_known_confusion_matrix_is_used():
+    from gesture_learning.learning.emulator import pairwise_confusion
+    c = pairwise_confusion(0.6, 3)   # actual g is perceived as g (0.6) or g + 1 (0.4)
+    b = BayesMapping(3, 3, batch=1, seed=0, accuracy=0.6, confusion=c.tolist())
+    np.testing.assert_allclose(b._w_of_row[1], [0.4, 0.6, 0.0], atol=1e-5)  # perceived 1: actual 1 or 0
+    with pytest.raises(ValueError, match='confusion'):
+        BayesMapping(3, 3, confusion=[[1, 0], [0, 1]])
+    # in the emulator, knowing the matrix beats assuming uniform errors
+    known = summarise(emulate(cfg(accuracy=0.5, noise='pairwise', seeds=100, iterations=300), 'bayes'))
+    uniform = summarise(emulate(cfg(accuracy=0.5, noise='pairwise', seeds=100, iterations=300),
+                                'bayes_uniform_confusion'))
+    assert known['rows_correct_mean'] > uniform['rows_correct_mean'] + 0.2, (known, uniform)

@@ -1,5 +1,4 @@
 """Crash-safe persistence of the learner's state, and the session the learner node drives."""
-import json
 import os
 import signal
 import subprocess

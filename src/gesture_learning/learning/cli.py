@@ -38,8 +38,9 @@ def parse_args(argv):
     ap.add_argument('--config', help='take the learner parameters from this learning YAML (learner.<kind>)')
     ap.add_argument('--seeds', type=int, default=200, help='independent runs (default 200)')
     ap.add_argument('--seed', type=int, default=0, help='base seed of the batch (default 0)')
-    ap.add_argument('--noise', default='thesis', choices=['thesis', 'soft', 'original'],
-                    help='thesis = Algorithm 1; soft = probabilistic recogniser; original = the original code')
+    ap.add_argument('--noise', default='thesis', choices=['thesis', 'soft', 'pairwise', 'original'],
+                    help='thesis = Algorithm 1; soft = probabilistic recogniser; pairwise = each gesture confused '
+                    'with one other; original = the original code')
     ap.add_argument('--reaction-accuracy', type=float, help='demonstrator perceives the reaction (default = P)')
     ap.add_argument('--feedback-error', type=float, default=0.0, help='P(light misread) (default 0)')
     ap.add_argument('--drift-at', type=int, help='the demonstrator changes its mapping after this interaction')
@@ -100,7 +101,8 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
                 r = emulate(cfg, 'confidence_table')
                 panels.append((col, f'{int(P * 100)} %', r.trace, r.mapping[0]))
         figures.confidence_traces(panels, f'Confidence table, {K} gestures x {K} reactions (thesis Fig. {fig}): '
-                                  'right mappings green, wrong red', os.path.join(images, f'learning_fig{fig}_k{K}.png'))
+                                  'right mappings green, wrong red',
+                                  os.path.join(images, f'learning_fig{fig}_k{K}.png'))
 
     # 2. accuracy sweep: every learner, thesis noise; plus the table under the original code's noise
     sweep = []
@@ -122,7 +124,8 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
 
     # 3. the issue's targets, from the sweep (same seeds for every learner)
     def find(K, P, learner):
-        return next(s for s in sweep if s['gestures'] == K and abs(s['accuracy'] - P) < 1e-9 and s['learner'] == learner)
+        return next(s for s in sweep
+                    if s['gestures'] == K and abs(s['accuracy'] - P) < 1e-9 and s['learner'] == learner)
     targets = []
     for K, P, need in TARGETS:  # measured on the default learner (bayes); the others alongside
         s = find(K, P, 'bayes')
@@ -136,6 +139,11 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
     targets.append({'gestures': 5, 'accuracy': 1.0, 'metric': 'first_full_mapping_median bayes / elimination',
                     'target': 1.1, 'bayes': by['first_full_mapping_median'],
                     'elimination': el['first_full_mapping_median'], 'value': ratio, 'met': ratio <= 1.1})
+    # the tightest target (K = 5, P = 0.5) again on other base seeds: how much is luck of the batch
+    other = [summarise(emulate(EmulationConfig(gestures=5, accuracy=0.5, iterations=iterations, seeds=seeds,
+                                               seed=seed + k), 'bayes'))['rows_correct_mean'] for k in range(1, 5)]
+    targets[1]['other_base_seeds'] = other
+    targets[1]['mean_over_base_seeds'] = float(np.mean([targets[1]['value']] + other))
     out['targets'] = targets
 
     # 4. learning curves at K = 5, P = 0.6
@@ -174,6 +182,13 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
         for L in ('confidence_table', 'thompson', 'bayes_hard_labels', 'bayes'):
             soft.append(run(5, P, L, noise='soft')[1])
     out['soft_recogniser'] = soft
+
+    # 7b. a non-uniform confusion matrix (each gesture taken for the next one), known to the bayes learner
+    pair = []
+    for P in (0.6, 0.5, 0.4):
+        for L in ('confidence_table', 'thompson', 'bayes_uniform_confusion', 'bayes'):
+            pair.append(run(5, P, L, noise='pairwise')[1])
+    out['pairwise_confusion'] = pair
 
     # 8. a wrong idea of the accuracy (the bayes learner's model is misspecified)
     mis = []
@@ -263,6 +278,8 @@ def markdown_tables(out):
             out['iterations'], 2 * out['iterations']), 'drift', 'recovery'),
             ('Noisy feedback (K = 5, P = 0.8)', 'noisy_feedback', 'feedback_error'),
             ('Probabilistic recogniser (K = 5, noise "soft")', 'soft_recogniser', None),
+            ('Non-uniform confusion (K = 5, noise "pairwise"; bayes knows the matrix, bayes_uniform_confusion '
+             'assumes uniform errors)', 'pairwise_confusion', None),
             ('Bayes learner told the wrong accuracy (K = 5, true P = 0.6)', 'misspecified_accuracy', 'assumed'),
             ('Bayes learner policies (same posterior)', 'policies', None)):
         lines += ['', f'**{title}**', '']
@@ -288,6 +305,10 @@ def markdown_tables(out):
             lines.append(f'| K = 5, P = 1.0: bayes median to full mapping <= 1.1 x elimination | '
                          f'{t["bayes"]:.0f} vs {t["elimination"]:.0f} = {t["value"]:.2f} x | {t["met"]} |')
         else:
+            more = ''
+            if 'other_base_seeds' in t:
+                more = (f'; base seeds +1..+4: {", ".join(f"{v:.3f}" for v in t["other_base_seeds"])}, mean of '
+                        f'all five {t["mean_over_base_seeds"]:.3f}')
             lines.append(f'| K = {t["gestures"]}, P = {t["accuracy"]}: rows right >= {t["target"]} | '
-                         f'{t["value"]:.3f} ± {t["standard_error"]:.3f} ({t["learner"]}) | {t["met"]} |')
+                         f'{t["value"]:.3f} ± {t["standard_error"]:.3f} ({t["learner"]}){more} | {t["met"]} |')
     return '\n'.join(lines) + '\n'

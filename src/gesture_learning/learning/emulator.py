@@ -12,6 +12,9 @@ Noise models:
 - 'soft': as 'thesis' for the reaction, but the recogniser is a calibrated probabilistic classifier: it scores
   the gesture as s = mu * onehot(actual) + N(0, I), labels argmax(s) and reports probabilities softmax(mu * s)
   (the exact posterior of that model); mu is set so that the label is right with probability `accuracy`.
+- 'pairwise': as 'thesis', but a misperceived gesture is always taken for the next one (g + 1 mod K): a
+  non-uniform confusion matrix, as real recognisers have (similar-looking gestures); a bayes learner is given
+  that matrix unless its parameters say otherwise.
 - 'original': the original emulator's code (../docs/original_code_notes.md §4), for the confidence table only,
   bugs included: see `emulate_original`.
 
@@ -27,6 +30,18 @@ import numpy as np
 from .learners import LEARNERS, PRESETS, make_learner
 
 
+NOISE_MODELS = ('thesis', 'soft', 'pairwise', 'original')
+
+
+def pairwise_confusion(accuracy, K):
+    """confusion[actual, perceived] of the 'pairwise' recogniser: right with probability accuracy, otherwise
+    always taken for the next gesture (g + 1 mod K), like two gestures that look alike."""
+    c = np.zeros((K, K))
+    c[np.arange(K), np.arange(K)] = accuracy
+    c[np.arange(K), (np.arange(K) + 1) % K] += 1.0 - accuracy
+    return c
+
+
 @dataclasses.dataclass
 class EmulationConfig:
     gestures: int = 5            # K, number of gestures (= number of reactions, as in the thesis)
@@ -34,7 +49,7 @@ class EmulationConfig:
     iterations: int = 500        # interactions per run
     seeds: int = 200             # independent runs, advanced together
     seed: int = 0                # base seed of the whole batch
-    noise: str = 'thesis'        # 'thesis' | 'soft' | 'original'
+    noise: str = 'thesis'        # 'thesis' | 'soft' | 'pairwise' | 'original'
     reaction_accuracy: float = None   # P(demonstrator perceives the reaction correctly); None = accuracy
     feedback_error: float = 0.0  # P(the learner misreads the light)
     drift_at: int = None         # interaction after which the mapping changes (None = never)
@@ -49,8 +64,8 @@ class EmulationConfig:
                 raise ValueError(f'--{name.replace("_", "-")} must be in [0, 1], got {v}')
         if self.iterations < 1 or self.seeds < 1:
             raise ValueError('--iterations and --seeds must be >= 1')
-        if self.noise not in ('thesis', 'soft', 'original'):
-            raise ValueError(f'--noise must be thesis, soft or original, got {self.noise!r}')
+        if self.noise not in NOISE_MODELS:
+            raise ValueError(f'--noise must be one of {", ".join(NOISE_MODELS)}, got {self.noise!r}')
         if self.drift_at is not None and not 0 < self.drift_at < self.iterations:
             raise ValueError(f'--drift-at must be in (0, iterations), got {self.drift_at}')
 
@@ -121,6 +136,8 @@ def resolve_learner(name, cfg: EmulationConfig, params=None):
         raise ValueError(f'unknown learner {name!r}; known: {", ".join(sorted(set(PRESETS) | set(LEARNERS)))}')
     out = {**base, **(params or {})}
     if kind == 'bayes':
+        if cfg.noise == 'pairwise':
+            out.setdefault('confusion', pairwise_confusion(cfg.accuracy, cfg.gestures).tolist())
         out.setdefault('accuracy', cfg.accuracy)
         out.setdefault('reaction_accuracy', cfg.accuracy if cfg.reaction_accuracy is None else cfg.reaction_accuracy)
         out.setdefault('feedback_error', cfg.feedback_error)
@@ -163,7 +180,10 @@ def emulate(cfg: EmulationConfig, learner='confidence_table', learner_params=Non
         u_g, off_g = env.random(B), env.integers(1, K, size=B)
         u_r, off_r = env.random(B), env.integers(1, R, size=B)
         u_f = env.random(B)
-        if mu is None:
+        if cfg.noise == 'pairwise':
+            probs = None
+            perceived = np.where(u_g < acc, g, (g + 1) % K)
+        elif mu is None:
             probs = None
             perceived = _misperceive(g, acc, K, u_g, off_g)
         else:

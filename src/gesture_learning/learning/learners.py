@@ -479,6 +479,7 @@ PRESETS = {
     'bayes_top_two': ('bayes', {'policy': 'top_two'}),
     'bayes_ids': ('bayes', {'policy': 'ids'}),
     'bayes_hard_labels': ('bayes', {'use_probabilities': False}),
+    'bayes_uniform_confusion': ('bayes', {'confusion': None}),
     'discounted_bayes': ('bayes', {'discount': 0.97}),
 }
 

@@ -60,7 +60,6 @@ class LearnerBridge:
         self.reaction_end = None
         self.light_onset = None      # stamp at which the currently lit colour came on
         self.light_colour = FeedbackLight.OFF
-        self.executions = 0
         resumed = self.session.resume()
         for m in self.session.messages:
             (rospy.logerr if ('moved it to' in m) else rospy.loginfo)(f'learner: {m}')
@@ -70,7 +69,8 @@ class LearnerBridge:
                                           queue_size=1, latch=True)
         self.client = actionlib.SimpleActionClient(node.get('action', 'execute_primitive'), ExecutePrimitiveAction)
         self.publish()
-        rospy.Subscriber(node.get('gesture_topic', 'gesture'), GestureClassification, self.on_gesture, queue_size=5)
+        self.gesture_topic = rospy.resolve_name(node.get('gesture_topic', 'gesture'))
+        rospy.Subscriber(self.gesture_topic, GestureClassification, self.on_gesture, queue_size=5)
         rospy.Subscriber(node.get('light_topic', 'feedback_light'), FeedbackLight, self.on_light, queue_size=30)
         self.timer = rospy.Timer(rospy.Duration(0.25), self.on_timer)
         rospy.loginfo(f'learner: {self.session.kind} over {len(self.session.gestures)} gestures x '
@@ -92,18 +92,18 @@ class LearnerBridge:
             try:
                 reaction = self.session.react(msg.label, msg.class_names, msg.probabilities)
             except KeyError as e:
-                rospy.logwarn_throttle(10, f'learner: {e.args[0]} (topic {rospy.resolve_name("gesture")})')
+                rospy.logwarn_throttle(10, f'learner: {e.args[0]} (topic {self.gesture_topic})')
                 return
             if not self.client.wait_for_server(rospy.Duration(5.0)):
                 rospy.logerr_throttle(10, 'learner: no ExecutePrimitive action server; interaction dropped')
                 self.session.cancel()
                 return
-            self.executions += 1
             self.state = EXECUTING
             self.goal_start = rospy.Time.now()
             rospy.loginfo(f'learner: saw {msg.label!r} -> reacting with {reaction!r}')
-            goal = ExecutePrimitiveGoal(name=reaction, seed=self.session.seed * 100003 + self.executions,
-                                        perturb=self.opt['perturb'])
+            # the perturbation seed follows the update count, so it keeps counting after a restart
+            seed = self.session.seed * 100003 + self.session.learner.updates + 1
+            goal = ExecutePrimitiveGoal(name=reaction, seed=seed, perturb=self.opt['perturb'])
             self.client.send_goal(goal, done_cb=self.on_done)
 
     def on_done(self, status, result):
