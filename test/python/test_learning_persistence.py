@@ -148,3 +148,17 @@ def test_kill_at_random_points_loses_at_most_the_last_update(tmp_path):
         saved_before = got
         assert not [n for n in os.listdir(tmp_path) if 'corrupt' in n]
     assert kills == 20 and saved_before > 20
+
+
+@pytest.mark.parametrize('kind', ['confidence_table', 'thompson', 'elimination', 'bayes'])
+def test_every_learner_kind_resumes_where_it_stopped(tmp_path, kind):
+    cfg = dict(CFG, learner={'kind': kind, 'seed': 3})
+    p = str(tmp_path / 'state.json')
+    a = LearnerSession(cfg, state_path=p)
+    for i in range(7):
+        r = a.react(['hit', 'hug'][i % 2], ['hit', 'hug'], [0.8, 0.2] if i % 2 == 0 else [0.3, 0.7])
+        a.feedback(r == {'hit': 'evade', 'hug': 'hug_back'}[['hit', 'hug'][i % 2]])
+    b = LearnerSession(cfg, state_path=p)
+    assert b.resume()
+    np.testing.assert_array_equal(b.table()[0], a.table()[0])
+    assert [b.react('hit') for _ in range(5)] == [a.react('hit') for _ in range(5)], 'same RNG state'

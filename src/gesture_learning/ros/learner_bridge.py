@@ -199,7 +199,7 @@ class LearnerBridge:
             out.markers.append(m)
         for r, name in enumerate(self.session.reactions):
             m = marker('confidence_table_labels', K + r, Marker.TEXT_VIEW_FACING)
-            m.pose.position = Point(x=ox, y=oy + r * s, z=oz + s)
+            m.pose.position = Point(x=ox, y=oy + r * s, z=oz + s * (1.0 + 0.6 * (r % 2)))  # staggered: no overlap
             m.scale.z, m.color, m.text = 0.4 * s, _colour(1, 1, 1), name
             out.markers.append(m)
         m = marker('feedback_light', 0, Marker.SPHERE)
