@@ -4,7 +4,7 @@
 The test plays both the recogniser and the demonstrator: it publishes a classification, answers the node's
 action goal, lights green when the reaction was the expected one and red otherwise. It starts the node itself
 (so that it can kill it and start it again) and checks that the node reacts, updates, publishes the table and
-the markers, and resumes its table after the restart."""
+the markers, resumes its table after the restart, and sets a corrupt state file aside."""
 import os
 import shutil
 import signal
@@ -151,7 +151,7 @@ class TestLearnerNode(unittest.TestCase):
         stub.light(FeedbackLight.OFF)
         return reaction, green
 
-    def test_reacts_updates_publishes_and_resumes(self):
+    def test_reacts_updates_publishes_resumes_and_sets_aside_a_corrupt_state(self):
         stub = self.stub
         self.start_node()
         wait_for(lambda: stub.table is not None, 30, 'the first ConfidenceTable')
@@ -194,6 +194,17 @@ class TestLearnerNode(unittest.TestCase):
         # and it keeps learning from there
         self.interact('hit', [0.8, 0.2])
         self.assertEqual(stub.table.updates, saved[2] + 1)
+        # a damaged state file is set aside (kept as it was) and the node starts afresh
+        self.stop_node()
+        with open(self.state_path, 'w') as f:
+            f.write('{"format": "gesture_learning/learner_state", "payload": {"upd')
+        self.start_node()
+        wait_for(lambda: stub.table is not None, 30, 'the ConfidenceTable after starting on a corrupt file')
+        self.assertEqual(stub.table.updates, 0)
+        aside = [n for n in os.listdir(self.tmp) if n.startswith('state.json.corrupt-')]
+        self.assertEqual(len(aside), 1, os.listdir(self.tmp))
+        with open(os.path.join(self.tmp, aside[0])) as f:
+            self.assertIn('"payload": {"upd', f.read())
 
 
 if __name__ == '__main__':
