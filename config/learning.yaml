@@ -26,6 +26,8 @@ learner:
     feedback_error: 0.0    # probability the learner misreads the light, 0..0.5, default 0.0
     hypotheses: bijection  # bijection (each reaction belongs to one gesture) | independent, default bijection
     discount: 1.0          # 0..1 per update; < 1 tempers old evidence so the learner follows drift, default 1.0
+    hazard: 0.001          # probability per interaction that the demonstrator changed its mapping (exact Bayes
+                           #   filter for drift; costs < 0.01 rows in emulation), 0..1, default 0.001
     policy: greedy         # greedy (most probable reaction) | thompson | top_two | ids, default greedy
 
 persistence:

@@ -213,6 +213,20 @@ def test_original_code_variant_flips_the_sign_for_two_gestures():
     assert (r.final_best == np.arange(5)).all()
 
 
+def test_hazard_keeps_every_mapping_possible_and_follows_drift():
+    b = BayesMapping(3, 3, batch=1, seed=0, accuracy=0.95, hazard=0.01)
+    n = BayesMapping(3, 3, batch=1, seed=0, accuracy=0.95)
+    for _ in range(200):
+        b.update(one(0), one(0), one(True))
+        n.update(one(0), one(0), one(True))
+    # with a hazard, every mapping keeps about h/M times one observation's likelihood ratio (p0/p1 ~ 0.05)
+    assert b._posterior()[0].min() > 1e-5, 'a switch is always possible'
+    assert n._posterior()[0].min() < 1e-100
+    fast = summarise(emulate(cfg(accuracy=0.8, iterations=600, drift_at=300), 'switching_bayes'))
+    slow = summarise(emulate(cfg(accuracy=0.8, iterations=600, drift_at=300), 'bayes'))
+    assert fast['recovered_rate'] > 0.9 > slow['recovered_rate'], (fast, slow)
+
+
 def test_drift_and_noisy_feedback_are_reported():
     s = summarise(emulate(cfg(accuracy=0.9, iterations=400, drift_at=200), 'discounted_bayes'))
     assert s['recovered_rate'] > 0.8 and 0 < s['recovery_median'] < 200

@@ -14,7 +14,8 @@ from .learners import LEARNERS, PRESETS
 
 THESIS_ACCURACIES = [1.0, 0.8, 0.6, 0.4, 0.2]
 SWEEP_ACCURACIES = [1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2]
-SWEEP_LEARNERS = ['confidence_table', 'thompson', 'elimination', 'bayes_independent', 'bayes_thompson', 'bayes']
+SWEEP_LEARNERS = ['confidence_table', 'thompson', 'elimination', 'bayes_independent', 'bayes_thompson', 'bayes',
+                  'switching_bayes']
 TARGETS = [  # (K, accuracy, minimum rows_correct_mean of the best learner), from issue #7
     (5, 0.6, 0.95), (5, 0.5, 0.85), (2, 0.7, 0.95)]
 
@@ -155,8 +156,8 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
     drift = []
     series = []
     drift_learners = ['confidence_table', 'thompson', 'discounted_thompson', 'elimination', 'bayes',
-                      'discounted_bayes']
-    for P in (0.9, 0.8):
+                      'discounted_bayes', 'switching_bayes']
+    for P in (0.9, 0.8, 0.7):
         for L in drift_learners:
             res, s = run(5, P, L, iterations=2 * iterations, drift_at=iterations)
             drift.append(s)
@@ -238,7 +239,7 @@ def markdown_tables(out):
     lines = []
     sweep = out['sweep']
     learners = ['confidence_table (original code)', 'confidence_table', 'thompson', 'elimination',
-                'bayes_independent', 'bayes_thompson', 'bayes']
+                'bayes_independent', 'bayes_thompson', 'bayes', 'switching_bayes']
 
     def cell(s):
         return f'{s["rows_correct_mean"]:.3f} / {s["full_mapping_rate"]:.2f}'

@@ -263,7 +263,9 @@ class BayesMapping(Learner):
     hypotheses='bijection': every mapping is a permutation (each reaction belongs to exactly one gesture, as in
     the thesis' experiments); the posterior is kept over all K! permutations (K <= 8).
     hypotheses='independent': each row's reaction is unknown independently (R^K mappings, factorised per row).
-    discount < 1 tempers the log-posterior towards the prior at every update, so the learner follows drift.
+    Drift, two ways: hazard > 0 is the exact Bayes filter for a demonstrator that, before any interaction,
+    replaces its mapping by a random one with probability `hazard` (posterior <- (1 - h) posterior + h prior,
+    then the likelihood); discount < 1 instead tempers the log-posterior towards the prior at every update.
     `probs` given to choose/update are used as w (the recogniser's calibrated class probabilities) unless
     use_probabilities is false; without them w is the confusion posterior row for the perceived gesture (from
     `accuracy` or `confusion`)."""
@@ -275,7 +277,7 @@ class BayesMapping(Learner):
 
     def __init__(self, n_gestures, n_reactions, batch=1, seed=0, accuracy=0.8, reaction_accuracy=None,
                  feedback_error=0.0, hypotheses='bijection', discount=1.0, confusion=None, policy='greedy',
-                 top_two_beta=0.5, use_probabilities=True):
+                 top_two_beta=0.5, use_probabilities=True, hazard=0.0):
         super().__init__(n_gestures, n_reactions, batch, seed)
         if hypotheses not in ('bijection', 'independent'):
             raise ValueError(f'hypotheses must be "bijection" or "independent", got {hypotheses!r}')
@@ -287,6 +289,9 @@ class BayesMapping(Learner):
             raise ValueError(f'top_two_beta must be in (0, 1], got {top_two_beta}')
         self.top_two_beta = float(top_two_beta)
         self.use_probabilities = bool(use_probabilities)
+        if not 0 <= hazard < 1:
+            raise ValueError(f'hazard must be in [0, 1), got {hazard}')
+        self.hazard = float(hazard)
         if not (0 < discount <= 1 and 0 <= feedback_error < 0.5):
             raise ValueError('bayes needs 0 < discount <= 1 and 0 <= feedback_error < 0.5')
         self.accuracy = float(accuracy)
@@ -324,7 +329,7 @@ class BayesMapping(Learner):
         return {'accuracy': self.accuracy, 'reaction_accuracy': self.reaction_accuracy,
                 'feedback_error': self.feedback_error, 'hypotheses': self.hypotheses,
                 'discount': self.discount, 'policy': self.policy, 'top_two_beta': self.top_two_beta,
-                'use_probabilities': self.use_probabilities,
+                'use_probabilities': self.use_probabilities, 'hazard': self.hazard,
                 'confusion': None if self.confusion is None else self.confusion.tolist()}
 
     def _w(self, rows, probs):
@@ -447,6 +452,15 @@ class BayesMapping(Learner):
         self._cache_post = self._cache_marg = None
         ps = self._p_seen_green(pg)
         ll = np.where(green, np.log(ps), np.log1p(-ps))
+        if self.hazard > 0:  # the mapping may have been replaced since the last interaction
+            lp = self.logpost if self.hypotheses == 'bijection' else self.logpost[self._b, rows]
+            p = np.exp(lp - lp.max(axis=-1, keepdims=True))
+            p /= p.sum(axis=-1, keepdims=True)
+            mixed = np.log((1 - self.hazard) * p + self.hazard / p.shape[-1])
+            if self.hypotheses == 'bijection':
+                self.logpost = mixed
+            else:
+                self.logpost[self._b, rows] = mixed
         if self.hypotheses == 'bijection':
             if self.discount < 1.0:
                 self.logpost *= self.discount
@@ -481,6 +495,7 @@ PRESETS = {
     'bayes_hard_labels': ('bayes', {'use_probabilities': False}),
     'bayes_uniform_confusion': ('bayes', {'confusion': None}),
     'discounted_bayes': ('bayes', {'discount': 0.97}),
+    'switching_bayes': ('bayes', {'hazard': 0.001}),
 }
 
 
