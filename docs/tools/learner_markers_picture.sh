@@ -32,8 +32,8 @@ PY
 export ROS_MASTER_URI=http://127.0.0.1:11399
 roscore -p 11399 > "$TMP/roscore.log" 2>&1 &
 sleep 3
-rosparam load "$TMP/learning.yaml" /learner
-"$GL_WS/devel/lib/gesture_learning/learner_node" __name:=learner > "$TMP/node.log" 2>&1 &
+rosparam load "$TMP/learning.yaml" /learner/learner   # the learner robot's namespace, as in experiment.launch
+"$GL_WS/devel/lib/gesture_learning/learner_node" __ns:=/learner __name:=learner > "$TMP/node.log" 2>&1 &
 sleep 3
 xvfb-run -a -s "-screen 0 800x600x24" bash -c "rviz -d $ROOT/rviz/learner.rviz > $TMP/rviz.log 2>&1 & sleep 12; import -window root $TMP/shot.png; kill %1" || true
 convert "$TMP/shot.png" -trim -resize 640x "$ROOT/docs/images/learning_rviz_markers.png"
