@@ -3,12 +3,13 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := help
 SETUP := scripts/setup
 
-.PHONY: help setup build test demo bench clean
+.PHONY: help setup build test demo bench train clean
 help:
 	@echo "make demo    install what is missing, build, run the main job"
 	@echo "make test    install what is missing, build, run every test (gtest, rostest, pytest)"
 	@echo "make build   install what is missing and build the workspace build/ws/"
 	@echo "make bench   run the benchmarks, write bench/results.json"
+	@echo "make train   record datasets in the simulator and train every shipped model (models/)"
 	@echo "make clean   remove the workspace and generated outputs"
 
 setup:
@@ -25,6 +26,9 @@ demo: build
 
 bench: build
 	@bash $(SETUP)/bench.sh
+
+train: build
+	@bash $(SETUP)/train.sh
 
 clean:
 	rm -rf build results
