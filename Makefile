@@ -7,7 +7,7 @@ SETUP := scripts/setup
 help:
 	@echo "make demo    install what is missing, build, run the main job"
 	@echo "make test    install what is missing, build, run every test (gtest, rostest, pytest)"
-	@echo "make build   install what is missing and build the workspace build/ws/"
+	@echo "make build   install what is missing and build the workspace build/.ws/"
 	@echo "make bench   run the benchmarks, write bench/results.json"
 	@echo "make train   record datasets in the simulator and train every shipped model (models/)"
 	@echo "make clean   remove the workspace and generated outputs"

@@ -16,7 +16,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from results_file import merge, metric  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-TOOL = os.path.join(os.environ.get('GL_WS', os.path.join(ROOT, 'build', 'ws')), 'devel', 'lib', 'gesture_learning', 'recognition_bench')
+TOOL = os.path.join(os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws')), 'devel', 'lib', 'gesture_learning', 'recognition_bench')
 
 
 def main():

@@ -1,5 +1,5 @@
 #!/bin/bash
-# Builds the catkin workspace build/ws/ (the package is linked into build/ws/src), tests included.
+# Builds the catkin workspace build/.ws/ (the package is linked into build/.ws/src), tests included.
 set -eo pipefail
 source "$(dirname "$0")/env.sh"
 set -u
@@ -16,4 +16,4 @@ catkin_make -j"$jobs" -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=
 catkin_make -j"$jobs" tests >> "$GL_WS/build.log" 2>&1 \
   || { tail -60 "$GL_WS/build.log"; echo "[build] FAILED building tests (full log: $GL_WS/build.log)"; exit 1; }
 grep -E "warning:" "$GL_WS/build.log" | sort -u | head -20 || true
-echo "[build] ok: source build/ws/devel/setup.bash, then rosrun gesture_learning <tool>"
+echo "[build] ok: source build/.ws/devel/setup.bash, then rosrun gesture_learning <tool>"

@@ -4,7 +4,9 @@
 # - ROS_HOME / ROS_LOG_DIR inside the workspace, so nothing is written to ~/.ros.
 # - devel/setup.bash is not `set -u` safe: it is sourced with nounset switched off.
 GL_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-GL_WS="$GL_ROOT/build/ws"  # under build/: rosrun skips <package>/build/, so it finds each tool once
+# build/.ws: rosrun skips <package>/build/ and roslaunch skips hidden folders, so each finds every tool and
+# launch file once, although the workspace links the package (its own parent) into build/.ws/src.
+GL_WS="$GL_ROOT/build/.ws"
 export GL_ROOT GL_WS
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"
 export PYENV_VERSION=system

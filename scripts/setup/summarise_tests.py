@@ -51,7 +51,7 @@ def count(folder):
 
 
 def main():
-    folder = sys.argv[1] if len(sys.argv) > 1 else 'build/ws/build/test_results'
+    folder = sys.argv[1] if len(sys.argv) > 1 else 'build/.ws/build/test_results'
     passed, failed, skipped, failures = count(folder)
     for f in failures:
         print(f'FAILED {f}')

@@ -1,6 +1,6 @@
 """pytest setup: make src/ importable when the workspace's devel space is not sourced.
 
-With build/ws/devel sourced, `gesture_learning` already resolves to the devel package, which extends its path to
+With build/.ws/devel sourced, `gesture_learning` already resolves to the devel package, which extends its path to
 src/gesture_learning and also holds the generated messages; then nothing is changed."""
 import importlib.util
 import os

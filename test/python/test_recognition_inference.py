@@ -13,7 +13,7 @@ from gesture_learning.datasets import read_dataset
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DATA = os.path.join(ROOT, 'test', 'data', 'recognition')
-TOOL = os.path.join(os.environ.get('GL_WS', os.path.join(ROOT, 'build', 'ws')), 'devel', 'lib', 'gesture_learning', 'classify_dataset')
+TOOL = os.path.join(os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws')), 'devel', 'lib', 'gesture_learning', 'classify_dataset')
 
 
 def reference_probabilities(matrix, det, clf):

@@ -10,7 +10,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.a
 
 def tool(name: str) -> str:
     """Path of a C++ tool of this package in the workspace's devel space."""
-    ws = os.environ.get('GL_WS', os.path.join(ROOT, 'build', 'ws'))
+    ws = os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws'))
     path = os.path.join(ws, 'devel', 'lib', 'gesture_learning', name)
     if not os.access(path, os.X_OK):
         raise FileNotFoundError(f'{path}: not built (run make build)')
