@@ -264,3 +264,19 @@ TEST(BadInput, MalformedPrimitivesAreClearErrors) {
   EXPECT_NE(message("primitives: {x: {role: dance, tracks: []}}").find("role"), std::string::npos);
   EXPECT_THROW(PrimitiveLibrary::fromFile("/nonexistent/primitives.yaml"), std::runtime_error);
 }
+
+TEST(World, BulletReportsContactsOnlyWhenTheRobotsTouch) {
+  World apart(config(), model(), library());
+  for (int i = 0; i < 10; ++i) apart.step();
+  EXPECT_EQ(apart.contacts(), 0) << "1 m apart, nothing touches";
+  SimConfig close = config();
+  close.distance = 0.42;
+  World w(close, model(), library());
+  ASSERT_EQ(w.startPrimitive(0, "hug", 1, false), "");
+  int most = 0;
+  while (w.status(0).running) {
+    w.step();
+    most = std::max(most, w.contacts());
+  }
+  EXPECT_GT(most, 0) << "the hug's approach brings the demonstrator into the learner";
+}
