@@ -24,3 +24,7 @@ install(TARGETS sim_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 list(APPEND GL_NODELET_SOURCES src/nodelets/simulator_nodelet.cpp)
 list(APPEND GL_NODELET_LIBRARIES gesture_learning_sim)
+
+add_executable(sim_workspace src/tools/sim_workspace.cpp)
+target_link_libraries(sim_workspace gesture_learning_sim)
+install(TARGETS sim_workspace RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -25,7 +25,7 @@ room_height: 2.4              # [m]
 # [rad] rest posture; every primitive starts and ends here. Joints not listed: 0. Not NAOqi's StandInit (hands
 # at (0.12, +-0.125, -0.05) in the torso): from there the thesis' hit waypoints (+0.20 m up, 4 cm back) ask the
 # arm to fold tighter than the NAO V5 elbow allows. With the hands in front of the belly, at (0.16, +-0.06, -0.02),
-# every thesis waypoint is reachable with about 2 cm to spare (docs/SIMULATOR.md, "Reachability").
+# every thesis waypoint is reachable, 1-3 cm inside the workspace (docs/SIMULATOR.md, "Reachability").
 rest_posture:
   LShoulderPitch: 1.024
   LShoulderRoll: -0.127

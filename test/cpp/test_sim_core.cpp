@@ -280,3 +280,15 @@ TEST(World, BulletReportsContactsOnlyWhenTheRobotsTouch) {
   }
   EXPECT_GT(most, 0) << "the hug's approach brings the demonstrator into the learner";
 }
+
+// The finding behind the rest posture in config/sim.yaml: from NAOqi's StandInit the thesis' hit is out of reach
+// of a NAO V5 arm (it would have to fold tighter than the elbow allows), and the simulator says so.
+TEST(Ik, ThesisHitIsUnreachableFromStandInit) {
+  SimConfig c = config();
+  c.rest_posture = {{"LShoulderPitch", 1.40}, {"LShoulderRoll", 0.25}, {"LElbowYaw", -1.39}, {"LElbowRoll", -1.00},
+                    {"RShoulderPitch", 1.40}, {"RShoulderRoll", -0.25}, {"RElbowYaw", 1.39}, {"RElbowRoll", 1.00}};
+  World w(c, model(), library());
+  const std::string err = w.startPrimitive(0, "hit", 1, false);
+  EXPECT_NE(err.find("waypoint 0 of track LArm"), std::string::npos) << err;
+  EXPECT_NE(err.find("unreachable"), std::string::npos) << err;
+}
