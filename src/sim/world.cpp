@@ -288,6 +288,7 @@ std::string World::startPrimitive(int robot, const std::string& name, std::uint3
   r.status.running = true;
   r.status.primitive = name;
   r.status.execution_id = ++r.executions;
+  r.status.seed = seed;
   r.status.start = time_;
   PrimitiveEventData ev;
   ev.robot = r.name;
@@ -312,6 +313,7 @@ void World::finish(Robot& r, int index, bool success, const std::string& message
   ev.primitive = r.status.primitive;
   ev.started = false;
   ev.execution_id = r.status.execution_id;
+  ev.seed = r.status.seed;
   ev.success = success;
   ev.message = message;
   ev.time = time_;

@@ -156,6 +156,8 @@ TEST(World, EventsBracketTheExecutionAndTheRobotReturns) {
   EXPECT_FALSE(events[1].started);
   EXPECT_EQ(events[0].primitive, "hit");
   EXPECT_EQ(events[0].execution_id, events[1].execution_id);
+  EXPECT_EQ(events[0].seed, 3u);
+  EXPECT_EQ(events[1].seed, 3u);
   EXPECT_NEAR(events[0].time, t0, 1e-9);
   EXPECT_NEAR(events[1].time - events[0].time, library().find("hit")->duration(), 0.02);
   EXPECT_TRUE(events[1].success);

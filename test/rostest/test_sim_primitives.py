@@ -64,6 +64,7 @@ class SimPrimitives(unittest.TestCase):
             self.assertEqual(len(ended), 1, name)
             self.assertEqual(started[0].execution_id, ended[0].execution_id)
             self.assertEqual(started[0].seed, i)
+            self.assertEqual(ended[0].seed, i)
             self.assertTrue(ended[0].success)
             self.assertLessEqual(started[0].header.stamp, result.start)
             self.assertGreaterEqual(ended[0].header.stamp, result.end)

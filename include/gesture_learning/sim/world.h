@@ -58,6 +58,7 @@ struct ExecutionStatus {
   double progress = 0.0;              // 0..1
   int waypoint = 0;
   std::uint32_t execution_id = 0;
+  std::uint32_t seed = 0;
   // of the last finished execution:
   bool finished = false, success = false;
   std::string message;
