@@ -210,10 +210,11 @@ void World::setJointTargets(int robot, const std::map<std::string, double>& targ
 }
 
 bool World::cameraDue() const {
-  // Frame k is due at the first step whose time reaches k / camera_rate (exact for 120/30 Hz).
-  const double ratio = config_.physics_rate / config_.camera_rate;
-  const std::uint64_t every = static_cast<std::uint64_t>(std::llround(ratio));
-  return every <= 1 || steps_ % every == 0;
+  // Frame k belongs to the first step whose time reaches k / camera_rate (every 4th step at 120/30 Hz; rates that
+  // do not divide evenly still average out to camera_rate).
+  if (steps_ == 0) return true;
+  const double ratio = config_.camera_rate / config_.physics_rate;
+  return std::floor(static_cast<double>(steps_) * ratio + 1e-9) > std::floor(static_cast<double>(steps_ - 1) * ratio + 1e-9);
 }
 
 std::string World::checkReachable(const Primitive& p, const std::vector<double>& q0) const {
@@ -301,7 +302,7 @@ std::string World::startPrimitive(int robot, const std::string& name, std::uint3
   return "";
 }
 
-void World::finish(Robot& r, int index, bool success, const std::string& message) {
+void World::finish(Robot& r, bool success, const std::string& message) {
   r.status.running = false;
   r.status.finished = true;
   r.status.success = success;
@@ -319,14 +320,13 @@ void World::finish(Robot& r, int index, bool success, const std::string& message
   ev.time = time_;
   events_.push_back(ev);
   r.exec.reset();
-  (void)index;
 }
 
 void World::cancelPrimitive(int robot, const std::string& why) {
   Robot& r = robots_.at(static_cast<std::size_t>(robot));
   if (!r.exec) return;
   r.q_target = r.exec->q_start;   // go back to where it started
-  finish(r, robot, false, why);
+  finish(r, false, why);
 }
 
 std::vector<PrimitiveEventData> World::takeEvents() {
@@ -406,7 +406,7 @@ void World::control(Robot& r, int index) {
     if (!ok) os << "an effector missed a waypoint by " << e.worst_error * 100 << " cm (tolerance "
                 << config_.tracking_tolerance * 100 << " cm)";
     else os << "every waypoint reached (worst error " << e.worst_error * 100 << " cm)";
-    finish(r, index, ok, os.str());
+    finish(r, ok, os.str());
   }
 }
 

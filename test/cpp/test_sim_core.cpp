@@ -294,3 +294,17 @@ TEST(Ik, ThesisHitIsUnreachableFromStandInit) {
   EXPECT_NE(err.find("waypoint 0 of track LArm"), std::string::npos) << err;
   EXPECT_NE(err.find("unreachable"), std::string::npos) << err;
 }
+
+TEST(World, CameraFramesComeAtTheCameraRate) {
+  for (double rate : {30.0, 25.0}) {
+    SimConfig c = config();
+    c.camera_rate = rate;
+    World w(c, model(), library());
+    int frames = 0;
+    for (int i = 0; i < 1200; ++i) {  // 10 s at 120 Hz
+      w.step();
+      frames += w.cameraDue() ? 1 : 0;
+    }
+    EXPECT_EQ(frames, static_cast<int>(rate * 10)) << rate << " Hz";
+  }
+}

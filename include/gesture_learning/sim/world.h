@@ -146,7 +146,7 @@ class World {
 
   void updatePoses(Robot& r);
   void control(Robot& r, int index);
-  void finish(Robot& r, int index, bool success, const std::string& message);
+  void finish(Robot& r, bool success, const std::string& message);
   std::string checkReachable(const Primitive& p, const std::vector<double>& q0) const;
 
   SimConfig config_;
