@@ -61,7 +61,7 @@ IkResult ArmIk::solve(const Eigen::Vector3d& target, std::vector<double>& q, con
     const double err = e.norm();
     result.iterations = it;
     if (err < best_error) best_error = err, best_q = q;
-    if (err < 2e-4) break;
+    if (err < 5e-4) break;   // 0.5 mm: far below the 1 cm tolerance, and the null-space pull never lets it reach 0
     jac_solver.JntToJac(jq, jac);
     std::vector<bool> frozen(static_cast<std::size_t>(na), false);
     Eigen::VectorXd dq = Eigen::VectorXd::Zero(na);
