@@ -10,6 +10,7 @@
   <arg name="manager" default="sim_manager"/>
   <arg name="start_manager" default="true"/>     <!-- false: load into a manager someone else started -->
   <arg name="render_unsubscribed" default="false"/>
+  <arg name="primitives_file" default="$(find gesture_learning)/config/primitives.yaml"/>  <!-- re-read when edited -->
 
   <!-- The simulator owns the clock: everything runs on simulated time. -->
   <param name="/use_sim_time" value="true"/>
@@ -25,7 +26,7 @@
     <param name="randomise" value="$(arg randomise)"/>
     <param name="render_unsubscribed" value="$(arg render_unsubscribed)"/>
     <param name="urdf_file" value="$(find gesture_learning)/urdf/nao.urdf"/>
-    <param name="primitives_file" value="$(find gesture_learning)/config/primitives.yaml"/>
+    <param name="primitives_file" value="$(arg primitives_file)"/>
   </node>
   <node if="$(arg gui)" pkg="rviz" type="rviz" name="sim_rviz" args="-d $(find gesture_learning)/rviz/sim.rviz"/>
 </launch>

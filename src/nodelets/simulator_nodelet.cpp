@@ -5,7 +5,8 @@
 //   /<r>/joint_states, /<r>/leds (LedState), tf (frames "<r>/<link>"), /<r>/robot_description (parameter);
 // and /clock, /primitive_events (ground truth), /led_markers (rviz). Serves /<r>/execute_primitive
 // (ExecutePrimitive action: a goal that arrives while one runs is rejected, never queued or preempting) and
-// /<r>/set_leds (SetLeds). Bad requests get a clear result; the simulation keeps running.
+// /<r>/set_leds (SetLeds). Bad requests get a clear result; the simulation keeps running. The primitives file is
+// re-read at each goal when it changed on disk.
 #include "conversions.h"
 #include "gesture_learning/ExecutePrimitiveAction.h"
 #include "gesture_learning/SetLeds.h"
@@ -112,8 +113,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
     pnh.param("primitives_file", primitives_file, primitives_file);
     try {
       model_ = std::make_unique<sim::RobotModel>(sim::RobotModel::fromFile(urdf_file));
-      library_ = std::make_unique<sim::PrimitiveLibrary>(sim::PrimitiveLibrary::fromFile(primitives_file));
-      world_ = std::make_unique<sim::World>(c, *model_, *library_);
+      primitives_ = std::make_unique<sim::PrimitiveFile>(primitives_file);
+      world_ = std::make_unique<sim::World>(c, *model_, primitives_->library());
     } catch (const std::exception& e) {
       NODELET_FATAL("Simulator: cannot start: %s", e.what());
       return;
@@ -164,7 +165,13 @@ class SimulatorNodelet : public nodelet::Nodelet {
     std::string error;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (io.goal) {
+      // The primitives file is re-read when it changed, so edits apply without a restart; a malformed edit
+      // refuses the goal with the parse error and the simulator carries on.
+      const std::string file_error = primitives_->refresh();
+      world_->setPrimitives(primitives_->library());
+      if (!file_error.empty()) {
+        error = file_error + "; goal refused until the file is fixed";
+      } else if (io.goal) {
         error = "robot '" + io.name + "' is already executing '" + world_->status(r).primitive +
                 "'; goals are not queued, send '" + goal->name + "' after that one ends";
       } else {
@@ -335,7 +342,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<sim::RobotModel> model_;
-  std::unique_ptr<sim::PrimitiveLibrary> library_;
+  std::unique_ptr<sim::PrimitiveFile> primitives_;
   std::unique_ptr<sim::World> world_;
   std::vector<RobotIo> robots_;
   std::mutex mutex_;

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <random>
 #include <stdexcept>
 
@@ -117,6 +118,29 @@ Primitive PrimitiveLibrary::perturbed(const Primitive& p, std::uint32_t seed) co
       for (int c = 0; c < 3; ++c) w.value[c] += perturbation_ * (2.0 * unitUniform(rng()) - 1.0);
   }
   return q;
+}
+
+PrimitiveFile::PrimitiveFile(std::string path) : path_(std::move(path)) {
+  library_ = std::make_unique<PrimitiveLibrary>(PrimitiveLibrary::fromFile(path_));
+  std::error_code ec;
+  stamp_ = std::filesystem::last_write_time(path_, ec).time_since_epoch().count();
+  size_ = std::filesystem::file_size(path_, ec);
+}
+
+std::string PrimitiveFile::refresh() {
+  std::error_code ec;
+  const auto stamp = std::filesystem::last_write_time(path_, ec).time_since_epoch().count();
+  if (ec) return "primitives file " + path_ + ": " + ec.message() + " (keeping the previous primitives)";
+  const auto size = std::filesystem::file_size(path_, ec);
+  if (stamp == stamp_ && size == size_) return "";
+  try {
+    library_ = std::make_unique<PrimitiveLibrary>(PrimitiveLibrary::fromFile(path_));
+  } catch (const std::exception& e) {
+    return std::string(e.what()) + " (keeping the previous primitives)";
+  }
+  stamp_ = stamp;
+  size_ = size;
+  return "";
 }
 
 }  // namespace gesture_learning::sim

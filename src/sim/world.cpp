@@ -83,7 +83,7 @@ int World::robotIndex(const std::string& name) const {
 }
 
 World::World(const SimConfig& config, const RobotModel& model, const PrimitiveLibrary& primitives)
-    : config_(config), model_(model), primitives_(primitives), bullet_(std::make_unique<Bullet>()) {
+    : config_(config), model_(model), primitives_(&primitives), bullet_(std::make_unique<Bullet>()) {
   if (!(config_.physics_rate > 0 && config_.camera_rate > 0 && config_.distance > 0.2))
     throw std::invalid_argument("SimConfig: physics_rate and camera_rate must be positive and distance > 0.2 m");
   for (const char* j : {"base_x", "base_y", "base_yaw", "HeadPitch"})
@@ -246,10 +246,10 @@ std::string World::checkReachable(const Primitive& p, const std::vector<double>&
 std::string World::startPrimitive(int robot, const std::string& name, std::uint32_t seed, bool perturb) {
   if (robot < 0 || robot >= static_cast<int>(robots_.size())) return "unknown robot index " + std::to_string(robot);
   Robot& r = robots_[static_cast<std::size_t>(robot)];
-  const Primitive* p = primitives_.find(name);
+  const Primitive* p = primitives_->find(name);
   if (!p) {
     std::string known;
-    for (const auto& n : primitives_.names()) known += (known.empty() ? "" : ", ") + n;
+    for (const auto& n : primitives_->names()) known += (known.empty() ? "" : ", ") + n;
     return "unknown primitive '" + name + "' (known: " + known + ")";
   }
   if (r.exec)
@@ -262,7 +262,7 @@ std::string World::startPrimitive(int robot, const std::string& name, std::uint3
     // The thesis' +-2 cm can push a waypoint near the workspace edge out of reach (the real NAOqi then stopped
     // short). Here the perturbation is halved until the primitive is reachable again, so the same seed always
     // gives the same, executable waypoints.
-    const Primitive noisy = primitives_.perturbed(*p, seed);
+    const Primitive noisy = primitives_->perturbed(*p, seed);
     for (int halvings = 0; halvings < 6; ++halvings) {
       const double f = std::ldexp(1.0, -halvings);
       Primitive candidate = *p;

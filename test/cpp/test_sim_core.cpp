@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 using namespace gesture_learning::sim;
 
@@ -307,4 +309,31 @@ TEST(World, CameraFramesComeAtTheCameraRate) {
     }
     EXPECT_EQ(frames, static_cast<int>(rate * 10)) << rate << " Hz";
   }
+}
+
+// A user edits the primitives file while the simulator runs: a good edit is picked up, a malformed one is
+// reported and the previous primitives stay in use.
+TEST(BadInput, EditedPrimitivesFileIsReloadedOrRefused) {
+  const std::string path = (std::filesystem::temp_directory_path() / "gl_test_primitives.yaml").string();
+  auto write = [&](const std::string& text) {
+    std::ofstream(path) << text;
+  };
+  write("primitives:\n  nod: {role: gesture, tracks: [{effector: LArm, waypoints: [{t: 0.5, xyz: [0, 0, 0.01]}]}]}\n");
+  PrimitiveFile file(path);
+  World w(config(), model(), file.library());
+  EXPECT_EQ(w.startPrimitive(0, "nod", 1, false), "");
+  runUntilIdle(w, 0);
+  write("primitives:\n  nod: {role: gesture, tracks: [{effector: LArm, waypoints: [{t: 0.5, xyz: [0, 0, 0.01]}]}]}\n"
+        "  shrug: {role: gesture, tracks: [{effector: LArm, waypoints: [{t: 0.4, xyz: [0, 0, 0.03]}]}]}\n");
+  EXPECT_EQ(file.refresh(), "");
+  w.setPrimitives(file.library());
+  EXPECT_EQ(w.startPrimitive(0, "shrug", 1, false), "") << "the new gesture is there without a restart";
+  runUntilIdle(w, 0);
+  write("primitives:\n  nod: {role: gesture, tracks: [{effector: LArm, waypoints: [{t: 0.5, xyz: [0, 0]}]}]}\n");
+  const std::string err = file.refresh();
+  EXPECT_NE(err.find(path), std::string::npos) << err;
+  EXPECT_NE(err.find("keeping the previous primitives"), std::string::npos) << err;
+  w.setPrimitives(file.library());
+  EXPECT_EQ(w.startPrimitive(0, "shrug", 1, false), "") << "still the previous library";
+  std::filesystem::remove(path);
 }

@@ -102,6 +102,26 @@ class SimPrimitives(unittest.TestCase):
         t1 = rospy.wait_for_message('/clock', Clock, timeout=10).clock
         self.assertGreater(t1, t0)
 
+    def test_4_edited_primitives_file_is_reloaded_or_refused(self):
+        path = rospy.get_param('~primitives_file')
+        with open(path) as f:
+            good = f.read()
+        try:
+            with open(path, 'w') as f:
+                f.write(good.replace('primitives:', 'primitives: [', 1))   # malformed YAML
+            state, result = self.run_goal('learner', 'evade', perturb=False)
+            self.assertEqual(state, GoalStatus.REJECTED)
+            self.assertIn(path, result.message)
+            self.assertIn('goal refused until the file is fixed', result.message)
+            with open(path, 'w') as f:
+                f.write(good + '  shrug:\n    role: reaction\n    tracks:\n      - effector: LArm\n'
+                        '        waypoints:\n          - {t: 0.4, xyz: [0.0, 0.0, 0.03]}\n')
+            state, result = self.run_goal('learner', 'shrug', perturb=False)
+            self.assertEqual(state, GoalStatus.SUCCEEDED, result.message)
+        finally:
+            with open(path, 'w') as f:
+                f.write(good)
+
 
 if __name__ == '__main__':
     rostest.rosrun('gesture_learning', 'sim_primitives', SimPrimitives)

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,23 @@ class PrimitiveLibrary {
  private:
   std::map<std::string, Primitive> primitives_;
   double perturbation_ = 0.02;
+};
+
+// The primitives file as a live source: edits are picked up at the next refresh(), so a user can add or change a
+// gesture while the simulator runs. A malformed edit is reported and the previous primitives stay in use.
+class PrimitiveFile {
+ public:
+  explicit PrimitiveFile(std::string path);   // throws std::runtime_error if the file is bad at start
+  // Reloads the file if its modification time or size changed. Returns "" or the error (library unchanged).
+  std::string refresh();
+  const PrimitiveLibrary& library() const { return *library_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::unique_ptr<PrimitiveLibrary> library_;
+  std::int64_t stamp_ = 0;
+  std::uintmax_t size_ = 0;
 };
 
 // Deterministic uniform [0,1) from a 32-bit Mersenne twister output (std:: distributions differ between

@@ -107,7 +107,9 @@ class World {
   }
 
   const RobotModel& model() const { return model_; }
-  const PrimitiveLibrary& primitives() const { return primitives_; }
+  const PrimitiveLibrary& primitives() const { return *primitives_; }
+  // Swaps the primitive library (e.g. after the file was edited); running executions keep their own copy.
+  void setPrimitives(const PrimitiveLibrary& primitives) { primitives_ = &primitives; }
   const SimConfig& config() const { return config_; }
   const std::vector<double>& jointPositions(int robot) const { return robots_[static_cast<std::size_t>(robot)].q; }
   void setJointTargets(int robot, const std::map<std::string, double>& targets);  // clamped to the limits
@@ -151,7 +153,7 @@ class World {
 
   SimConfig config_;
   const RobotModel& model_;
-  const PrimitiveLibrary& primitives_;
+  const PrimitiveLibrary* primitives_;
   std::map<std::string, std::unique_ptr<ArmIk>> arms_;
   std::vector<double> rest_;
   std::vector<Robot> robots_;
