@@ -126,6 +126,41 @@ inline float boundingRadius(const RenderShape& s) {
 
 }  // namespace
 
+void Renderer::computeBackground(std::size_t i, const Eigen::Vector3f& dw, const Eigen::Vector3f& oc, const Room& room,
+                                 const Eigen::Vector3f& L, const Lighting& light) {
+  float t = std::numeric_limits<float>::infinity();
+  int axis = 2;
+  bool upper = false;
+  for (int ax = 0; ax < 3; ++ax) {
+    if (std::fabs(dw[ax]) < 1e-9f) continue;
+    const bool up = dw[ax] > 0;
+    const float ta = ((up ? room.max[ax] : room.min[ax]) - oc[ax]) / dw[ax];
+    if (ta < t) t = ta, axis = ax, upper = up;
+  }
+  const Eigen::Vector3f hit = oc + t * dw;
+  Eigen::Vector3f n = Eigen::Vector3f::Zero();
+  n[axis] = upper ? -1.0f : 1.0f;  // faces point into the room
+  Background& bg = background_[i];
+  // Walls get half the direct light whatever their side: a room has bounce light, and a black wall behind the
+  // robot would make the silhouette trivially easy.
+  bg.shade = light.ambient + light.intensity * (axis == 2 ? std::max(0.0f, n.dot(L)) * 0.8f : 0.45f);
+  bg.floor = axis == 2 && !upper;
+  bg.x = hit.x();
+  bg.y = hit.y();
+  if (bg.floor) {
+    bg.colour = room.floor_colour;
+    if (room.tile > 0) {
+      const int tx = static_cast<int>(std::floor(hit.x() / room.tile)), ty = static_cast<int>(std::floor(hit.y() / room.tile));
+      if ((tx + ty) & 1) bg.colour *= 0.92f;
+    }
+  } else if (axis == 2) {
+    bg.colour = room.ceiling_colour;
+  } else {
+    bg.colour = room.wall_colour;
+    if (hit.z() < 0.08f) bg.colour *= 0.6f;  // a skirting board: a darker band at the bottom of every wall
+  }
+}
+
 void Renderer::render(const std::vector<RenderShape>& shapes, const Room& room, const PinholeCamera& cam,
                       const Lighting& light, RenderTarget target) {
   const int W = cam.width, H = cam.height;
@@ -209,8 +244,25 @@ void Renderer::render(const std::vector<RenderShape>& shapes, const Room& room, 
     }
   }
 
-  // Pass 2: shading. The room is the background: the ray leaves the room box through exactly one face.
+  // Pass 2: shading. The room is the background: the ray leaves the room box through exactly one face. Its colour
+  // per pixel only changes when the camera, the room or the light does, so it is cached between frames (a still
+  // robot's camera saves most of this pass); the blob shadows move with the robots and are applied every frame.
   const Eigen::Vector3f L = -light.direction.normalized();
+  const bool background_valid = background_.size() == N && bg_pose_ == cam.pose.matrix() &&
+                                bg_fx_ == cam.fx && bg_fy_ == cam.fy && bg_cx_ == cam.cx && bg_cy_ == cam.cy &&
+                                bg_room_min_ == room.min && bg_room_max_ == room.max && bg_floor_ == room.floor_colour &&
+                                bg_wall_ == room.wall_colour && bg_ceiling_ == room.ceiling_colour && bg_tile_ == room.tile &&
+                                bg_light_ == Eigen::Vector4f(light.direction.x(), light.direction.y(), light.direction.z(),
+                                                             light.intensity) && bg_ambient_ == light.ambient;
+  if (!background_valid) {
+    background_.resize(N);
+    bg_pose_ = cam.pose.matrix();
+    bg_fx_ = cam.fx, bg_fy_ = cam.fy, bg_cx_ = cam.cx, bg_cy_ = cam.cy;
+    bg_room_min_ = room.min, bg_room_max_ = room.max;
+    bg_floor_ = room.floor_colour, bg_wall_ = room.wall_colour, bg_ceiling_ = room.ceiling_colour, bg_tile_ = room.tile;
+    bg_light_ = Eigen::Vector4f(light.direction.x(), light.direction.y(), light.direction.z(), light.intensity);
+    bg_ambient_ = light.ambient;
+  }
   const float sigma = light.noise_sigma * 2.449490f / 255.0f;  // triangular on [-1,1] has std 1/sqrt(6)
   for (int v = 0; v < H; ++v) {
     const float b = (static_cast<float>(v) - cam.cy) * ify;
@@ -237,39 +289,16 @@ void Renderer::render(const std::vector<RenderShape>& shapes, const Room& room, 
                  s.emissive;
         tag = s.tag;
       } else {
-        float t = std::numeric_limits<float>::infinity();
-        int axis = 2;
-        bool upper = false;
-        for (int ax = 0; ax < 3; ++ax) {
-          if (std::fabs(dw[ax]) < 1e-9f) continue;
-          const bool up = dw[ax] > 0;
-          const float ta = ((up ? room.max[ax] : room.min[ax]) - oc[ax]) / dw[ax];
-          if (ta < t) t = ta, axis = ax, upper = up;
-        }
-        const Eigen::Vector3f hit = oc + t * dw;
-        Eigen::Vector3f n = Eigen::Vector3f::Zero();
-        n[axis] = upper ? -1.0f : 1.0f;  // faces point into the room
-        // Walls get half the direct light whatever their side: a room has bounce light, and a black wall behind
-        // the robot would make the silhouette trivially easy.
-        float shade = light.ambient + light.intensity * (axis == 2 ? std::max(0.0f, n.dot(L)) * 0.8f : 0.45f);
-        if (axis == 2 && !upper) {
-          colour = room.floor_colour;
-          if (room.tile > 0) {
-            const int tx = static_cast<int>(std::floor(hit.x() / room.tile)), ty = static_cast<int>(std::floor(hit.y() / room.tile));
-            if ((tx + ty) & 1) colour *= 0.92f;
-          }
+        if (!background_valid) computeBackground(i, dw, oc, room, L, light);
+        const Background& bg = background_[i];
+        colour = bg.colour;
+        float shade = bg.shade;
+        if (bg.floor)
           for (const Eigen::Vector3f& blob : room.blobs) {
-            const float dx = hit.x() - blob.x(), dy = hit.y() - blob.y();
+            const float dx = bg.x - blob.x(), dy = bg.y - blob.y();
             const float f = 1.0f - (dx * dx + dy * dy) / (blob.z() * blob.z());
             if (f > 0) shade *= 1.0f - 0.45f * f;
           }
-        } else if (axis == 2) {
-          colour = room.ceiling_colour;
-        } else {
-          colour = room.wall_colour;
-          // a skirting board: a darker band at the bottom of every wall
-          if (hit.z() < 0.08f) colour *= 0.6f;
-        }
         colour *= shade;
       }
       if (sigma > 0) {

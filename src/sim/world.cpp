@@ -510,7 +510,7 @@ void World::renderCamera(int robot, std::uint8_t* rgb, std::uint16_t* tags) {
   target.height = cam.height;
   target.rgb = rgb;
   target.tags = tags;
-  renderer_.render(shapes_, room_, cam, light, target);
+  renderers_[robot].render(shapes_, room_, cam, light, target);
 }
 
 ImageBox World::box(const std::uint16_t* tags, int width, int height, int observed, BodyPart part) {

@@ -337,3 +337,18 @@ TEST(BadInput, EditedPrimitivesFileIsReloadedOrRefused) {
   EXPECT_EQ(w.startPrimitive(0, "shrug", 1, false), "") << "still the previous library";
   std::filesystem::remove(path);
 }
+
+// The renderer caches the room behind a still camera; a cached frame must equal one rendered from scratch.
+TEST(Rendering, CachedBackgroundGivesTheSameBytes) {
+  World a(config(), model(), library()), b(config(), model(), library());
+  std::vector<std::uint8_t> first(320 * 240 * 3), cached(320 * 240 * 3), fresh(320 * 240 * 3);
+  a.renderCamera(1, first.data());
+  for (World* w : {&a, &b}) {
+    w->startPrimitive(0, "hit", 2, true);   // the demonstrator moves; the learner's camera stays still
+    for (int i = 0; i < 150; ++i) w->step();
+  }
+  a.renderCamera(1, cached.data());
+  b.renderCamera(1, fresh.data());
+  EXPECT_FALSE(first == cached) << "the scene did change";
+  EXPECT_TRUE(cached == fresh);
+}

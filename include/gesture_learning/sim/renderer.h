@@ -66,6 +66,19 @@ class Renderer {
               const Lighting& light, RenderTarget target);
 
  private:
+  struct Background {
+    Eigen::Vector3f colour;
+    float shade = 0, x = 0, y = 0;   // light factor; floor hit point (for the blob shadows)
+    bool floor = false;
+  };
+  void computeBackground(std::size_t i, const Eigen::Vector3f& dw, const Eigen::Vector3f& oc, const Room& room,
+                         const Eigen::Vector3f& L, const Lighting& light);
+
+  std::vector<Background> background_;   // the room per pixel, valid for the camera/room/light below
+  Eigen::Matrix4f bg_pose_ = Eigen::Matrix4f::Zero();
+  float bg_fx_ = 0, bg_fy_ = 0, bg_cx_ = 0, bg_cy_ = 0, bg_tile_ = 0, bg_ambient_ = 0;
+  Eigen::Vector3f bg_room_min_, bg_room_max_, bg_floor_, bg_wall_, bg_ceiling_;
+  Eigen::Vector4f bg_light_ = Eigen::Vector4f::Zero();
   std::vector<float> depth_;
   std::vector<std::uint16_t> index_;   // shape index + 1 per pixel, 0 = room
   std::vector<std::uint16_t> tags_;

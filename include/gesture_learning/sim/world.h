@@ -164,7 +164,7 @@ class World {
   std::vector<PrimitiveEventData> events_;
   Room room_;
   Lighting light_;
-  Renderer renderer_;
+  Renderer renderers_[2];   // one per camera: each caches its own background
   std::vector<RenderShape> shapes_;
   std::uint32_t jitter_state_ = 0;
 
