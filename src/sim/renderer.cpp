@@ -262,6 +262,12 @@ void Renderer::render(const std::vector<RenderShape>& shapes, const Room& room, 
     bg_floor_ = room.floor_colour, bg_wall_ = room.wall_colour, bg_ceiling_ = room.ceiling_colour, bg_tile_ = room.tile;
     bg_light_ = Eigen::Vector4f(light.direction.x(), light.direction.y(), light.direction.z(), light.intensity);
     bg_ambient_ = light.ambient;
+    for (int v = 0; v < H; ++v) {   // every pixel: the robots move, so any pixel may show the room next frame
+      const float b = (static_cast<float>(v) - cam.cy) * ify;
+      for (int u = 0; u < W; ++u)
+        computeBackground(static_cast<std::size_t>(v) * W + u, Rc * Eigen::Vector3f((static_cast<float>(u) - cam.cx) * ifx, b, 1.0f),
+                          oc, room, L, light);
+    }
   }
   const float sigma = light.noise_sigma * 2.449490f / 255.0f;  // triangular on [-1,1] has std 1/sqrt(6)
   for (int v = 0; v < H; ++v) {
@@ -289,7 +295,6 @@ void Renderer::render(const std::vector<RenderShape>& shapes, const Room& room, 
                  s.emissive;
         tag = s.tag;
       } else {
-        if (!background_valid) computeBackground(i, dw, oc, room, L, light);
         const Background& bg = background_[i];
         colour = bg.colour;
         float shade = bg.shade;
