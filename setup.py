@@ -4,4 +4,4 @@ from catkin_pkg.python_setup import generate_distutils_setup
 
 setup(**generate_distutils_setup(packages=[
     'gesture_learning', 'gesture_learning.evolution', 'gesture_learning.learning',
-    'gesture_learning.reports', 'gesture_learning.ros'], package_dir={'': 'src'}))
+    'gesture_learning.reports', 'gesture_learning.ros', 'gesture_learning.sim'], package_dir={'': 'src'}))
