@@ -1,8 +1,5 @@
 # Python package of gesture_learning, installed by catkin_python_setup (do not run directly).
-from setuptools import setup
+from setuptools import find_packages, setup
 from catkin_pkg.python_setup import generate_distutils_setup
 
-setup(**generate_distutils_setup(packages=[
-    'gesture_learning', 'gesture_learning.evolution', 'gesture_learning.learning',
-    'gesture_learning.experiment', 'gesture_learning.reports', 'gesture_learning.ros', 'gesture_learning.vision'],
-    package_dir={'': 'src'}))
+setup(**generate_distutils_setup(packages=find_packages('src'), package_dir={'': 'src'}))

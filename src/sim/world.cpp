@@ -83,7 +83,7 @@ int World::robotIndex(const std::string& name) const {
 }
 
 World::World(const SimConfig& config, const RobotModel& model, const PrimitiveLibrary& primitives)
-    : config_(config), model_(model), primitives_(primitives), bullet_(std::make_unique<Bullet>()) {
+    : config_(config), model_(model), primitives_(&primitives), bullet_(std::make_unique<Bullet>()) {
   if (!(config_.physics_rate > 0 && config_.camera_rate > 0 && config_.distance > 0.2))
     throw std::invalid_argument("SimConfig: physics_rate and camera_rate must be positive and distance > 0.2 m");
   for (const char* j : {"base_x", "base_y", "base_yaw", "HeadPitch"})
@@ -210,10 +210,11 @@ void World::setJointTargets(int robot, const std::map<std::string, double>& targ
 }
 
 bool World::cameraDue() const {
-  // Frame k is due at the first step whose time reaches k / camera_rate (exact for 120/30 Hz).
-  const double ratio = config_.physics_rate / config_.camera_rate;
-  const std::uint64_t every = static_cast<std::uint64_t>(std::llround(ratio));
-  return every <= 1 || steps_ % every == 0;
+  // Frame k belongs to the first step whose time reaches k / camera_rate (every 4th step at 120/30 Hz; rates that
+  // do not divide evenly still average out to camera_rate).
+  if (steps_ == 0) return true;
+  const double ratio = config_.camera_rate / config_.physics_rate;
+  return std::floor(static_cast<double>(steps_) * ratio + 1e-9) > std::floor(static_cast<double>(steps_ - 1) * ratio + 1e-9);
 }
 
 std::string World::checkReachable(const Primitive& p, const std::vector<double>& q0) const {
@@ -245,10 +246,10 @@ std::string World::checkReachable(const Primitive& p, const std::vector<double>&
 std::string World::startPrimitive(int robot, const std::string& name, std::uint32_t seed, bool perturb) {
   if (robot < 0 || robot >= static_cast<int>(robots_.size())) return "unknown robot index " + std::to_string(robot);
   Robot& r = robots_[static_cast<std::size_t>(robot)];
-  const Primitive* p = primitives_.find(name);
+  const Primitive* p = primitives_->find(name);
   if (!p) {
     std::string known;
-    for (const auto& n : primitives_.names()) known += (known.empty() ? "" : ", ") + n;
+    for (const auto& n : primitives_->names()) known += (known.empty() ? "" : ", ") + n;
     return "unknown primitive '" + name + "' (known: " + known + ")";
   }
   if (r.exec)
@@ -261,7 +262,7 @@ std::string World::startPrimitive(int robot, const std::string& name, std::uint3
     // The thesis' +-2 cm can push a waypoint near the workspace edge out of reach (the real NAOqi then stopped
     // short). Here the perturbation is halved until the primitive is reachable again, so the same seed always
     // gives the same, executable waypoints.
-    const Primitive noisy = primitives_.perturbed(*p, seed);
+    const Primitive noisy = primitives_->perturbed(*p, seed);
     for (int halvings = 0; halvings < 6; ++halvings) {
       const double f = std::ldexp(1.0, -halvings);
       Primitive candidate = *p;
@@ -288,6 +289,7 @@ std::string World::startPrimitive(int robot, const std::string& name, std::uint3
   r.status.running = true;
   r.status.primitive = name;
   r.status.execution_id = ++r.executions;
+  r.status.seed = seed;
   r.status.start = time_;
   PrimitiveEventData ev;
   ev.robot = r.name;
@@ -300,7 +302,7 @@ std::string World::startPrimitive(int robot, const std::string& name, std::uint3
   return "";
 }
 
-void World::finish(Robot& r, int index, bool success, const std::string& message) {
+void World::finish(Robot& r, bool success, const std::string& message) {
   r.status.running = false;
   r.status.finished = true;
   r.status.success = success;
@@ -312,19 +314,19 @@ void World::finish(Robot& r, int index, bool success, const std::string& message
   ev.primitive = r.status.primitive;
   ev.started = false;
   ev.execution_id = r.status.execution_id;
+  ev.seed = r.status.seed;
   ev.success = success;
   ev.message = message;
   ev.time = time_;
   events_.push_back(ev);
   r.exec.reset();
-  (void)index;
 }
 
 void World::cancelPrimitive(int robot, const std::string& why) {
   Robot& r = robots_.at(static_cast<std::size_t>(robot));
   if (!r.exec) return;
   r.q_target = r.exec->q_start;   // go back to where it started
-  finish(r, robot, false, why);
+  finish(r, false, why);
 }
 
 std::vector<PrimitiveEventData> World::takeEvents() {
@@ -404,7 +406,7 @@ void World::control(Robot& r, int index) {
     if (!ok) os << "an effector missed a waypoint by " << e.worst_error * 100 << " cm (tolerance "
                 << config_.tracking_tolerance * 100 << " cm)";
     else os << "every waypoint reached (worst error " << e.worst_error * 100 << " cm)";
-    finish(r, index, ok, os.str());
+    finish(r, ok, os.str());
   }
 }
 
@@ -508,7 +510,7 @@ void World::renderCamera(int robot, std::uint8_t* rgb, std::uint16_t* tags) {
   target.height = cam.height;
   target.rgb = rgb;
   target.tags = tags;
-  renderer_.render(shapes_, room_, cam, light, target);
+  renderers_[robot].render(shapes_, room_, cam, light, target);
 }
 
 ImageBox World::box(const std::uint16_t* tags, int width, int height, int observed, BodyPart part) {

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 using namespace gesture_learning::sim;
 
@@ -156,6 +158,8 @@ TEST(World, EventsBracketTheExecutionAndTheRobotReturns) {
   EXPECT_FALSE(events[1].started);
   EXPECT_EQ(events[0].primitive, "hit");
   EXPECT_EQ(events[0].execution_id, events[1].execution_id);
+  EXPECT_EQ(events[0].seed, 3u);
+  EXPECT_EQ(events[1].seed, 3u);
   EXPECT_NEAR(events[0].time, t0, 1e-9);
   EXPECT_NEAR(events[1].time - events[0].time, library().find("hit")->duration(), 0.02);
   EXPECT_TRUE(events[1].success);
@@ -263,4 +267,88 @@ TEST(BadInput, MalformedPrimitivesAreClearErrors) {
                 .find("xyz"), std::string::npos);
   EXPECT_NE(message("primitives: {x: {role: dance, tracks: []}}").find("role"), std::string::npos);
   EXPECT_THROW(PrimitiveLibrary::fromFile("/nonexistent/primitives.yaml"), std::runtime_error);
+}
+
+TEST(World, BulletReportsContactsOnlyWhenTheRobotsTouch) {
+  World apart(config(), model(), library());
+  for (int i = 0; i < 10; ++i) apart.step();
+  EXPECT_EQ(apart.contacts(), 0) << "1 m apart, nothing touches";
+  SimConfig close = config();
+  close.distance = 0.42;
+  World w(close, model(), library());
+  ASSERT_EQ(w.startPrimitive(0, "hug", 1, false), "");
+  int most = 0;
+  while (w.status(0).running) {
+    w.step();
+    most = std::max(most, w.contacts());
+  }
+  EXPECT_GT(most, 0) << "the hug's approach brings the demonstrator into the learner";
+}
+
+// The finding behind the rest posture in config/sim.yaml: from NAOqi's StandInit the thesis' hit is out of reach
+// of a NAO V5 arm (it would have to fold tighter than the elbow allows), and the simulator says so.
+TEST(Ik, ThesisHitIsUnreachableFromStandInit) {
+  SimConfig c = config();
+  c.rest_posture = {{"LShoulderPitch", 1.40}, {"LShoulderRoll", 0.25}, {"LElbowYaw", -1.39}, {"LElbowRoll", -1.00},
+                    {"RShoulderPitch", 1.40}, {"RShoulderRoll", -0.25}, {"RElbowYaw", 1.39}, {"RElbowRoll", 1.00}};
+  World w(c, model(), library());
+  const std::string err = w.startPrimitive(0, "hit", 1, false);
+  EXPECT_NE(err.find("waypoint 0 of track LArm"), std::string::npos) << err;
+  EXPECT_NE(err.find("unreachable"), std::string::npos) << err;
+}
+
+TEST(World, CameraFramesComeAtTheCameraRate) {
+  for (double rate : {30.0, 25.0}) {
+    SimConfig c = config();
+    c.camera_rate = rate;
+    World w(c, model(), library());
+    int frames = 0;
+    for (int i = 0; i < 1200; ++i) {  // 10 s at 120 Hz
+      w.step();
+      frames += w.cameraDue() ? 1 : 0;
+    }
+    EXPECT_EQ(frames, static_cast<int>(rate * 10)) << rate << " Hz";
+  }
+}
+
+// A user edits the primitives file while the simulator runs: a good edit is picked up, a malformed one is
+// reported and the previous primitives stay in use.
+TEST(BadInput, EditedPrimitivesFileIsReloadedOrRefused) {
+  const std::string path = (std::filesystem::temp_directory_path() / "gl_test_primitives.yaml").string();
+  auto write = [&](const std::string& text) {
+    std::ofstream(path) << text;
+  };
+  write("primitives:\n  nod: {role: gesture, tracks: [{effector: LArm, waypoints: [{t: 0.5, xyz: [0, 0, 0.01]}]}]}\n");
+  PrimitiveFile file(path);
+  World w(config(), model(), file.library());
+  EXPECT_EQ(w.startPrimitive(0, "nod", 1, false), "");
+  runUntilIdle(w, 0);
+  write("primitives:\n  nod: {role: gesture, tracks: [{effector: LArm, waypoints: [{t: 0.5, xyz: [0, 0, 0.01]}]}]}\n"
+        "  shrug: {role: gesture, tracks: [{effector: LArm, waypoints: [{t: 0.4, xyz: [0, 0, 0.03]}]}]}\n");
+  EXPECT_EQ(file.refresh(), "");
+  w.setPrimitives(file.library());
+  EXPECT_EQ(w.startPrimitive(0, "shrug", 1, false), "") << "the new gesture is there without a restart";
+  runUntilIdle(w, 0);
+  write("primitives:\n  nod: {role: gesture, tracks: [{effector: LArm, waypoints: [{t: 0.5, xyz: [0, 0]}]}]}\n");
+  const std::string err = file.refresh();
+  EXPECT_NE(err.find(path), std::string::npos) << err;
+  EXPECT_NE(err.find("keeping the previous primitives"), std::string::npos) << err;
+  w.setPrimitives(file.library());
+  EXPECT_EQ(w.startPrimitive(0, "shrug", 1, false), "") << "still the previous library";
+  std::filesystem::remove(path);
+}
+
+// The renderer caches the room behind a still camera; a cached frame must equal one rendered from scratch.
+TEST(Rendering, CachedBackgroundGivesTheSameBytes) {
+  World a(config(), model(), library()), b(config(), model(), library());
+  std::vector<std::uint8_t> first(320 * 240 * 3), cached(320 * 240 * 3), fresh(320 * 240 * 3);
+  a.renderCamera(1, first.data());
+  for (World* w : {&a, &b}) {
+    w->startPrimitive(0, "hit", 2, true);   // the demonstrator moves; the learner's camera stays still
+    for (int i = 0; i < 150; ++i) w->step();
+  }
+  a.renderCamera(1, cached.data());
+  b.renderCamera(1, fresh.data());
+  EXPECT_FALSE(first == cached) << "the scene did change";
+  EXPECT_TRUE(cached == fresh);
 }

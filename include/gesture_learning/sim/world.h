@@ -58,6 +58,7 @@ struct ExecutionStatus {
   double progress = 0.0;              // 0..1
   int waypoint = 0;
   std::uint32_t execution_id = 0;
+  std::uint32_t seed = 0;
   // of the last finished execution:
   bool finished = false, success = false;
   std::string message;
@@ -106,7 +107,9 @@ class World {
   }
 
   const RobotModel& model() const { return model_; }
-  const PrimitiveLibrary& primitives() const { return primitives_; }
+  const PrimitiveLibrary& primitives() const { return *primitives_; }
+  // Swaps the primitive library (e.g. after the file was edited); running executions keep their own copy.
+  void setPrimitives(const PrimitiveLibrary& primitives) { primitives_ = &primitives; }
   const SimConfig& config() const { return config_; }
   const std::vector<double>& jointPositions(int robot) const { return robots_[static_cast<std::size_t>(robot)].q; }
   void setJointTargets(int robot, const std::map<std::string, double>& targets);  // clamped to the limits
@@ -145,12 +148,12 @@ class World {
 
   void updatePoses(Robot& r);
   void control(Robot& r, int index);
-  void finish(Robot& r, int index, bool success, const std::string& message);
+  void finish(Robot& r, bool success, const std::string& message);
   std::string checkReachable(const Primitive& p, const std::vector<double>& q0) const;
 
   SimConfig config_;
   const RobotModel& model_;
-  const PrimitiveLibrary& primitives_;
+  const PrimitiveLibrary* primitives_;
   std::map<std::string, std::unique_ptr<ArmIk>> arms_;
   std::vector<double> rest_;
   std::vector<Robot> robots_;
@@ -161,7 +164,7 @@ class World {
   std::vector<PrimitiveEventData> events_;
   Room room_;
   Lighting light_;
-  Renderer renderer_;
+  Renderer renderers_[2];   // one per camera: each caches its own background
   std::vector<RenderShape> shapes_;
   std::uint32_t jitter_state_ = 0;
 
