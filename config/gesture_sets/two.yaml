@@ -7,3 +7,7 @@ reactions: [evade, block, hug_back]
 states:
   angry: {gesture: hit, reactions: [evade, block]}
   happy: {gesture: hug, reactions: [hug_back]}
+# Learner settings this set needs (merged over config/learning.yaml): with 3 reactions for 2 gestures, and two
+# right reactions for angry, "each reaction belongs to one gesture" (bijection) does not hold.
+learner:
+  bayes: {hypotheses: independent}
