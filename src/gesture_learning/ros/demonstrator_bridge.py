@@ -10,7 +10,7 @@ import rospy
 from actionlib_msgs.msg import GoalStatus
 
 from gesture_learning.experiment.demonstrator import Demonstrator, ExperimentConfigError, read_states
-from gesture_learning.msg import (ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight, GestureClassification,
+from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight, GestureClassification,
                                   Interaction, PrimitiveEvent)
 from gesture_learning.srv import SetLeds, SetLedsRequest
 
@@ -32,6 +32,7 @@ class DemonstratorBridge:
         self.timeout = float(exp.get('gesture_timeout', 15.0))
         self.pause = float(exp.get('pause_between', 1.0))
         self.learner_robot = str(p.get('learner_robot', 'learner'))
+        self.ready_topic = str(p.get('learner_ready_topic', '/learner/confidence_table'))
         self.cv = threading.Condition()
         self.classifications = []   # the demonstrator's own recognitions of the learner's reactions
         self.learner_events = []    # ground truth, used only by the oracle / noisy modes
@@ -81,6 +82,12 @@ class DemonstratorBridge:
         rospy.loginfo('demonstrator: waiting for the simulator (execute_primitive, set_leds)')
         self.client.wait_for_server()
         self.set_leds.wait_for_service()
+        # Start the run only once the learner is up (it latches its table at start); otherwise the first
+        # gestures are shown to nobody while its node is still starting.
+        ready = self.ready_topic
+        if ready:
+            rospy.loginfo(f'demonstrator: waiting for the learner ({ready})')
+            rospy.wait_for_message(ready, ConfidenceTable)
         for index in range(1, self.interactions + 1):
             if rospy.is_shutdown():
                 return
