@@ -49,7 +49,8 @@ add_dependencies(gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} $
 target_link_libraries(gesture_learning_nodelets ${GL_NODELET_LIBRARIES} ${catkin_LIBRARIES})
 
 # Python executables (thin mains over src/gesture_learning); each part appends its own.
-set(GL_PYTHON_SCRIPTS scripts/check_dataset)
+set(GL_PYTHON_SCRIPTS scripts/check_dataset
+  scripts/make_digits_dataset scripts/evolve_detectors scripts/evaluate_dataset)  # evolution part
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS gesture_learning_common gesture_learning_nodelets

@@ -153,11 +153,12 @@ class Dataset:
         return np.stack(self.matrices)
 
 
-def read_dataset(folder: str) -> Dataset:
-    """Reads labels.csv and every matrix it names; raises DatasetError naming the file and line."""
+def read_dataset(folder: str, labels_csv: Optional[str] = None) -> Dataset:
+    """Reads labels.csv (or another labels file with the same columns, naming files inside `folder`) and every
+    matrix it names; raises DatasetError naming the file and line."""
     if not os.path.isdir(folder):
         raise DatasetError(f'{folder}: not a folder')
-    csv_path = os.path.join(folder, 'labels.csv')
+    csv_path = labels_csv or os.path.join(folder, 'labels.csv')
     try:
         with open(csv_path, newline='', encoding='utf-8') as f:
             rows = list(csv.reader(f))

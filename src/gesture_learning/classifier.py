@@ -1,0 +1,192 @@
+"""The classifier over detector outputs: a multi-layer perceptron trained with RPROP by OpenCV's cv::ml::ANN_MLP
+(well kept, and the C++ side could even load OpenCV's own save), written to classifier.yaml as
+docs/MODEL_FORMATS.md specifies; class probabilities by a softmax whose temperature is fitted on training data.
+
+Only training data ever reaches this module: evaluation code passes the test set to `predict_proba` and, for the
+training-curve picture only, to `train(..., watch=...)`, whose result never changes what is trained.
+"""
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import cv2
+import numpy as np
+import yaml
+from scipy.optimize import minimize_scalar
+
+CLASSIFIER_FORMAT = 'gesture_learning/classifier'
+
+
+def _targets(y: np.ndarray, k: int) -> np.ndarray:
+    """One-hot targets in SIGMOID_SYM's range: +1 for the class, -1 elsewhere (OpenCV rescales them itself)."""
+    t = -np.ones((len(y), k), dtype=np.float32)
+    t[np.arange(len(y)), y] = 1.0
+    return t
+
+
+def _model_dict(mlp, class_names: Sequence[str], alpha: float, beta: float, seed: int, temperature: float) -> Dict:
+    sizes = mlp.getLayerSizes().reshape(-1).astype(int)
+    L = len(sizes) - 1
+    w_in = mlp.getWeights(0).reshape(-1)
+    layers = []
+    for li in range(1, L + 1):
+        M = mlp.getWeights(li)          # (n_in + 1) x n_out, last row = bias
+        layers.append({'activation': 'sigmoid_sym', 'alpha': float(alpha), 'beta': float(beta),
+                       'weights': [[float(v) for v in row] for row in M[:-1].T],
+                       'bias': [float(v) for v in M[-1]]})
+    w_out = mlp.getWeights(L + 1).reshape(-1)
+    return {
+        'format': CLASSIFIER_FORMAT, 'version': 1,
+        'class_names': [str(c) for c in class_names],
+        'inputs': int(sizes[0]),
+        'input_scale': [[float(w_in[2 * i]), float(w_in[2 * i + 1])] for i in range(sizes[0])],
+        'layers': layers,
+        'output_scale': [[float(w_out[2 * j]), float(w_out[2 * j + 1])] for j in range(sizes[-1])],
+        'probabilities': {'method': 'softmax', 'temperature': float(temperature)},
+        'trained_with': {'method': 'rprop', 'library': 'opencv ANN_MLP', 'seed': int(seed)},
+    }
+
+
+def scaled_outputs(model: Dict, F: np.ndarray) -> np.ndarray:
+    """The MLP's scaled outputs o_j for detector outputs F (n, inputs), computed from the YAML contract alone."""
+    F = np.asarray(F, dtype=np.float64)
+    if F.ndim != 2 or F.shape[1] != model['inputs']:
+        raise ValueError(f"classifier expects {model['inputs']} inputs, got shape {F.shape}")
+    s = np.asarray(model['input_scale'], dtype=np.float64)
+    x = F * s[:, 0] + s[:, 1]
+    for layer in model['layers']:
+        W = np.asarray(layer['weights'], dtype=np.float64)
+        u = x @ W.T + np.asarray(layer['bias'], dtype=np.float64)
+        a, b = float(layer['alpha']), float(layer['beta'])
+        e = np.exp(-a * u)
+        x = b * (1.0 - e) / (1.0 + e)
+    o = np.asarray(model['output_scale'], dtype=np.float64)
+    return x * o[:, 0] + o[:, 1]
+
+
+def softmax(o: np.ndarray, t: float) -> np.ndarray:
+    z = t * o
+    z = z - z.max(axis=1, keepdims=True)
+    e = np.exp(z)
+    return e / e.sum(axis=1, keepdims=True)
+
+
+def predict_proba(model: Dict, F: np.ndarray) -> np.ndarray:
+    """Class probabilities (n, K) as docs/MODEL_FORMATS.md defines them."""
+    return softmax(scaled_outputs(model, F), float(model['probabilities']['temperature']))
+
+
+def _fit_temperature(o: np.ndarray, y: np.ndarray) -> float:
+    """Temperature minimising the training negative log-likelihood, bounded to [0.1, 50] (training data only)."""
+    def nll(t):
+        p = softmax(o, t)[np.arange(len(y)), y]
+        return -np.log(np.maximum(p, 1e-12)).mean()
+    r = minimize_scalar(nll, bounds=(0.1, 50.0), method='bounded', options={'xatol': 1e-4})
+    return float(r.x)
+
+
+def _create(n_in: int, hidden: List[int], k: int, settings: Dict, seed: int):
+    cv2.setRNGSeed(int(seed))            # ANN_MLP draws its initial weights from OpenCV's RNG
+    mlp = cv2.ml.ANN_MLP_create()
+    mlp.setLayerSizes(np.array([n_in] + hidden + [k], dtype=np.int32))
+    mlp.setActivationFunction(cv2.ml.ANN_MLP_SIGMOID_SYM, float(settings['alpha']), float(settings['beta']))
+    mlp.setTrainMethod(cv2.ml.ANN_MLP_RPROP, float(settings['rprop_dw0']))
+    return mlp
+
+
+def _run(F, y, k, settings, seed, iterations, watch_sets):
+    """RPROP in chunks of `curve_every` iterations (ANN_MLP UPDATE_WEIGHTS); after each chunk the accuracy on
+    every (F, y) of watch_sets is recorded. Returns (mlp, iterations list, accuracies per watch set, errors)."""
+    hidden = [int(h) for h in settings['hidden_layers']]
+    mlp = _create(F.shape[1], hidden, k, settings, seed)
+    chunk = max(1, min(int(settings['curve_every']), iterations))
+    T = _targets(y, k)
+    data = cv2.ml.TrainData_create(F, cv2.ml.ROW_SAMPLE, T)
+    its, accs, errs = [], [[] for _ in watch_sets], []
+    done, flags = 0, 0
+    while done < iterations:
+        step = min(chunk, iterations - done)
+        mlp.setTermCriteria((cv2.TERM_CRITERIA_MAX_ITER | cv2.TERM_CRITERIA_EPS, step, float(settings['epsilon'])))
+        mlp.train(data, flags)
+        flags = cv2.ml.ANN_MLP_UPDATE_WEIGHTS
+        done += step
+        its.append(done)
+        _, out = mlp.predict(F)
+        errs.append(float(((out - T) ** 2).mean()))
+        for a, (Fw, yw) in zip(accs, watch_sets):
+            _, o = mlp.predict(Fw)
+            a.append(float((o.argmax(1) == yw).mean()))
+    return mlp, its, accs, errs
+
+
+def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Dict, seed: int,
+          watch: Optional[Tuple[np.ndarray, np.ndarray]] = None) -> Tuple[Dict, Dict]:
+    """Trains the MLP on detector outputs F (n, D) with labels y (0..K-1); returns (model dict, curve).
+
+    The number of RPROP iterations is chosen by stratified cross-validation *inside the training data*
+    (`validation_folds`; 0 = always max_iterations), then the model is trained on all training data for that many
+    iterations. `watch` = (F_test, y_test) adds the test accuracy to the curve, for the picture only."""
+    F = np.asarray(F, dtype=np.float32)
+    y = np.asarray(y, dtype=np.int64)
+    k = len(class_names)
+    if len(np.unique(y)) < 2:
+        raise ValueError('classifier: training data holds one class only')
+    if F.ndim != 2 or len(F) != len(y):
+        raise ValueError(f'classifier: inputs {F.shape} do not match {len(y)} labels')
+    total = int(settings['max_iterations'])
+    folds = int(settings.get('validation_folds', 0))
+    chosen = total
+    cv_curve = []
+    if folds >= 2 and np.bincount(y, minlength=k)[np.unique(y)].min() >= folds:
+        from sklearn.model_selection import StratifiedKFold
+        per_fold = []
+        for fi, (a, b) in enumerate(StratifiedKFold(folds, shuffle=True, random_state=int(seed)).split(F, y)):
+            _, its, (acc,), _ = _run(F[a], y[a], k, settings, int(seed) + 1 + fi, total, [(F[b], y[b])])
+            per_fold.append(acc)
+        cv_curve = [float(v) for v in np.mean(per_fold, axis=0)]
+        chosen = int(its[int(np.argmax(cv_curve))])     # earliest best
+    watch_sets = [(F, y)] + ([(np.asarray(watch[0], dtype=np.float32), np.asarray(watch[1]))] if watch else [])
+    mlp, its, accs, errs = _run(F, y, k, settings, seed, chosen, watch_sets)
+    curve = {'iteration': its, 'train_accuracy': accs[0], 'train_error': errs,
+             'test_accuracy': accs[1] if watch else [], 'chosen_iterations': chosen,
+             'validation_iteration': its if not cv_curve else None, 'validation_accuracy': cv_curve}
+    if cv_curve:
+        chunk = max(1, min(int(settings['curve_every']), total))
+        curve['validation_iteration'] = [min(total, chunk * (i + 1)) for i in range(len(cv_curve))]
+    model = _model_dict(mlp, class_names, float(settings['alpha']), float(settings['beta']), seed, 1.0)
+    train.last_mlp = mlp                  # for tests comparing the YAML contract with OpenCV itself
+    model['trained_with']['iterations'] = chosen
+    model['probabilities']['temperature'] = _fit_temperature(scaled_outputs(model, F), y)
+    return model, curve
+
+
+def to_yaml(model: Dict) -> str:
+    return yaml.safe_dump(model, sort_keys=False, default_flow_style=None, width=1 << 30)
+
+
+def write(path: str, model: Dict) -> None:
+    tmp = path + '.tmp'
+    with open(tmp, 'w') as f:
+        f.write(to_yaml(model))
+    import os
+    os.replace(tmp, path)
+
+
+def read(path: str) -> Dict:
+    """Reads classifier.yaml, refusing other formats/versions with the file and field named."""
+    try:
+        with open(path) as f:
+            m = yaml.safe_load(f)
+    except OSError as e:
+        raise ValueError(f'{path}: cannot open: {e.strerror}') from None
+    except yaml.YAMLError as e:
+        raise ValueError(f'{path}: not valid YAML: {e}') from None
+    if not isinstance(m, dict) or m.get('format') != CLASSIFIER_FORMAT:
+        raise ValueError(f"{path}: field 'format' is not '{CLASSIFIER_FORMAT}'")
+    if m.get('version') != 1:
+        raise ValueError(f"{path}: field 'version' is {m.get('version')!r}, this reader knows version 1")
+    for field in ('class_names', 'inputs', 'input_scale', 'layers', 'output_scale', 'probabilities'):
+        if field not in m:
+            raise ValueError(f"{path}: field '{field}' is missing")
+    if len(m['layers'][-1]['bias']) != len(m['class_names']):
+        raise ValueError(f"{path}: the last layer has {len(m['layers'][-1]['bias'])} outputs but 'class_names' "
+                         f"names {len(m['class_names'])}")
+    return m

@@ -1,0 +1,199 @@
+"""Honest evaluation of detectors + classifier on a dataset folder, beside simple baselines of the same run.
+
+Protocols: loo (retrain everything for every held-out example), kfold:K (stratified), split:F (stratified train
+fraction F), given (the dataset's split column). Each seed re-draws the folds/split (not loo/given) and re-seeds
+evolution and training; the test part of a fold never reaches evolution, classifier training or model choice.
+"""
+import json
+import os
+import time
+from typing import Dict, List, Optional, Tuple
+
+import numpy as np
+from sklearn.linear_model import LogisticRegression
+from sklearn.model_selection import LeaveOneOut, StratifiedKFold, StratifiedShuffleSplit
+from sklearn.neighbors import KNeighborsClassifier
+from sklearn.pipeline import make_pipeline
+from sklearn.preprocessing import StandardScaler
+
+from .. import classifier, datasets, preprocessing
+from . import bank as bank_mod
+from . import cppn
+
+
+class EvaluationError(ValueError):
+    """Bad dataset or protocol for evaluation; the message says what and where."""
+
+
+def parse_protocol(p: str) -> Tuple[str, float]:
+    if p == 'loo':
+        return 'loo', 0
+    if p == 'given':
+        return 'given', 0
+    kind, _, arg = p.partition(':')
+    try:
+        if kind == 'kfold' and int(arg) >= 2:
+            return 'kfold', int(arg)
+        if kind == 'split' and 0 < float(arg) < 1:
+            return 'split', float(arg)
+    except ValueError:
+        pass
+    raise EvaluationError(f"--protocol '{p}': use loo, kfold:K (K >= 2), split:F (0 < F < 1) or given")
+
+
+def load(folder: str, labels_csv: Optional[str] = None) -> datasets.Dataset:
+    """Reads and checks a dataset for training: at least two classes, at least two examples."""
+    ds = datasets.read_dataset(folder, labels_csv)
+    if len(ds.class_names) < 2:
+        raise EvaluationError(f"{labels_csv or os.path.join(folder, 'labels.csv')}: one class only "
+                              f"('{ds.class_names[0]}'); detectors and classifier need at least two classes")
+    return ds
+
+
+def folds(kind: str, arg, y: np.ndarray, splits: List[str], seed: int, source: str):
+    idx = np.arange(len(y))
+    counts = np.bincount(y)
+    if kind == 'loo':
+        if counts.min() < 2:
+            raise EvaluationError(f'{source}: loo needs >= 2 examples of every class (a held-out example\'s class '
+                                  f'must stay in training)')
+        return [(tr, te) for tr, te in LeaveOneOut().split(idx)]
+    if kind == 'kfold':
+        if counts.min() < arg:
+            raise EvaluationError(f'{source}: kfold:{arg} needs >= {arg} examples of every class; '
+                                  f'the smallest class has {counts.min()}')
+        return list(StratifiedKFold(arg, shuffle=True, random_state=seed).split(idx, y))
+    if kind == 'split':
+        n_train = int(round(arg * len(y)))
+        if n_train < len(counts) or len(y) - n_train < len(counts):
+            raise EvaluationError(f'{source}: split:{arg} leaves fewer training or test examples than classes')
+        return list(StratifiedShuffleSplit(1, train_size=arg, random_state=seed).split(idx, y))
+    tr = np.array([i for i, s in enumerate(splits) if s == 'train'])
+    te = np.array([i for i, s in enumerate(splits) if s == 'test'])
+    if not len(tr) or not len(te):
+        raise EvaluationError(f"{source}: protocol 'given' needs a split column with both 'train' and 'test' rows")
+    return [(tr, te)]
+
+
+def _dtw_baseline():
+    """gesture_learning.baselines.dtw_1nn_accuracy if the recognition part provides it, else None."""
+    try:
+        from .. import baselines  # noqa: written by the recognition part; optional here
+    except ImportError:
+        return None
+    return getattr(baselines, 'dtw_1nn_accuracy', None)
+
+
+def _summary(per_seed: List[float]) -> Dict:
+    a = np.asarray(per_seed, dtype=np.float64)
+    return {'mean': float(a.mean()), 'std': float(a.std()), 'per_seed': [float(v) for v in a]}
+
+
+def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_csv: Optional[str] = None,
+             workers: int = 1, scheduler: Optional[str] = None, figures: Optional[str] = None,
+             progress: bool = True, first_seed: int = 0) -> Dict:
+    t0 = time.time()
+    kind, arg = parse_protocol(protocol)
+    if n_seeds < 1:
+        raise EvaluationError('--seeds must be >= 1')
+    ds = load(folder, labels_csv)
+    source = labels_csv or os.path.join(folder, 'labels.csv')
+    names = ds.class_names
+    y = np.array([names.index(l) for l in ds.labels], dtype=np.int64)
+    S = settings['substrate']['size']
+    try:
+        X = preprocessing.preprocess_all(ds.matrices, S, settings['preprocessing'],
+                                         [os.path.join(folder, f) for f in ds.files])
+    except preprocessing.PreprocessingError as e:
+        raise EvaluationError(f'{folder}: {e}') from None
+    K = len(names)
+    cm = np.zeros((K, K), dtype=np.int64)
+    acc, knn, lin, dtw_acc, distinct, objectives = [], [], [], [], [], []
+    dtw = _dtw_baseline()
+    dtw_note = None if dtw else 'gesture_learning.baselines.dtw_1nn_accuracy not available'
+    first = None
+    for si in range(n_seeds):
+        seed = first_seed + si
+        fl = folds(kind, arg, y, ds.splits, seed, source)
+        correct = total = 0
+        k_ok = l_ok = 0
+        d_ok, d_n = 0.0, 0
+        for fi, (tr, te) in enumerate(fl):
+            run_seed = seed * 1000 + fi
+            bk = bank_mod.evolve_bank(X[tr], y[tr], settings, run_seed, workers=workers, scheduler=scheduler,
+                                      progress=progress and len(fl) == 1)
+            W = np.array([r['weights'] for r in bk['detectors']])
+            b = np.array([r['bias'] for r in bk['detectors']])
+            F_tr, F_te = cppn.detector_outputs(W, b, X[tr]), cppn.detector_outputs(W, b, X[te])
+            watch = (F_te, y[te]) if first is None else None
+            model, curve = classifier.train(F_tr, y[tr], names, settings['classifier'], run_seed, watch=watch)
+            pred = classifier.predict_proba(model, F_te).argmax(1)
+            for t, p in zip(y[te], pred):
+                cm[t, p] += 1
+            correct += int((pred == y[te]).sum())
+            total += len(te)
+            distinct.append(bk['distinct'])
+            objectives.append(float(np.mean([r['objective'] for r in bk['detectors']])))
+            if first is None:
+                first = {'bank': bk, 'W': W, 'curve': curve, 'seed': run_seed}
+            k_ok += int((KNeighborsClassifier(1).fit(X[tr], y[tr]).predict(X[te]) == y[te]).sum())
+            linear = make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000))
+            l_ok += int((linear.fit(X[tr], y[tr]).predict(X[te]) == y[te]).sum())
+            if dtw and dtw_note is None:
+                try:
+                    d_ok += float(dtw(folder, [int(i) for i in tr], [int(i) for i in te])) * len(te)
+                    d_n += len(te)
+                except (OSError, ValueError, KeyError, NotImplementedError) as e:
+                    dtw_note = f'skipped: {e}'
+        acc.append(correct / total)
+        knn.append(k_ok / total)
+        lin.append(l_ok / total)
+        if d_n:
+            dtw_acc.append(d_ok / d_n)
+        if progress:
+            print(f'[evaluate] seed {seed}: accuracy {acc[-1]:.4f}  1-NN {knn[-1]:.4f}  linear {lin[-1]:.4f}',
+                  flush=True)
+    per_class = {names[i]: float(cm[i, i] / cm[i].sum()) if cm[i].sum() else None for i in range(K)}
+    baselines = {'knn1': _summary(knn), 'linear': _summary(lin)}
+    baselines['dtw_1nn'] = _summary(dtw_acc) if dtw_acc and dtw_note is None else {'skipped': dtw_note}
+    result = {
+        'dataset': os.path.abspath(folder), 'protocol': protocol, 'seeds': n_seeds, 'first_seed': first_seed,
+        'examples': len(y), 'class_names': names,
+        'accuracy_mean': float(np.mean(acc)), 'accuracy_std': float(np.std(acc)),
+        'accuracy_per_seed': [float(a) for a in acc],
+        'per_class_accuracy': per_class, 'confusion': cm.tolist(), 'baselines': baselines,
+        'baselines_input': f'the preprocessed {S}x{S} matrices the detectors see (flattened)',
+        'detectors': int(settings['bank']['detectors']),
+        'detectors_distinct_mean': float(np.mean(distinct)), 'detectors_distinct_min': int(np.min(distinct)),
+        'detector_objective_mean': float(np.mean(objectives)),
+        'objective_mix': float(settings['novelty']['objective_mix']),
+        'substrate_size': S, 'generations': int(settings['bank']['generations']),
+        'classifier_layers': [int(settings['bank']['detectors'])] + list(settings['classifier']['hidden_layers'])
+        + [K],
+        'workers': workers, 'scheduler': scheduler, 'wall_time_s': round(time.time() - t0, 1),
+    }
+    if figures:
+        result['figures'] = write_figures(figures, first, names, cm, S, protocol)
+    return result
+
+
+def write_figures(folder: str, first: Dict, names, cm, S: int, protocol: str) -> List[str]:
+    from ..reports import evolution_plots as plots
+    os.makedirs(folder, exist_ok=True)
+    paths = [os.path.join(folder, n) for n in ('evolution_fitness.png', 'evolution_cppn_growth.png',
+                                               'detector_heatmaps.png', 'classifier_training.png',
+                                               'confusion.png')]
+    dets = first['bank']['detectors']
+    plots.fitness_over_generations(dets, paths[0], f'{len(dets)} detector evolutions (seed {first["seed"]})')
+    plots.cppn_growth(dets, paths[1])
+    plots.detector_heatmaps(first['W'], S, paths[2])
+    plots.training_curve(first['curve'], paths[3], f'RPROP classifier (seed {first["seed"]})')
+    plots.confusion(cm, names, paths[4], f'{protocol}, summed over seeds')
+    return paths
+
+
+def write_json(path: str, result: Dict) -> None:
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path, 'w') as f:
+        json.dump(result, f, indent=2)
+        f.write('\n')

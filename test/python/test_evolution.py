@@ -1,0 +1,349 @@
+"""Detector evolution (HyperNEAT + novelty search), the RPROP classifier and the evaluation tool, on tiny configs."""
+import json
+import os
+import re
+import subprocess
+import sys
+
+import neat
+import numpy as np
+import pytest
+import yaml
+
+from gesture_learning import classifier, datasets, preprocessing
+from gesture_learning.evolution import bank, cppn, evaluate, state
+from gesture_learning.evolution.evolve import EvolutionInterrupted, make_neat_config, private_random
+from gesture_learning.evolution.novelty import NoveltyArchive, fisher_separation, novelty_scores
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+CONFIG = os.path.join(ROOT, 'config', 'evolution.yaml')
+INI = os.path.join(ROOT, 'config', 'cppn_neat.ini')
+
+
+def small_ini(tmp_path, pop=16):
+    text = re.sub(r'^pop_size\s*=.*$', f'pop_size = {pop}', open(INI).read(), flags=re.M)
+    p = tmp_path / 'small.ini'
+    p.write_text(text)
+    return str(p)
+
+
+def small_settings(tmp_path, **over):
+    o = {'substrate': {'size': 6}, 'neat_config': small_ini(tmp_path),
+         'bank': {'detectors': 3, 'generations': 6, 'checkpoint_every': 2, 'descriptor_examples': 20},
+         'classifier': {'max_iterations': 40, 'validation_folds': 0}}
+    for k, v in over.items():
+        o.setdefault(k, {}).update(v)
+    return bank.load_settings(CONFIG, o)
+
+
+def toy_data(n_per_class=12, size=6, seed=0, classes=2):
+    """Class c: a bright block at a class-specific place, plus noise."""
+    rng = np.random.default_rng(seed)
+    mats, labels = [], []
+    for c in range(classes):
+        for _ in range(n_per_class):
+            m = rng.random((size, size)) * 0.3
+            r, col = divmod(c * 2, size - 1)
+            m[r:r + 3, col:col + 3] += 1.0
+            mats.append(m)
+            labels.append(c)
+    return mats, np.array(labels)
+
+
+def neat_config():
+    return make_neat_config(open(INI).read())
+
+
+# ---------------------------------------------------------------- CPPN decoding
+def test_known_cppn_decodes_to_hand_computed_weights():
+    config = neat_config()
+    g = config.genome_type(1)
+    gc = config.genome_config
+    for k in gc.output_keys:
+        n = gc.node_gene_type(k)
+        n.bias, n.response, n.activation, n.aggregation, n.time_constant = 0.0, 1.0, 'identity', 'sum', 1.0
+        g.nodes[k] = n
+    # weight output = 1.0 * x ; bias output = 0.5 * bias input
+    for (i, o, w, inn) in ((-1, 0, 1.0, 1), (-4, 1, 0.5, 2)):
+        c = gc.connection_gene_type((i, o), innovation=inn)
+        c.weight, c.enabled = w, True
+        g.connections[c.key] = c
+    sub = cppn.Substrate(3, weight_threshold=0.2, max_weight=3.0)
+    W, b = sub.decode(g, config)
+    # x per column is -1, 0, 1: expressed weight sign(x) * (|x| - 0.2) / 0.8 * 3 = -3, 0, 3 on every row
+    np.testing.assert_allclose(W.reshape(3, 3), [[-3, 0, 3]] * 3, atol=1e-12)
+    # bias: CPPN says 0.5 -> (0.5 - 0.2) / 0.8 * 3 = 1.125
+    assert b == pytest.approx(1.125)
+
+
+@pytest.mark.parametrize('size', [10, 16, 32])
+def test_vectorised_decoding_matches_neat_python_network(size):
+    config = neat_config()
+    pop = neat.Population(config, seed=3)
+    genomes = list(pop.population.values())[:8]
+    for g in genomes:
+        for _ in range(20):
+            g.mutate(config.genome_config)
+    assert max(g.size()[0] for g in genomes) > 2          # grown, with hidden nodes
+    sub = cppn.Substrate(size, 0.2, 1.0)
+    W, b = sub.decode_population(genomes, config)
+    for i, g in enumerate(genomes):
+        w_ref, b_ref = cppn.decode_one_query_at_a_time(g, config, sub)
+        np.testing.assert_allclose(W[i], w_ref, atol=1e-12)
+        assert b[i] == pytest.approx(b_ref, abs=1e-12)
+
+
+# ---------------------------------------------------------------- novelty search
+def test_novelty_of_a_duplicate_is_lowest():
+    rng = np.random.default_rng(1)
+    P = rng.random((10, 30))
+    P[7] = P[2]
+    nov = novelty_scores(P, np.empty((0, 30)), k=3)
+    assert set(np.argsort(nov)[:2]) == {2, 7}
+    # an archive entry equal to a member lowers that member's novelty the most
+    nov2 = novelty_scores(P, P[[5]], k=3)
+    assert nov2[5] < nov[5]
+
+
+def test_archive_threshold_adapts():
+    a = NoveltyArchive(threshold=0.5, lower_after=3, lower_factor=0.95, raise_above=2, raise_factor=1.2)
+    d = np.zeros((5, 4))
+    assert a.update(d, np.full(5, 1.0)) == 5            # 5 > raise_above: too easy
+    assert a.threshold == pytest.approx(0.6)
+    for _ in range(3):                                 # nothing novel for lower_after generations: too hard
+        a.update(d, np.zeros(5))
+    assert a.threshold == pytest.approx(0.6 * 0.95)
+    assert len(a.entries) == 5
+
+
+def test_fisher_objective_prefers_a_separating_detector():
+    pos = np.array([1, 1, 1, 0, 0, 0], dtype=bool)
+    Y = np.array([[1, 0.3], [0.9, -0.2], [1, 0.1], [-1, 0.2], [-0.9, -0.1], [-1, 0.0]])
+    f = fisher_separation(Y, pos)
+    assert f[0] > 0.9 > f[1]
+
+
+# ---------------------------------------------------------------- evolution
+def test_cppns_grow_and_objective_improves(tmp_path):
+    s = small_settings(tmp_path, bank={'detectors': 1, 'generations': 15})
+    mats, y = toy_data()
+    X = preprocessing.preprocess_all(mats, 6, s['preprocessing'])
+    bk = bank.evolve_bank(X, y, s, seed=5, progress=False)
+    h = bk['detectors'][0]['history']
+    assert len(h) == 15
+    assert h[-1]['cppn_nodes_mean'] > h[0]['cppn_nodes_mean']
+    assert h[-1]['cppn_nodes_max'] > h[0]['cppn_nodes_max'] == 2          # started without hidden nodes
+    assert max(x['objective_max'] for x in h) >= h[0]['objective_max']
+    assert bk['detectors'][0]['archive_size'] > 0
+
+
+def _evolve_to_files(tmp_path, name, settings, workers=1, scheduler=None, stop=None, ckpt=None):
+    mats, y = toy_data(classes=3, n_per_class=8)
+    X = preprocessing.preprocess_all(mats, 6, settings['preprocessing'])
+    bk = bank.evolve_bank(X, y, settings, seed=11, workers=workers, scheduler=scheduler, checkpoint_dir=ckpt,
+                          progress=False, stop_after_generation=stop)
+    path = tmp_path / f'{name}.yaml'
+    bank.write_bank(str(path), bk, settings, ['a', 'b', 'c'])
+    return path.read_bytes(), bk
+
+
+def test_same_seed_gives_identical_files_with_1_and_2_workers(tmp_path):
+    s = small_settings(tmp_path)
+    one, bk = _evolve_to_files(tmp_path, 'one', s, workers=1)
+    two, _ = _evolve_to_files(tmp_path, 'two', s, workers=2)
+    assert one == two
+    other = small_settings(tmp_path)
+    mats, y = toy_data(classes=3, n_per_class=8)
+    X = preprocessing.preprocess_all(mats, 6, s['preprocessing'])
+    bk2 = bank.evolve_bank(X, y, other, seed=12, progress=False)
+    assert bk2['detectors'][0]['weights'] != bk['detectors'][0]['weights']     # the seed matters
+
+
+def test_resume_after_interruption_gives_the_same_files(tmp_path):
+    s = small_settings(tmp_path)
+    ref, _ = _evolve_to_files(tmp_path, 'ref', s)
+    ckpt = str(tmp_path / 'ckpt')
+    with pytest.raises(EvolutionInterrupted):                       # detector 1 dies after generation 3
+        _evolve_to_files(tmp_path, 'x', s, stop={1: 3}, ckpt=ckpt)
+    files = sorted(os.listdir(ckpt))
+    assert 'detector_000.result.json' in files and 'detector_001.checkpoint.json' in files
+    saved = json.load(open(os.path.join(ckpt, 'detector_001.checkpoint.json')))
+    assert saved['neat']['generation'] == 2                          # last checkpoint (every 2 generations)
+    resumed, _ = _evolve_to_files(tmp_path, 'resumed', s, ckpt=ckpt)
+    assert resumed == ref
+    # a checkpoint of another run is refused, not reused
+    s2 = small_settings(tmp_path, novelty={'k': 5})
+    with pytest.raises(ValueError, match='different run'):
+        _evolve_to_files(tmp_path, 'y', s2, ckpt=ckpt)
+
+
+def test_neat_state_round_trips_through_json():
+    config = neat_config()
+    import random
+    rng = random.Random(2)
+    with private_random(rng):
+        pop = neat.Population(config)
+    for g in pop.population.values():
+        g.fitness = 0.5
+    text = json.dumps(state.population_to_json(pop, rng))
+    rng2 = random.Random(99)
+    back = state.population_from_json(json.loads(text), make_neat_config(open(INI).read()), rng2)
+    assert json.dumps(state.population_to_json(back, rng2)) == text
+
+
+def test_neat_draws_only_from_the_private_random():
+    import random
+
+    def run(disturb):
+        config = neat_config()
+        with private_random(random.Random(4)):
+            g = next(iter(neat.Population(config).population.values()))
+            for _ in range(5):
+                if disturb:
+                    random.random()           # another thread drawing from the global stream
+                g.mutate(config.genome_config)
+            return [(c.key, c.weight) for c in g.connections.values()]
+    assert run(False) == run(True)
+
+
+def test_dask_path_runs_and_matches_local(tmp_path):
+    distributed = pytest.importorskip('distributed')
+    s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 3})
+    local, _ = _evolve_to_files(tmp_path, 'local', s)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None,
+                                  silence_logs=40) as cluster:
+        with distributed.Client(cluster) as client:
+            remote, _ = _evolve_to_files(tmp_path, 'dask', s, scheduler=client)
+            # and by address, as --scheduler ADDRESS does
+            addressed, _ = _evolve_to_files(tmp_path, 'dask2', s, scheduler=cluster.scheduler_address)
+    assert remote == local == addressed
+
+
+def test_bank_distinct_count():
+    Y = np.array([[1, 1, 2, 0.0], [2, 2, 4, 0.0], [3, 3, 1, 0.0]])   # col 1 copies col 0; col 3 constant
+    assert bank.count_distinct(Y, 0.98) == 3
+
+
+def test_detectors_yaml_follows_model_formats(tmp_path):
+    s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 2})
+    text, bk = _evolve_to_files(tmp_path, 'fmt', s)
+    doc = yaml.safe_load(text)
+    assert list(doc)[:7] == ['format', 'version', 'substrate_size', 'preprocessing', 'activation', 'seed',
+                             'detectors']
+    assert doc['format'] == 'gesture_learning/detectors' and doc['version'] == 1 and doc['activation'] == 'tanh'
+    assert doc['preprocessing'] == {'resize': 'inter_area', 'normalisation': 'minmax'}
+    assert len(doc['detectors'][0]['weights']) == 36
+    rb = bank.read_bank(str(tmp_path / 'fmt.yaml'))
+    assert rb['W'].tolist() == [r['weights'] for r in bk['detectors']]     # repr precision: exact round trip
+
+
+# ---------------------------------------------------------------- classifier
+def test_rprop_reduces_error_on_a_separable_toy_set():
+    rng = np.random.default_rng(0)
+    X = rng.normal(size=(60, 4))
+    y = (X[:, 0] + 0.5 * X[:, 1] > 0).astype(int)
+    s = bank.load_settings(CONFIG)['classifier']
+    s = dict(s, max_iterations=100, validation_folds=0)
+    model, curve = classifier.train(X, y, ['neg', 'pos'], s, seed=1)
+    assert curve['train_error'][-1] < 0.5 * curve['train_error'][0]
+    assert curve['train_accuracy'][-1] >= 0.95
+    p = classifier.predict_proba(model, X)
+    np.testing.assert_allclose(p.sum(1), 1.0)
+    assert (p.argmax(1) == y).mean() >= 0.95
+    # the YAML contract reproduces OpenCV's own forward pass
+    _, out = classifier.train.last_mlp.predict(X.astype(np.float32))
+    np.testing.assert_allclose(classifier.scaled_outputs(model, X), out, atol=1e-5)
+
+
+def test_classifier_yaml_round_trip_and_refusals(tmp_path):
+    X = np.random.default_rng(1).normal(size=(30, 3))
+    y = (X[:, 0] > 0).astype(int)
+    s = dict(bank.load_settings(CONFIG)['classifier'], max_iterations=20, validation_folds=3)
+    model, curve = classifier.train(X, y, ['a', 'b'], s, seed=2)
+    assert curve['validation_accuracy'] and curve['chosen_iterations'] <= 20
+    p = tmp_path / 'classifier.yaml'
+    classifier.write(str(p), model)
+    back = classifier.read(str(p))
+    np.testing.assert_array_equal(classifier.predict_proba(back, X), classifier.predict_proba(model, X))
+    assert list(back)[:8] == ['format', 'version', 'class_names', 'inputs', 'input_scale', 'layers',
+                              'output_scale', 'probabilities']
+    p.write_text(p.read_text().replace('version: 1', 'version: 2'))
+    with pytest.raises(ValueError, match="field 'version'"):
+        classifier.read(str(p))
+
+
+# ---------------------------------------------------------------- preprocessing and evaluation
+def test_preprocessing_resizes_with_inter_area_and_normalises():
+    m = np.arange(16, dtype=np.float64).reshape(4, 4)
+    out = preprocessing.preprocess(m, 2, {'resize': 'inter_area', 'normalisation': 'minmax'})
+    np.testing.assert_allclose(out, [[0, 0.2], [0.8, 1]])        # 2x2 block means 2.5, 4.5, 10.5, 12.5
+    assert not preprocessing.preprocess(np.full((3, 3), 7.0), 3, {}).any()
+
+
+def _write_toy_dataset(folder, classes=2, n=6, sizes=None):
+    mats, y = toy_data(n_per_class=n, classes=classes)
+    if sizes:
+        mats = [np.resize(m, (sizes[i % len(sizes)],) * 2) for i, m in enumerate(mats)]
+    datasets.write_dataset(str(folder), [f'{i:03d}.yaml' for i in range(len(mats))],
+                           [f'g{c}' for c in y], mats)
+
+
+def test_evaluate_kfold_reports_accuracy_baselines_confusion(tmp_path):
+    _write_toy_dataset(tmp_path / 'd', n=6)
+    s = small_settings(tmp_path, bank={'detectors': 3, 'generations': 3})
+    r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:3', 2, s, progress=False, figures=str(tmp_path / 'fig'))
+    for key in ('accuracy_mean', 'accuracy_std', 'baselines', 'confusion', 'per_class_accuracy'):
+        assert key in r
+    assert np.array(r['confusion']).sum() == 2 * 12               # every example tested once per seed
+    assert set(r['baselines']) >= {'knn1', 'linear', 'dtw_1nn'}
+    assert r['accuracy_mean'] >= 0.9                              # the toy classes are easy
+    assert all(os.path.getsize(p) < 300_000 for p in r['figures'])
+
+
+def test_loo_retrains_for_every_held_out_example(tmp_path, monkeypatch):
+    _write_toy_dataset(tmp_path / 'd', n=3)
+    s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 2})
+    calls = []
+    real = bank.evolve_bank
+    monkeypatch.setattr(bank, 'evolve_bank', lambda X, y, *a, **k: calls.append(len(y)) or real(X, y, *a, **k))
+    r = evaluate.evaluate(str(tmp_path / 'd'), 'loo', 1, s, progress=False)
+    assert calls == [5] * 6                                       # 6 examples, 6 banks, each without its example
+    assert np.array(r['confusion']).sum() == 6
+
+
+def test_bad_input_gives_clear_errors(tmp_path):
+    s = small_settings(tmp_path)
+    empty = tmp_path / 'empty'
+    empty.mkdir()
+    (empty / 'labels.csv').write_text('file,label\n')
+    with pytest.raises(datasets.DatasetError, match='lists no matrices'):
+        evaluate.evaluate(str(empty), 'kfold:2', 1, s, progress=False)
+    one = tmp_path / 'one'
+    _write_toy_dataset(one, classes=1)
+    with pytest.raises(evaluate.EvaluationError, match='one class only'):
+        evaluate.evaluate(str(one), 'kfold:2', 1, s, progress=False)
+    mixed = tmp_path / 'mixed'
+    _write_toy_dataset(mixed, sizes=[6, 8])
+    s_none = small_settings(tmp_path, preprocessing={'resize': 'none'})
+    with pytest.raises(evaluate.EvaluationError, match=r'mixed sizes: 6x6 .*8x8'):
+        evaluate.evaluate(str(mixed), 'kfold:2', 1, s_none, progress=False)
+    missing = tmp_path / 'missing'
+    _write_toy_dataset(missing)
+    with open(missing / 'labels.csv', 'a') as f:
+        f.write('nope.yaml,g0\n')
+    with pytest.raises(datasets.DatasetError, match="missing file 'nope.yaml'"):
+        evaluate.evaluate(str(missing), 'kfold:2', 1, s, progress=False)
+    with pytest.raises(evaluate.EvaluationError, match='--protocol'):
+        evaluate.evaluate(str(mixed), 'kfold:x', 1, s, progress=False)
+    # the tool exits non-zero with the message
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
+                                                        os.environ.get('PYTHONPATH', '')]))
+    p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'evaluate_dataset'), '--data', str(one),
+                        '--protocol', 'kfold:2', '--seeds', '1', '--json', str(tmp_path / 'o.json')],
+                       capture_output=True, text=True, env=env)
+    assert p.returncode == 1 and 'one class only' in p.stderr
+
+
+def test_settings_refuse_unknown_fields(tmp_path):
+    with pytest.raises(bank.SettingsError, match="unknown field 'bank.generationz'"):
+        bank.load_settings(CONFIG, {'bank': {'generationz': 3}})
