@@ -347,3 +347,29 @@ def test_bad_input_gives_clear_errors(tmp_path):
 def test_settings_refuse_unknown_fields(tmp_path):
     with pytest.raises(bank.SettingsError, match="unknown field 'bank.generationz'"):
         bank.load_settings(CONFIG, {'bank': {'generationz': 3}})
+
+
+@pytest.mark.parametrize('size', [16, 32])
+def test_evolution_runs_at_larger_substrates(tmp_path, size):
+    s = small_settings(tmp_path, substrate={'size': size}, bank={'detectors': 1, 'generations': 2})
+    mats, y = toy_data(size=8)
+    X = preprocessing.preprocess_all(mats, size, s['preprocessing'])   # 8x8 -> S x S, as the config says
+    bk = bank.evolve_bank(X, y, s, seed=3, progress=False)
+    assert len(bk['detectors'][0]['weights']) == size * size
+
+
+def test_dtw_baseline_is_used_when_the_recognition_part_provides_it(tmp_path, monkeypatch):
+    import types
+    _write_toy_dataset(tmp_path / 'd', n=4)
+    calls = []
+    fake = types.ModuleType('gesture_learning.baselines')
+    fake.dtw_1nn_accuracy = lambda folder, tr, te: calls.append((folder, len(tr), len(te))) or 0.75
+    monkeypatch.setitem(sys.modules, 'gesture_learning.baselines', fake)
+    s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 2})
+    r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
+    assert r['baselines']['dtw_1nn']['mean'] == pytest.approx(0.75)
+    assert [c[1:] for c in calls] == [(4, 4), (4, 4)]
+    # a dataset without feature-graph sequences: the baseline says why it was skipped, the run goes on
+    fake.dtw_1nn_accuracy = lambda folder, tr, te: (_ for _ in ()).throw(FileNotFoundError('no sequences/'))
+    r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
+    assert 'no sequences' in r['baselines']['dtw_1nn']['skipped']
