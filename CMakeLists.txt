@@ -21,14 +21,15 @@ catkin_python_setup()
 
 add_message_files(FILES
   FeatureVertex.msg FeatureEdge.msg FeatureGraph.msg GestureSegment.msg GestureClassification.msg
-  FeedbackLight.msg LedState.msg PrimitiveEvent.msg ConfidenceTable.msg CopyStats.msg)
+  FeedbackLight.msg LedState.msg PrimitiveEvent.msg ConfidenceTable.msg CopyStats.msg Interaction.msg)
 add_service_files(FILES SetLeds.srv)
 add_action_files(FILES ExecutePrimitive.action)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs actionlib_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES gesture_learning_common gesture_learning_nodelets
+  LIBRARIES gesture_learning_common gesture_learning_sim gesture_learning_vision gesture_learning_recognition
+    gesture_learning_nodelets
   CATKIN_DEPENDS ${GL_CATKIN_COMPONENTS} message_runtime
   DEPENDS BULLET OpenCV EIGEN3 YAML_CPP)
 
@@ -49,8 +50,10 @@ add_dependencies(gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} $
 target_link_libraries(gesture_learning_nodelets ${GL_NODELET_LIBRARIES} ${catkin_LIBRARIES})
 
 # Python executables (thin mains over src/gesture_learning); each part appends its own.
-set(GL_PYTHON_SCRIPTS scripts/check_dataset
-  scripts/make_digits_dataset scripts/evolve_detectors scripts/evaluate_dataset)  # evolution part
+set(GL_PYTHON_SCRIPTS scripts/check_dataset scripts/demonstrator_node scripts/experiment_monitor
+  scripts/perform_gestures scripts/train_nao_detector
+  scripts/make_digits_dataset scripts/evolve_detectors scripts/evaluate_dataset)  # last line: evolution part
+include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS gesture_learning_common gesture_learning_nodelets
@@ -67,4 +70,5 @@ if(CATKIN_ENABLE_TESTING)
   include(cmake/sim_tests.cmake)
   include(cmake/vision_tests.cmake)
   include(cmake/recognition_tests.cmake)
+  include(cmake/learning_tests.cmake)
 endif()

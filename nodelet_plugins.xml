@@ -5,4 +5,13 @@
   <class name="gesture_learning/ImageCopyCheck" type="gesture_learning::ImageCopyCheckNodelet" base_class_type="nodelet::Nodelet">
     <description>Subscribes to an image topic and publishes CopyStats: how many images arrived without a copy.</description>
   </class>
+  <class name="gesture_learning/Simulator" type="gesture_learning::SimulatorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Two simulated NAOs (Bullet, IK primitives, LEDs): head cameras as zero-copy images, /clock, tf, joint states, ground-truth primitive events, ExecutePrimitive action and SetLeds service per robot.</description>
+  </class>
+  <class name="gesture_learning/Recognition" type="gesture_learning::RecognitionNodelet" base_class_type="nodelet::Nodelet">
+    <description>Buffers feature graphs and classifies every ended gesture segment (affinity matrix, detector bank, classifier); publishes GestureClassification, an rviz text marker and, on request, the affinity matrix image.</description>
+  </class>
+  <class name="gesture_learning/Perception" type="gesture_learning::PerceptionNodelet" base_class_type="nodelet::Nodelet">
+    <description>Vision of one camera: subject detection, limbs, feature graphs, gesture segments, feedback light, debug image.</description>
+  </class>
 </library>

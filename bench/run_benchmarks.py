@@ -9,6 +9,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # (script, arguments); each one exits non-zero when it could not measure.
 BENCHMARKS = [
     ('zero_copy.py', ['--seconds', '5']),
+    ('sim.py', []),
+    ('learning.py', []),
+    ('recognition.py', []),
     ('evolution.py', ['--seconds', '2']),
 ]
 

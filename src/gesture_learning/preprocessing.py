@@ -30,25 +30,35 @@ def check_settings(settings: Dict) -> Dict:
     return {'resize': resize, 'normalisation': norm}
 
 
+MINMAX_EPSILON = 1e-6  # as the C++ kMinMaxEpsilon: a smaller range is rounding noise, the matrix counts as constant
+
+
 def preprocess(matrix: np.ndarray, size: int, settings: Dict, name: str = 'matrix') -> np.ndarray:
-    """One matrix -> S x S float64: resize (cv2.INTER_AREA, skipped when already S x S), then per-matrix min-max
-    normalisation to [0, 1] (a constant matrix becomes all zeros)."""
+    """One square matrix -> S x S: resize (cv2.INTER_AREA, skipped when already S x S), then per-matrix min-max
+    normalisation to [0, 1] (a range <= 1e-6 counts as constant: all zeros). Computed in float32 step by step as
+    the C++ recogniser does (src/recognition/affinity.cpp preprocess), returned as float64."""
     s = check_settings(settings)
-    m = np.asarray(matrix, dtype=np.float64)
+    m = np.asarray(matrix)
     if m.ndim != 2 or m.size == 0:
         raise PreprocessingError(f'{name}: expected a non-empty 2-D matrix, got shape {m.shape}')
+    if m.shape[0] != m.shape[1]:
+        raise PreprocessingError(f'{name}: affinity matrices are square, got {m.shape[0]}x{m.shape[1]}')
+    m = m.astype(np.float32)
     if not np.all(np.isfinite(m)):
         raise PreprocessingError(f'{name}: holds NaN or infinite values')
-    if m.shape != (size, size):
+    if m.shape[0] != size:
         if s['resize'] == 'none':
             raise PreprocessingError(f'{name}: is {m.shape[0]}x{m.shape[1]} but the substrate is {size}x{size} and '
                                      f"preprocessing.resize is 'none' (use 'inter_area')")
         # INTER_AREA averages pixel areas: the right filter for shrinking an N x N affinity matrix (thesis §5.1).
         m = cv2.resize(m, (size, size), interpolation=cv2.INTER_AREA)
+    else:
+        m = m.copy()
     if s['normalisation'] == 'minmax':
-        lo, hi = float(m.min()), float(m.max())
-        m = (m - lo) / (hi - lo) if hi > lo else np.zeros_like(m)
-    return m
+        lo, hi = np.float32(m.min()), np.float32(m.max())
+        rng = np.float32(hi - lo)
+        m = (m - lo) / rng if rng > MINMAX_EPSILON else np.zeros_like(m)
+    return m.astype(np.float64)
 
 
 def preprocess_all(matrices: Sequence[np.ndarray], size: int, settings: Dict,

@@ -50,4 +50,98 @@ FeatureGraphPtr toMsg(const common::FeatureGraph& g, const std_msgs::Header& hea
   return msg;
 }
 
+GestureSegmentPtr toMsg(const vision::SegmentEvent& e, const std_msgs::Header& header) {
+  auto msg = boost::make_shared<GestureSegment>();
+  msg->header = header;
+  msg->header.stamp = ros::Time(e.stamp);
+  msg->id = e.id;
+  msg->phase = e.phase == vision::SegmentEvent::Phase::Started ? GestureSegment::STARTED : GestureSegment::ENDED;
+  msg->source = e.source == vision::SegmentEvent::Source::Oracle ? GestureSegment::ORACLE : GestureSegment::MOTION;
+  msg->start = ros::Time(e.start);
+  msg->end = e.phase == vision::SegmentEvent::Phase::Ended ? ros::Time(e.end) : ros::Time();
+  msg->frames = e.frames;
+  msg->ground_truth = e.ground_truth;
+  return msg;
+}
+
+FeedbackLightPtr toMsg(const vision::FeedbackLightReading& light, const std_msgs::Header& header) {
+  auto msg = boost::make_shared<FeedbackLight>();
+  msg->header = header;
+  msg->colour = light.colour == vision::LedColour::Red     ? FeedbackLight::RED
+                : light.colour == vision::LedColour::Green ? FeedbackLight::GREEN
+                                                           : FeedbackLight::OFF;
+  msg->confidence = static_cast<float>(light.confidence);
+  msg->lit_fraction = static_cast<float>(light.lit_fraction);
+  return msg;
+}
+
+}  // namespace gesture_learning
+
+// --- sim part ---
+namespace gesture_learning {
+
+PrimitiveEventPtr toMsg(const sim::PrimitiveEventData& e) {
+  auto msg = boost::make_shared<PrimitiveEvent>();
+  msg->header.stamp = ros::Time(e.time);
+  msg->robot = e.robot;
+  msg->primitive = e.primitive;
+  msg->phase = e.started ? PrimitiveEvent::STARTED : PrimitiveEvent::ENDED;
+  msg->execution_id = e.execution_id;
+  msg->seed = e.seed;
+  msg->success = e.success;
+  return msg;
+}
+
+LedStatePtr toLedMsg(const std::string& robot, sim::LedColour colour, double until, double now) {
+  auto msg = boost::make_shared<LedState>();
+  msg->header.stamp = ros::Time(now);
+  msg->robot = robot;
+  msg->colour = static_cast<std::uint8_t>(colour);
+  msg->until = until > 0 ? ros::Time(until) : ros::Time(0);
+  return msg;
+}
+
+sensor_msgs::CameraInfoPtr toCameraInfo(const sim::PinholeCamera& c, const std_msgs::Header& header) {
+  auto info = boost::make_shared<sensor_msgs::CameraInfo>();
+  info->header = header;
+  info->width = static_cast<std::uint32_t>(c.width);
+  info->height = static_cast<std::uint32_t>(c.height);
+  info->distortion_model = "plumb_bob";
+  info->D.assign(5, 0.0);  // the simulated camera is an ideal pinhole
+  info->K = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};
+  info->R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  info->P = {c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
+  return info;
+}
+
+bool fromMsg(std::uint8_t colour, sim::LedColour& out) {
+  if (colour > LedState::WHITE) return false;
+  out = static_cast<sim::LedColour>(colour);
+  return true;
+}
+
+}  // namespace gesture_learning
+
+// --- recognition part ---
+namespace gesture_learning {
+
+GestureClassificationPtr toMsg(const GestureSegment& segment, const recognition::Classification* result,
+                               const std::string& error, const std::vector<std::string>& class_names) {
+  auto msg = boost::make_shared<GestureClassification>();
+  msg->header.frame_id = segment.header.frame_id;
+  msg->segment = segment;
+  msg->class_names = class_names;
+  if (!result) {
+    msg->valid = false;
+    msg->error = error;
+    return msg;
+  }
+  msg->valid = true;
+  msg->label = result->label;
+  msg->confidence = static_cast<float>(result->confidence);
+  msg->class_names = result->class_names;
+  msg->probabilities.assign(result->probabilities.begin(), result->probabilities.end());
+  return msg;
+}
+
 }  // namespace gesture_learning

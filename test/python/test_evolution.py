@@ -364,7 +364,9 @@ def test_dtw_baseline_is_used_when_the_recognition_part_provides_it(tmp_path, mo
     calls = []
     fake = types.ModuleType('gesture_learning.baselines')
     fake.dtw_1nn_accuracy = lambda folder, tr, te: calls.append((folder, len(tr), len(te))) or 0.75
+    import gesture_learning
     monkeypatch.setitem(sys.modules, 'gesture_learning.baselines', fake)
+    monkeypatch.setattr(gesture_learning, 'baselines', fake, raising=False)
     s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 2})
     r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
     assert r['baselines']['dtw_1nn']['mean'] == pytest.approx(0.75)
@@ -373,3 +375,44 @@ def test_dtw_baseline_is_used_when_the_recognition_part_provides_it(tmp_path, mo
     fake.dtw_1nn_accuracy = lambda folder, tr, te: (_ for _ in ()).throw(FileNotFoundError('no sequences/'))
     r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
     assert 'no sequences' in r['baselines']['dtw_1nn']['skipped']
+
+
+def test_dtw_baseline_from_the_recognition_parts_module(tmp_path):
+    baselines = pytest.importorskip('gesture_learning.baselines')
+    if not hasattr(baselines, 'load_sequence_set'):
+        pytest.skip('gesture_learning.baselines has no load_sequence_set')
+    _write_toy_dataset(tmp_path / 'd', n=4)
+    s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 2})
+    r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
+    assert 'no sequences' in r['baselines']['dtw_1nn']['skipped']       # this folder has no feature graphs
+    ds = datasets.read_dataset(str(tmp_path / 'd'))
+    (tmp_path / 'd' / 'sequences').mkdir()
+    rng = np.random.default_rng(0)
+    for f, label in zip(ds.files, ds.labels):   # sequences whose class is obvious: DTW-1NN must get them all
+        seq = rng.random((5 + rng.integers(3), 34)).astype(np.float32) * 0.1 + (1.0 if label == 'g1' else 0.0)
+        import cv2
+        fs = cv2.FileStorage(str(tmp_path / 'd' / 'sequences' / f), cv2.FILE_STORAGE_WRITE)
+        fs.write('format', 'gesture_learning/sequence')
+        fs.write('version', 1)
+        fs.write('label', label)
+        fs.write('mat', seq)
+        fs.release()
+    r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
+    assert r['baselines']['dtw_1nn']['mean'] == 1.0
+
+
+def test_evaluate_reads_opencv3_era_files(tmp_path):
+    folder = tmp_path / 'legacy'
+    folder.mkdir()
+    mats, y = toy_data(n_per_class=4)
+    rows = ['file,label']
+    for i, (m, c) in enumerate(zip(mats, y)):
+        values = ', '.join(f'{v:.6e}' for v in m.reshape(-1))
+        # OpenCV 2/3 style: no '---' after the header, keys in another order
+        (folder / f'{i:03d}.txt').write_text(f'%YAML:1.0\nmat: !!opencv-matrix\n   cols: 6\n   data: [ {values} ]\n'
+                                             f'   dt: f\n   rows: 6\n')
+        rows.append(f'{i:03d}.txt,{"hit" if c else "hug"}')
+    (folder / 'labels.csv').write_text('\n'.join(rows) + '\n')
+    s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 2})
+    r = evaluate.evaluate(str(folder), 'kfold:2', 1, s, progress=False)
+    assert r['class_names'] == ['hug', 'hit'] and np.array(r['confusion']).sum() == 8

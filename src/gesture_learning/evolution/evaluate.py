@@ -15,6 +15,7 @@ from sklearn.model_selection import LeaveOneOut, StratifiedKFold, StratifiedShuf
 from sklearn.neighbors import KNeighborsClassifier
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
+from tqdm import tqdm
 
 from .. import classifier, datasets, preprocessing
 from . import bank as bank_mod
@@ -75,13 +76,34 @@ def folds(kind: str, arg, y: np.ndarray, splits: List[str], seed: int, source: s
     return [(tr, te)]
 
 
-def _dtw_baseline():
-    """gesture_learning.baselines.dtw_1nn_accuracy if the recognition part provides it, else None."""
+def _dtw_baseline(files: List[str]):
+    """A function (dataset_dir, train_idx, test_idx) -> DTW-1NN accuracy from gesture_learning.baselines (the
+    recognition part), or None when that module is absent. Uses its dtw_1nn_accuracy if it has one, else builds it
+    from load_sequence_set + dtw_1nn_predict. Raises FileNotFoundError when the folder has no sequences/."""
     try:
         from .. import baselines  # noqa: written by the recognition part; optional here
     except ImportError:
         return None
-    return getattr(baselines, 'dtw_1nn_accuracy', None)
+    direct = getattr(baselines, 'dtw_1nn_accuracy', None)
+    if direct is not None:
+        return direct
+    if not (hasattr(baselines, 'load_sequence_set') and hasattr(baselines, 'dtw_1nn_predict')):
+        return None
+    cache = {}
+
+    def accuracy(folder, train_idx, test_idx):
+        if folder not in cache:
+            if not os.path.isdir(os.path.join(folder, 'sequences')):
+                raise FileNotFoundError(f'{folder}: no sequences/ folder (feature-graph sequences)')
+            s = baselines.load_sequence_set(folder)
+            if list(s.files) != list(files):
+                raise ValueError(f'{folder}/labels.csv lists other files than the labels used here')
+            cache[folder] = s
+        s = cache[folder]
+        pred = baselines.dtw_1nn_predict([s.sequences[i] for i in train_idx], [s.labels[i] for i in train_idx],
+                                         [s.sequences[i] for i in test_idx])
+        return float(np.mean([p == s.labels[i] for p, i in zip(pred, test_idx)]))
+    return accuracy
 
 
 def _summary(per_seed: List[float]) -> Dict:
@@ -109,8 +131,8 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
     K = len(names)
     cm = np.zeros((K, K), dtype=np.int64)
     acc, knn, lin, dtw_acc, distinct, objectives = [], [], [], [], [], []
-    dtw = _dtw_baseline()
-    dtw_note = None if dtw else 'gesture_learning.baselines.dtw_1nn_accuracy not available'
+    dtw = _dtw_baseline(ds.files)
+    dtw_note = None if dtw else 'gesture_learning.baselines (DTW-1NN) not available'
     first = None
     for si in range(n_seeds):
         seed = first_seed + si
@@ -118,7 +140,9 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
         correct = total = 0
         k_ok = l_ok = 0
         d_ok, d_n = 0.0, 0
-        for fi, (tr, te) in enumerate(fl):
+        fold_bar = tqdm(fl, desc=f'seed {seed}: {len(fl)} folds ({protocol})', unit='fold', leave=False,
+                        disable=not progress or len(fl) == 1)
+        for fi, (tr, te) in enumerate(fold_bar):
             run_seed = seed * 1000 + fi
             bk = bank_mod.evolve_bank(X[tr], y[tr], settings, run_seed, workers=workers, scheduler=scheduler,
                                       progress=progress and len(fl) == 1)
