@@ -416,3 +416,26 @@ def test_evaluate_reads_opencv3_era_files(tmp_path):
     s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 2})
     r = evaluate.evaluate(str(folder), 'kfold:2', 1, s, progress=False)
     assert r['class_names'] == ['hug', 'hit'] and np.array(r['confusion']).sum() == 8
+
+
+def test_cpp_recogniser_reads_the_model_files_and_agrees(tmp_path):
+    """The C++ reader (recognition part's classify_dataset) gives the same probabilities as the Python contract."""
+    tool = os.path.join(ROOT, '.ws', 'devel', 'lib', 'gesture_learning', 'classify_dataset')
+    if not os.access(tool, os.X_OK):
+        pytest.skip('classify_dataset not built')
+    _write_toy_dataset(tmp_path / 'd', classes=3, n=5)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
+                                                        os.environ.get('PYTHONPATH', '')]))
+    out = tmp_path / 'models'
+    subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'evolve_detectors'), '--data', str(tmp_path / 'd'),
+                    '--out', str(out), '--quiet', '--config', CONFIG, '--set', 'bank.detectors=3',
+                    '--set', 'bank.generations=3', '--set', 'classifier.max_iterations=30',
+                    '--set', f'neat_config={small_ini(tmp_path)}'], check=True, env=env, capture_output=True)
+    p = subprocess.run([tool, str(tmp_path / 'd'), str(out / 'detectors.yaml'), str(out / 'classifier.yaml')],
+                       capture_output=True, text=True, check=True)
+    rows = [r.split(',') for r in p.stdout.strip().splitlines()[1:]]
+    cpp = np.array([[float(v) for v in r[3:]] for r in rows])
+    ds = datasets.read_dataset(str(tmp_path / 'd'))
+    b = bank.read_bank(str(out / 'detectors.yaml'))
+    m = classifier.read(str(out / 'classifier.yaml'))
+    np.testing.assert_allclose(cpp, classifier.predict_proba(m, bank.bank_outputs(b, ds.matrices)), atol=1e-6)

@@ -168,7 +168,7 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
                     d_ok += float(dtw(folder, [int(i) for i in tr], [int(i) for i in te])) * len(te)
                     d_n += len(te)
                 except (OSError, ValueError, KeyError, NotImplementedError) as e:
-                    dtw_note = f'skipped: {e}'
+                    dtw_note = str(e)
         acc.append(correct / total)
         knn.append(k_ok / total)
         lin.append(l_ok / total)
@@ -194,7 +194,8 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
         'substrate_size': S, 'generations': int(settings['bank']['generations']),
         'classifier_layers': [int(settings['bank']['detectors'])] + list(settings['classifier']['hidden_layers'])
         + [K],
-        'workers': workers, 'scheduler': scheduler, 'wall_time_s': round(time.time() - t0, 1),
+        'workers': workers, 'scheduler': None if scheduler is None else str(scheduler),
+        'wall_time_s': round(time.time() - t0, 1),
     }
     if figures:
         result['figures'] = write_figures(figures, first, names, cm, S, protocol)
