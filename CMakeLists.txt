@@ -53,8 +53,11 @@ target_link_libraries(gesture_learning_nodelets ${GL_NODELET_LIBRARIES} ${catkin
 set(GL_PYTHON_SCRIPTS
   scripts/check_dataset
   scripts/demonstrator_node
+  scripts/evaluate_dataset
+  scripts/evolve_detectors
   scripts/experiment_monitor
   scripts/generate_nao_urdf
+  scripts/make_digits_dataset
   scripts/perform_gestures
   scripts/train_nao_detector)
 include(cmake/learning.cmake)

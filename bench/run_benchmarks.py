@@ -12,6 +12,7 @@ BENCHMARKS = [
     ('sim.py', []),
     ('learning.py', []),
     ('recognition.py', []),
+    ('evolution.py', ['--seconds', '2']),
 ]
 
 
