@@ -35,6 +35,7 @@ motion:
   opening_fraction: 0.01    # erosion+dilation kernel, fraction of image width (3 px at 320). Default 0.01
   closing_fraction: 0.015   # hole-closing kernel, fraction of image width, 0 = off. Default 0.015
   energy_opening: 0.2       # head heights (>= 5 px); extra opening of the mask the motion energy counts, 0 = off. Default 0.2
+  camera_motion_fraction: 0.35  # fraction of the whole image; more foreground than this = the camera moved: the background starts over. Default 0.35
 
 limbs:
   min_area: 0.15            # head areas; smaller moving regions are not limbs. Default 0.15

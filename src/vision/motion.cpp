@@ -14,6 +14,7 @@ void MotionExtractor::reset() {
   mog_->setNMixtures(options_.mixtures);
   frames_ = 0;
   warming_up_ = true;
+  // camera_motions_ survives a reset on purpose: it counts restarts over the extractor's life
   background_valid_ = false;
   open_kernel_.release();
 }
@@ -33,6 +34,17 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp) {
                                   : 1.0 / static_cast<double>(std::max(1, options_.history));
   mog_->apply(image, raw_, rate);
   ++frames_;
+  // Ego-motion: when most of the image changed at once, the camera moved, not the subject. The old background
+  // no longer lies under the pixels; start over from this frame (a new warm-up, during which nothing counts as
+  // motion), instead of reporting the whole room as a moving limb for the next history frames.
+  if (!warming_up_ && cv::countNonZero(raw_) > options_.camera_motion_fraction * static_cast<double>(raw_.total())) {
+    reset();
+    start_stamp_ = stamp;
+    mog_->apply(image, raw_, 1.0);
+    frames_ = 1;
+    warming_up_ = true;
+    ++camera_motions_;
+  }
   background_valid_ = false;
   cv::morphologyEx(raw_, foreground_, cv::MORPH_OPEN, open_kernel_);
   if (!close_kernel_.empty()) cv::morphologyEx(foreground_, foreground_, cv::MORPH_CLOSE, close_kernel_);

@@ -21,6 +21,8 @@ void validate(const PerceptionOptions& o) {
   require(o.detector.head_region_left < o.detector.head_region_right, "detector/head_region_left",
           "must be < head_region_right");
   require(o.motion.history > 0, "motion/history", "must be > 0 frames");
+  require(o.motion.camera_motion_fraction > 0 && o.motion.camera_motion_fraction <= 1,
+          "motion/camera_motion_fraction", "must be in (0, 1] (1 = never restart the background)");
   require(o.segmenter.stop_threshold <= o.segmenter.start_threshold, "segmenter/stop_threshold",
           "must be <= start_threshold (hysteresis)");
   require(o.segmenter.mode == "motion" || o.segmenter.mode == "oracle", "segmenter/mode", "must be motion or oracle");

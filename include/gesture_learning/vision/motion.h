@@ -18,6 +18,8 @@ class MotionExtractor {
   const cv::Mat& apply(const cv::Mat& image, double stamp);
   const cv::Mat& foreground() const { return foreground_; }
   bool warmingUp() const { return warming_up_; }
+  // How often the background started over because the camera itself moved (ego-motion).
+  long cameraMotions() const { return camera_motions_; }
   // Grey background image of the model for the current frame (computed on first use per frame).
   const cv::Mat& backgroundGrey();
   void reset();
@@ -29,6 +31,7 @@ class MotionExtractor {
   bool background_valid_ = false, warming_up_ = true;
   double start_stamp_ = 0;
   long frames_ = 0;
+  long camera_motions_ = 0;
 };
 
 }  // namespace gesture_learning::vision

@@ -39,6 +39,8 @@ struct MotionOptions {
   double closing_fraction = 0.015; // dilation/erosion that closes holes in limbs (0 = off); 5 px at 320
   double energy_opening = 0.2;    // extra opening of the mask the motion energy counts, head heights (0 = off):
                                   // flicker at edges from camera jitter is thin, a moving limb is not
+  double camera_motion_fraction = 0.35;  // when this much of the whole image is foreground, the camera itself
+                                         // moved (the robot stepped or turned): the background starts over
 };
 
 struct LimbOptions {
@@ -121,6 +123,7 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("motion/opening_fraction", m.opening_fraction);
   f("motion/closing_fraction", m.closing_fraction);
   f("motion/energy_opening", m.energy_opening);
+  f("motion/camera_motion_fraction", m.camera_motion_fraction);
   auto& l = o.limbs;
   f("limbs/min_area", l.min_area);
   f("limbs/touch_margin", l.touch_margin);

@@ -49,6 +49,7 @@ class LearnerBridge:
             'feedback_timeout': float(node.get('feedback_timeout', 20.0)),
             'action_timeout': float(node.get('action_timeout', 60.0)),
             'perturb': bool(node.get('perturb', True)),
+            'ego_motion_settle': float(node.get('ego_motion_settle', 0.5)),
             'marker_frame': str(node.get('marker_frame', 'world')),
             'table_origin': [float(x) for x in node.get('table_origin', [0.0, -1.5, 1.5])],
             'cell_size': float(node.get('cell_size', 0.2)),
@@ -58,6 +59,7 @@ class LearnerBridge:
         self.state = IDLE
         self.goal_start = None
         self.reaction_end = None
+        self.moving_until = None     # segments starting before this show the robot's own motion
         self.light_onset = None      # stamp at which the currently lit colour came on
         self.light_colour = FeedbackLight.OFF
         resumed = self.session.resume()
@@ -89,6 +91,11 @@ class LearnerBridge:
             if self.state != IDLE:
                 rospy.loginfo_throttle(5, f'learner: busy ({self.state}); ignoring gesture {msg.label!r}')
                 return
+            # Ego-motion: a segment that began while this robot was itself moving (its reaction moves its
+            # camera, and arms may enter the view) shows its own movement, not the other robot's gesture.
+            if self.moving_until is not None and msg.segment.start < self.moving_until:
+                rospy.loginfo(f'learner: ignoring {msg.label!r}: its segment began while this robot was moving')
+                return
             try:
                 reaction = self.session.react(msg.label, msg.class_names, msg.probabilities)
             except KeyError as e:
@@ -110,6 +117,7 @@ class LearnerBridge:
         with self.lock:
             if self.state != EXECUTING:
                 return
+            self.moving_until = rospy.Time.now() + rospy.Duration(self.opt['ego_motion_settle'])
             if status == GoalStatus.SUCCEEDED and result is not None and result.success:
                 self.state = AWAITING_LIGHT
                 self.reaction_end = rospy.Time.now()

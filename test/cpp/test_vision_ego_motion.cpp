@@ -1,0 +1,69 @@
+// Ego-motion: when the observing robot moves, its camera view shifts as a whole; the motion stage must start its
+// background over instead of reporting the whole room as moving, and must still see a limb that moves.
+#include "gesture_learning/vision/motion.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+using gesture_learning::vision::MotionExtractor;
+using gesture_learning::vision::MotionOptions;
+
+namespace {
+
+// A textured "room" (so a shift changes most pixels), seen through a 320x240 window at horizontal offset dx.
+cv::Mat view(int dx, int arm_y = -1) {
+  static cv::Mat room = [] {
+    cv::Mat r(240, 480, CV_8UC3);
+    cv::RNG rng(3);
+    for (int x = 0; x < r.cols; x += 12)
+      for (int y = 0; y < r.rows; y += 12)
+        cv::rectangle(r, cv::Rect(x, y, 12, 12), cv::Scalar(rng.uniform(30, 220), rng.uniform(30, 220), rng.uniform(30, 220)),
+                      cv::FILLED);
+    return r;
+  }();
+  cv::Mat v = room(cv::Rect(dx, 0, 320, 240)).clone();
+  if (arm_y >= 0) cv::rectangle(v, cv::Rect(150, arm_y, 60, 14), cv::Scalar(250, 250, 250), cv::FILLED);
+  return v;
+}
+
+double foregroundFraction(const cv::Mat& mask) { return cv::countNonZero(mask) / static_cast<double>(mask.total()); }
+
+TEST(EgoMotion, ACameraShiftRestartsTheBackgroundInsteadOfLastingForeground) {
+  MotionOptions options;
+  MotionExtractor motion(options);
+  double t = 0;
+  for (int i = 0; i < 60; ++i, t += 1.0 / 30) motion.apply(view(0), t);  // 2 s still: warmed up
+  ASSERT_FALSE(motion.warmingUp());
+  EXPECT_LT(foregroundFraction(motion.foreground()), 0.01);
+  EXPECT_EQ(motion.cameraMotions(), 0);
+
+  for (int dx = 4; dx <= 80; dx += 4, t += 1.0 / 30) motion.apply(view(dx), t);  // the robot steps aside
+  EXPECT_GE(motion.cameraMotions(), 1);
+  for (int i = 0; i < 45; ++i, t += 1.0 / 30) motion.apply(view(80), t);  // and stands still again
+  EXPECT_FALSE(motion.warmingUp());
+  EXPECT_LT(foregroundFraction(motion.foreground()), 0.01) << "the old background still shows through";
+}
+
+TEST(EgoMotion, AMovingLimbIsNotTakenForCameraMotion) {
+  MotionOptions options;
+  MotionExtractor motion(options);
+  double t = 0;
+  for (int i = 0; i < 60; ++i, t += 1.0 / 30) motion.apply(view(0), t);
+  double seen = 0;
+  for (int y = 200; y >= 60; y -= 5, t += 1.0 / 30) seen = std::max(seen, foregroundFraction(motion.apply(view(0, y), t)));
+  EXPECT_EQ(motion.cameraMotions(), 0);
+  EXPECT_GT(seen, 0.005) << "the arm must show as foreground";
+}
+
+TEST(EgoMotion, WithoutTheRestartTheOldBackgroundLingers) {  // the control: what the restart prevents
+  MotionOptions options;
+  options.camera_motion_fraction = 1.0;  // never restart
+  MotionExtractor motion(options);
+  double t = 0;
+  for (int i = 0; i < 60; ++i, t += 1.0 / 30) motion.apply(view(0), t);
+  for (int dx = 4; dx <= 80; dx += 4, t += 1.0 / 30) motion.apply(view(dx), t);
+  for (int i = 0; i < 45; ++i, t += 1.0 / 30) motion.apply(view(80), t);
+  EXPECT_GT(foregroundFraction(motion.foreground()), 0.2);
+}
+
+}  // namespace
