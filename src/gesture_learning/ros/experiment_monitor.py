@@ -93,7 +93,7 @@ class ExperimentMonitor:
         msg, _ = self.pending
         self.pending = None
         start, end = msg.gesture_start, msg.gesture_end
-        rec = next((r for r in reversed(self.recognitions) if r.segment.end >= start), None)
+        rec = self.recognition_of(start, end)
         reaction = next((e for e in self.reactions if e.header.stamp >= end), None)
         now = rospy.Time.now().to_sec()
         record = Record(
@@ -110,6 +110,14 @@ class ExperimentMonitor:
         row = ', '.join(f'{g}→{b or "?"}' for g, b in record.table_best.items())
         print(f'[{record.index:3d}] shown {record.gesture_shown:<10} recognised {record.gesture_recognised or "—":<10} '
               f'reaction {record.reaction or "—":<10} light {record.light.upper():<5} table {row}', flush=True)
+
+    def recognition_of(self, start, end):
+        """The learner's classification of the gesture shown in [start, end]: the segment overlapping it most
+        (segments of the learner's own motion come after the gesture, and overlap it little or not at all)."""
+        def overlap(r):
+            return min(r.segment.end, end).to_sec() - max(r.segment.start, start).to_sec()
+        candidates = [r for r in self.recognitions if overlap(r) > 0]
+        return max(candidates, key=overlap) if candidates else None
 
     def write(self):
         with self.lock:
