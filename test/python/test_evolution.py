@@ -420,7 +420,8 @@ def test_evaluate_reads_opencv3_era_files(tmp_path):
 
 def test_cpp_recogniser_reads_the_model_files_and_agrees(tmp_path):
     """The C++ reader (recognition part's classify_dataset) gives the same probabilities as the Python contract."""
-    tool = os.path.join(ROOT, '.ws', 'devel', 'lib', 'gesture_learning', 'classify_dataset')
+    ws = os.environ.get('GL_WS', os.path.join(ROOT, 'build', 'ws'))
+    tool = os.path.join(ws, 'devel', 'lib', 'gesture_learning', 'classify_dataset')
     if not os.access(tool, os.X_OK):
         pytest.skip('classify_dataset not built')
     _write_toy_dataset(tmp_path / 'd', classes=3, n=5)
