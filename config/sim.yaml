@@ -35,3 +35,6 @@ rest_posture:
   RShoulderRoll: 0.127
   RElbowYaw: 1.355
   RElbowRoll: 0.757
+wait_for_consumers: true      # [-] nodelet only: lockstep; after each frame, wait until the in-process image consumers
+                              #     (perception nodelets) are done with it, so load slows the simulation, never drops frames
+consumer_timeout: 1.0         # [s wall] longest wait for one consumer and frame before the simulator moves on (and warns)

@@ -27,6 +27,11 @@ namespace gesture_learning {
 namespace enc = sensor_msgs::image_encodings;
 
 class PerceptionNodelet : public nodelet::Nodelet {
+ public:
+  ~PerceptionNodelet() override {
+    if (!lockstep_topic_.empty()) common::ImageProvenance::instance().unregisterConsumer(lockstep_topic_);
+  }
+
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -58,6 +63,9 @@ class PerceptionNodelet : public nodelet::Nodelet {
     if (options.segmenter.mode == "oracle")
       events_sub_ = nh.subscribe("primitive_events", 50, &PerceptionNodelet::onEvent, this);
     auditor_ = std::make_unique<common::CopyAuditor>(image_sub_.getTopic());
+    // Lockstep: a simulator in this process waits until this nodelet is done with each frame.
+    common::ImageProvenance::instance().registerConsumer(image_sub_.getTopic());
+    lockstep_topic_ = image_sub_.getTopic();
     NODELET_INFO("Perception: %s -> %s, detector %s, segmentation %s", image_sub_.getTopic().c_str(),
                  features_pub_.getTopic().c_str(), options.detector.type.c_str(), options.segmenter.mode.c_str());
   }
@@ -67,7 +75,16 @@ class PerceptionNodelet : public nodelet::Nodelet {
     perception_->addPrimitiveEvent(e->robot, e->primitive, e->phase == PrimitiveEvent::STARTED, e->header.stamp.toSec());
   }
 
+
+  // Marks a frame done however onImage returns, so a waiting producer is released even on a bad frame.
+  struct FrameDone {
+    const std::string& topic;
+    std::uint32_t seq;
+    ~FrameDone() { common::ImageProvenance::instance().markProcessed(topic, seq); }
+  };
+
   void onImage(const sensor_msgs::ImageConstPtr& image) {
+    const FrameDone done{lockstep_topic_, image->header.seq};
     cv_bridge::CvImageConstPtr view;
     bool rgb = false;
     try {
@@ -128,6 +145,7 @@ class PerceptionNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::unique_ptr<vision::Perception> perception_;
   std::unique_ptr<common::CopyAuditor> auditor_;
+  std::string lockstep_topic_;
   ros::Subscriber image_sub_, events_sub_;
   ros::Publisher features_pub_, segment_pub_, light_pub_, stats_pub_, debug_pub_;
 };

@@ -71,6 +71,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     ros::Publisher image, info, joints, leds;
     std::string image_topic;
     std::uint32_t seq = 0;
+    std::uint32_t published_seq = 0;  // seq of the image published in the current frame (0: none)
     std::unique_ptr<ActionServer> server;
     ros::ServiceServer set_leds;
     std::optional<GoalHandle> goal;     // the running goal, if any
@@ -108,6 +109,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
     pnh.getParam("rest_posture", c.rest_posture);
     pnh.param("real_time_factor", real_time_factor_, 1.0);
     pnh.param("render_unsubscribed", render_unsubscribed_, false);
+    pnh.param("wait_for_consumers", wait_for_consumers_, true);
+    pnh.param("consumer_timeout", consumer_timeout_, 1.0);
     std::string urdf_file = sim::packagePath("urdf/nao.urdf"), primitives_file = sim::packagePath("config/primitives.yaml");
     pnh.param("urdf_file", urdf_file, urdf_file);
     pnh.param("primitives_file", primitives_file, primitives_file);
@@ -253,6 +256,17 @@ class SimulatorNodelet : public nodelet::Nodelet {
         frame = world_->cameraDue();
         if (frame) publishFrame(now);
       }
+      // Lockstep: the world moves on only once every in-process consumer of the frames just published (the
+      // perception nodelets) is done with them, so a loaded machine slows the simulation instead of dropping
+      // frames. Bounded by consumer_timeout: a stuck consumer is reported, not waited for forever.
+      if (frame && wait_for_consumers_) {
+        for (const RobotIo& io : robots_) {
+          if (io.published_seq == 0) continue;
+          if (!common::ImageProvenance::instance().waitProcessed(io.image_topic, io.published_seq, consumer_timeout_))
+            NODELET_WARN_THROTTLE(5.0, "Simulator: a consumer of %s took over %.1f s for frame %u; moving on",
+                                  io.image_topic.c_str(), consumer_timeout_, io.published_seq);
+        }
+      }
       rosgraph_msgs::Clock clock;
       clock.clock = ros::Time(now);
       clock_pub_.publish(clock);
@@ -277,6 +291,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     visualization_msgs::MarkerArray markers;
     for (int r = 0; r < 2; ++r) {
       RobotIo& io = robots_[static_cast<std::size_t>(r)];
+      io.published_seq = 0;
       if (render_unsubscribed_ || io.image.getNumSubscribers() > 0 || io.info.getNumSubscribers() > 0) {
         const sim::PinholeCamera cam = world_->camera(r);
         auto image = boost::make_shared<sensor_msgs::Image>();
@@ -292,6 +307,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
         common::ImageProvenance::instance().registerPublished(io.image_topic, image->header.seq, image.get(),
                                                               image->data.data());
         io.image.publish(image);   // never touched again
+        io.published_seq = image->header.seq;
         io.info.publish(toCameraInfo(cam, image->header));
       }
       // joint states and tf (frames "<robot>/<link>", parents before children)
@@ -350,6 +366,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::atomic<bool> running_{false};
   double real_time_factor_ = 1.0;
   bool render_unsubscribed_ = false;
+  bool wait_for_consumers_ = true;  // lockstep with in-process image consumers (ImageProvenance)
+  double consumer_timeout_ = 1.0;   // wall s a consumer may take for one frame before the world moves on
   std::uint64_t frames_ = 0;
   ros::Publisher clock_pub_, events_pub_, markers_pub_;
   tf2_ros::TransformBroadcaster tf_;

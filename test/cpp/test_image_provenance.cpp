@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
 #include <vector>
 
 using gesture_learning::common::CopyAuditor;
@@ -46,4 +48,39 @@ TEST(CopyAuditor, CountsEachKind) {
   EXPECT_EQ(auditor.counts().zero_copy, 1u);
   EXPECT_EQ(auditor.counts().copies, 1u);
   EXPECT_EQ(auditor.counts().unknown, 1u);
+}
+
+TEST(Lockstep, NoConsumerMeansNoWait) {
+  ImageProvenance::instance().clear();
+  EXPECT_TRUE(ImageProvenance::instance().waitProcessed("/cam", 1, 0.0));
+}
+
+TEST(Lockstep, WaitsForEveryRegisteredConsumer) {
+  auto& p = ImageProvenance::instance();
+  p.clear();
+  p.registerConsumer("/cam");
+  p.registerConsumer("/cam");
+  EXPECT_EQ(p.consumers("/cam"), 2);
+  EXPECT_FALSE(p.waitProcessed("/cam", 5, 0.01));
+  p.markProcessed("/cam", 5);
+  EXPECT_FALSE(p.waitProcessed("/cam", 5, 0.01)) << "one of two consumers is not done";
+  std::thread late([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    p.markProcessed("/cam", 5);
+  });
+  EXPECT_TRUE(p.waitProcessed("/cam", 5, 2.0));
+  late.join();
+  EXPECT_FALSE(p.waitProcessed("/cam", 6, 0.01)) << "marks of frame 5 do not count for frame 6";
+}
+
+TEST(Lockstep, AConsumerThatLeavesReleasesTheProducer) {
+  auto& p = ImageProvenance::instance();
+  p.clear();
+  p.registerConsumer("/cam");
+  std::thread leaver([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    p.unregisterConsumer("/cam");
+  });
+  EXPECT_TRUE(p.waitProcessed("/cam", 1, 2.0));
+  leaver.join();
 }

@@ -28,6 +28,17 @@ class ImageProvenance {
 
   void clear();
 
+  // Lockstep, so a producer never outruns the consumers of its process: a consumer that needs every frame
+  // registers for the topic and marks each frame once it has finished with it; the producer waits for the marks
+  // of the frame it just published before it moves its world on. Consumers in other processes do not take part.
+  void registerConsumer(const std::string& topic);
+  void unregisterConsumer(const std::string& topic);
+  int consumers(const std::string& topic) const;
+  void markProcessed(const std::string& topic, std::uint32_t seq);
+  // True once every registered consumer marked (topic, seq) (at once when none is registered); false when
+  // `timeout_s` (wall seconds) passed first.
+  bool waitProcessed(const std::string& topic, std::uint32_t seq, double timeout_s) const;
+
  private:
   ImageProvenance() = default;
   struct Impl;
