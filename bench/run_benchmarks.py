@@ -9,6 +9,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # (script, arguments); each one exits non-zero when it could not measure.
 BENCHMARKS = [
     ('zero_copy.py', ['--seconds', '5']),
+    ('perception.py', []),
 ]
 
 

@@ -34,6 +34,8 @@ motion:
   warmup_s: 1.0             # s of fast background learning at the start (subject assumed still). Default 1.0
   opening_fraction: 0.01    # erosion+dilation kernel, fraction of image width (3 px at 320). Default 0.01
   closing_fraction: 0.015   # hole-closing kernel, fraction of image width, 0 = off. Default 0.015
+  colour: true              # MOG2 on colour (true) or grey (false, cheaper, blind to equal-brightness colour changes). Default true
+  background_refresh: 10    # frames between read-outs of the background image used by the ghost test. Default 10
   energy_opening: 0.2       # head heights (>= 5 px); extra opening of the mask the motion energy counts, 0 = off. Default 0.2
 
 limbs:

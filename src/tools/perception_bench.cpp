@@ -33,6 +33,8 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+PerceptionOptions g_options;  // --config (default: built-in defaults = config/perception.yaml)
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -77,7 +79,7 @@ int speed(int frames) {
     const int kind = (i / 150) % 3;
     images.push_back(scene.render(t >= 1 && t < 3 ? gesturePose(rest, kind, (t - 1) / 2) : rest, i));
   }
-  PerceptionOptions o;
+  PerceptionOptions o = g_options;
   Perception p(o, std::make_unique<HogSvmSubjectDetector>(o.detector, syntheticDetector()));
   std::vector<double> total, detect, motion, limbs, light, haar;
   int found = 0, full = 0;
@@ -115,8 +117,6 @@ int speed(int frames) {
   return 0;
 }
 
-PerceptionOptions g_options;  // --config (default: built-in defaults = config/perception.yaml)
-
 LedColour parseLed(const std::string& s) {
   return s == "red" ? LedColour::Red : s == "green" ? LedColour::Green : LedColour::Off;
 }
@@ -128,7 +128,7 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
   const HogSvmDetectorFile models = HogSvmDetectorFile::load(detector_file);
   int frames = 0, visible = 0, head_ok = 0, torso_ok = 0, both_ok = 0, false_det = 0, lit = 0, lit_ok = 0,
       off = 0, off_ok = 0;
-  std::vector<double> ious, ms;
+  std::vector<double> ious, ms, st_detect, st_motion, st_limbs;
   for (const std::string& dir : dirs) {
     const YAML::Node gt = YAML::LoadFile(dir + "/ground_truth.yaml");
     std::map<std::string, std::vector<YAML::Node>> by_viewer;
@@ -141,6 +141,9 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
         if (img.empty()) throw std::runtime_error(dir + ": cannot read " + f["image"].as<std::string>());
         const PerceptionResult r = p.process(img, false, f["time"].as<double>(), static_cast<std::uint32_t>(i));
         ms.push_back(r.times.total);
+        st_detect.push_back(r.times.detect);
+        st_motion.push_back(r.times.motion);
+        st_limbs.push_back(r.times.limbs);
         ++frames;
         const bool hv = f["head"]["visible"].as<bool>();
         const cv::Rect2d th(f["head"]["x"].as<double>(), f["head"]["y"].as<double>(), f["head"]["width"].as<double>(),
@@ -175,9 +178,10 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
       "{\"frames\": %d, \"frames_with_head\": %d, \"head_iou06_fraction\": %.4f, \"torso_iou06_fraction\": %.4f, "
       "\"both_iou06_fraction\": %.4f, \"median_head_iou\": %.4f, \"false_detection_fraction\": %.4f, "
       "\"lit_frames\": %d, \"led_correct_lit_fraction\": %.4f, \"off_frames\": %d, \"led_correct_off_fraction\": %.4f, "
-      "\"ms_per_frame\": %.4f}\n",
+      "\"ms_per_frame\": %.4f, \"detect_ms\": %.4f, \"motion_ms\": %.4f, \"limbs_ms\": %.4f}\n",
       frames, visible, frac(head_ok, visible), frac(torso_ok, visible), frac(both_ok, visible), median(ious),
-      frac(false_det, frames), lit, frac(lit_ok, lit), off, frac(off_ok, off), median(ms));
+      frac(false_det, frames), lit, frac(lit_ok, lit), off, frac(off_ok, off), median(ms),
+      median(st_detect), median(st_motion), median(st_limbs));
   return 0;
 }
 

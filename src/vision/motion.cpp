@@ -13,6 +13,7 @@ void MotionExtractor::reset() {
   mog_ = cv::createBackgroundSubtractorMOG2(options_.history, options_.var_threshold, false);
   mog_->setNMixtures(options_.mixtures);
   frames_ = 0;
+  background_frame_ = -1000000;
   warming_up_ = true;
   background_valid_ = false;
   open_kernel_.release();
@@ -31,9 +32,14 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp) {
   warming_up_ = stamp - start_stamp_ < options_.warmup_s;
   const double rate = warming_up_ ? 1.0 / static_cast<double>(frames_ + 1)
                                   : 1.0 / static_cast<double>(std::max(1, options_.history));
-  mog_->apply(image, raw_, rate);
+  if (!options_.colour && image.channels() == 3) {
+    cv::cvtColor(image, grey_, cv::COLOR_BGR2GRAY);  // order irrelevant for a change detector
+    mog_->apply(grey_, raw_, rate);
+  } else {
+    mog_->apply(image, raw_, rate);
+  }
   ++frames_;
-  background_valid_ = false;
+  if (warming_up_) background_valid_ = false;  // the model changes fast while warming up
   cv::morphologyEx(raw_, foreground_, cv::MORPH_OPEN, open_kernel_);
   if (!close_kernel_.empty()) cv::morphologyEx(foreground_, foreground_, cv::MORPH_CLOSE, close_kernel_);
   if (warming_up_) foreground_.setTo(0);  // the model is not ready: nothing counts as motion yet
@@ -41,7 +47,8 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp) {
 }
 
 const cv::Mat& MotionExtractor::backgroundGrey() {
-  if (!background_valid_) {
+  if (!background_valid_ || frames_ - background_frame_ >= std::max(1, options_.background_refresh)) {
+    background_frame_ = frames_;
     mog_->getBackgroundImage(background_);
     if (background_.channels() == 3)
       cv::cvtColor(background_, background_grey_, cv::COLOR_BGR2GRAY);  // channel order irrelevant for edges

@@ -172,7 +172,7 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
   r.times.detect = msSince(t);
   t = Clock::now();
 
-  const cv::Mat& fg = motion_.apply(img, stamp);
+  const cv::Mat& fg = motion_.apply(options_.motion.colour ? img : grey_, stamp);
   const cv::Rect region = motionRegion(r.subject, fg.size());
   if (region.area() > 0) {
     // At least 5 px: jitter flicker is 1-3 px wide at any distance.

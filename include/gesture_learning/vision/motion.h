@@ -18,17 +18,18 @@ class MotionExtractor {
   const cv::Mat& apply(const cv::Mat& image, double stamp);
   const cv::Mat& foreground() const { return foreground_; }
   bool warmingUp() const { return warming_up_; }
-  // Grey background image of the model for the current frame (computed on first use per frame).
+  // Grey background image of the model (refreshed on first use after background_refresh frames: the model
+  // changes at 1/history per frame, and reading it out costs as much as a model update).
   const cv::Mat& backgroundGrey();
   void reset();
 
  private:
   MotionOptions options_;
   cv::Ptr<cv::BackgroundSubtractorMOG2> mog_;
-  cv::Mat raw_, foreground_, open_kernel_, close_kernel_, background_, background_grey_;
+  cv::Mat grey_, raw_, foreground_, open_kernel_, close_kernel_, background_, background_grey_;
   bool background_valid_ = false, warming_up_ = true;
   double start_stamp_ = 0;
-  long frames_ = 0;
+  long frames_ = 0, background_frame_ = -1000000;
 };
 
 }  // namespace gesture_learning::vision

@@ -37,6 +37,8 @@ struct MotionOptions {
   double warmup_s = 1.0;          // seconds of fast background learning at the start (subject assumed idle)
   double opening_fraction = 0.01; // erosion/dilation kernel as a fraction of image width (3 px at 320)
   double closing_fraction = 0.015; // dilation/erosion that closes holes in limbs (0 = off); 5 px at 320
+  bool colour = true;             // MOG2 on colour (true) or grey (false, about 3x cheaper)
+  int background_refresh = 10;    // frames between read-outs of the background image for the ghost test
   double energy_opening = 0.2;    // extra opening of the mask the motion energy counts, head heights (0 = off):
                                   // flicker at edges from camera jitter is thin, a moving limb is not
 };
@@ -120,6 +122,8 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("motion/warmup_s", m.warmup_s);
   f("motion/opening_fraction", m.opening_fraction);
   f("motion/closing_fraction", m.closing_fraction);
+  f("motion/colour", m.colour);
+  f("motion/background_refresh", m.background_refresh);
   f("motion/energy_opening", m.energy_opening);
   auto& l = o.limbs;
   f("limbs/min_area", l.min_area);
