@@ -58,6 +58,7 @@ struct ExecutionStatus {
   double progress = 0.0;              // 0..1
   int waypoint = 0;
   std::uint32_t execution_id = 0;
+  std::uint32_t seed = 0;
   // of the last finished execution:
   bool finished = false, success = false;
   std::string message;
@@ -145,7 +146,7 @@ class World {
 
   void updatePoses(Robot& r);
   void control(Robot& r, int index);
-  void finish(Robot& r, int index, bool success, const std::string& message);
+  void finish(Robot& r, bool success, const std::string& message);
   std::string checkReachable(const Primitive& p, const std::vector<double>& q0) const;
 
   SimConfig config_;
