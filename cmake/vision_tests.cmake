@@ -7,3 +7,4 @@ target_compile_definitions(test_vision_pipeline PRIVATE GL_SOURCE_DIR="${CMAKE_C
 add_rostest_gtest(test_perception_wiring test/rostest/perception_wiring.test test/rostest/test_perception_wiring.cpp)
 add_dependencies(test_perception_wiring ${${PROJECT_NAME}_EXPORTED_TARGETS} gesture_learning_nodelets)
 target_link_libraries(test_perception_wiring ${catkin_LIBRARIES})
+add_rostest(test/rostest/sim_perception.test DEPENDENCIES test_perception_wiring)

@@ -1,5 +1,6 @@
 // Checks a running Perception nodelet: images arrive zero-copy (CopyStats), and every frame yields a feature
-// graph and a feedback light stamped like the image. ~frames (int): how many frames to observe.
+// graph and a feedback light stamped like the image. ~frames (int): how many frames to observe;
+// ~min_subject_fraction (double): fraction of feature graphs that must have found the subject (0 for test patterns).
 #include "gesture_learning/CopyStats.h"
 #include "gesture_learning/FeatureGraph.h"
 #include "gesture_learning/FeedbackLight.h"
@@ -10,12 +11,13 @@
 namespace {
 
 gesture_learning::CopyStats g_stats;
-int g_graphs = 0, g_lights = 0;
+int g_graphs = 0, g_lights = 0, g_subjects = 0;
 ros::Time g_last_graph_stamp;
 
 void onStats(const gesture_learning::CopyStatsConstPtr& s) { g_stats = *s; }
 void onGraph(const gesture_learning::FeatureGraphConstPtr& g) {
   ++g_graphs;
+  g_subjects += g->subject_found;
   g_last_graph_stamp = g->header.stamp;
 }
 void onLight(const gesture_learning::FeedbackLightConstPtr&) { ++g_lights; }
@@ -23,7 +25,9 @@ void onLight(const gesture_learning::FeedbackLightConstPtr&) { ++g_lights; }
 TEST(PerceptionWiring, ZeroCopyAndOneGraphPerFrame) {
   ros::NodeHandle nh, pnh("~");
   int frames = 60;
+  double min_subject_fraction = 0.0;
   pnh.param("frames", frames, 60);
+  pnh.param("min_subject_fraction", min_subject_fraction, 0.0);
   ros::Subscriber a = nh.subscribe("copy_stats", 100, onStats);
   ros::Subscriber b = nh.subscribe("features", 100, onGraph);
   ros::Subscriber c = nh.subscribe("feedback_light", 100, onLight);
@@ -40,6 +44,7 @@ TEST(PerceptionWiring, ZeroCopyAndOneGraphPerFrame) {
   EXPECT_GE(g_graphs, frames / 2) << "perception published too few feature graphs";
   EXPECT_GE(g_lights, frames / 2);
   EXPECT_FALSE(g_last_graph_stamp.isZero());
+  EXPECT_GE(g_subjects, min_subject_fraction * g_graphs) << "the subject was found in too few frames";
 }
 
 }  // namespace
