@@ -14,7 +14,9 @@ void MotionSegmenter::reset() {
 
 std::optional<SegmentEvent> MotionSegmenter::update(double stamp, double raw_energy) {
   const SegmenterOptions& o = options_;
-  // Mean over the window; its delay (about half the window) is taken out of the reported onset below.
+  // Mean over the window. Its delay (about half the window) is taken out of the reported onset; the end is not
+  // backdated: a motion ending in a slow return to rest keeps moving a little after the mean falls below the low
+  // threshold, which the window's lag roughly makes up for.
   window_.emplace_back(stamp, raw_energy);
   window_sum_ += raw_energy;
   while (window_.size() > 1 && window_.front().first <= stamp - o.energy_window_s) {
@@ -68,7 +70,7 @@ std::optional<SegmentEvent> MotionSegmenter::update(double stamp, double raw_ene
       }
       if (stamp - last_active_ >= o.min_pause_s || stamp - onset_ >= o.max_gesture_s) {
         const bool timeout = stamp - last_active_ < o.min_pause_s;
-        auto e = event(SegmentEvent::Phase::Ended, timeout ? stamp : last_active_ - delay,
+        auto e = event(SegmentEvent::Phase::Ended, timeout ? stamp : last_active_,
                        timeout ? frames_ : frames_at_last_active_);
         state_ = State::Idle;
         rise_ = -1;

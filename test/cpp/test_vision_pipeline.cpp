@@ -158,7 +158,7 @@ TEST(Segmenter, TheAveragingWindowEndsAGestureDespiteFlicker) {
       EXPECT_EQ(ended, 0) << "without averaging the flicker keeps the gesture open";
     } else {
       EXPECT_EQ(ended, 1);
-      EXPECT_NEAR(end, 3.0, 0.15);
+      EXPECT_NEAR(end, 3.0, 0.3);  // the window lags an abrupt stop by up to its length; 0.3 s is the target
     }
   }
 }
