@@ -42,19 +42,23 @@ def main():
     a = ap.parse_args()
     bench = tool('perception_bench')
     speed = run_json([bench, '--speed', '--frames', '300', '--threads', '0'])
-    print(f'[perception] whole stage {speed["ms_per_frame"]:.2f} ms/frame median (p95 {speed["p95_ms"]:.2f}), '
-          f'stock Haar face detectMultiScale {speed["ref_haar_face_ms_per_frame"]:.2f} ms on the same frames',
+    # CPU time of the (single) thread: on this shared machine wall time also counts other processes' turns.
+    print(f'[perception] whole stage {speed["cpu_ms_per_frame"]:.2f} ms CPU per frame median (wall '
+          f'{speed["ms_per_frame"]:.2f}, p95 {speed["p95_ms"]:.2f}), stock Haar face detectMultiScale '
+          f'{speed["ref_haar_face_cpu_ms"]:.2f} ms CPU (wall {speed["ref_haar_face_ms_per_frame"]:.2f}) on the same frames',
           flush=True)
     m = {
         'perception.ms_per_frame': metric(
-            speed['ms_per_frame'], 'ms per 320x240 frame (median, one core)',
+            speed['cpu_ms_per_frame'], 'ms CPU time per 320x240 frame (median, one core, OpenCV single-threaded)',
             'target <= 3.3 ms (1/10 of a 33 ms frame); perception.ref_haar_face_ms_per_frame on the same frames',
-            p95_ms=speed['p95_ms'], mean_ms=speed['mean_ms'], detect_ms=speed['detect_ms'],
-            motion_ms=speed['motion_ms'], frames=speed['frames'],
+            wall_ms=speed['ms_per_frame'], wall_p95_ms=speed['p95_ms'], wall_mean_ms=speed['mean_ms'],
+            detect_wall_ms=speed['detect_ms'],
+            motion_wall_ms=speed['motion_ms'], frames=speed['frames'],
             frames_source='synthetic gesture sequence, HOG-SVM detector trained on synthetic figures'),
         'perception.ref_haar_face_ms_per_frame': metric(
-            speed['ref_haar_face_ms_per_frame'], 'ms per 320x240 frame (median, one core)',
-            'one detectMultiScale of haarcascade_frontalface_default.xml, default parameters, same frames'),
+            speed['ref_haar_face_cpu_ms'], 'ms CPU time per 320x240 frame (median, one core)',
+            'one detectMultiScale of haarcascade_frontalface_default.xml, default parameters, same frames',
+            wall_ms=speed['ref_haar_face_ms_per_frame']),
     }
     if not a.speed_only:
         with tempfile.TemporaryDirectory(prefix='perception_bench_') as tmp:
@@ -62,11 +66,11 @@ def main():
             prims = ['hit', 'hug'] if a.quick else ['hit', 'hug', 'raise_both', 'block', 'clap']
             dirs = render_grid(os.path.join(tmp, 'det'), prims, [0.8, 1.1, 1.5], leds, 500)
             det = run_json([bench, '--eval', '--detector-file', a.detector, '--every', '2', *dirs])
-            sim_ms = det['ms_per_frame']
+            sim_ms = det['cpu_ms_per_frame']
             print(f'[perception] detection on {det["frames"]} simulator frames: head+torso IoU>=0.6 in '
                   f'{100 * det["both_iou06_fraction"]:.1f} %, false detections {100 * det["false_detection_fraction"]:.1f} %,'
                   f' LED right in {100 * det["led_correct_lit_fraction"]:.1f} % of {det["lit_frames"]} lit frames, '
-                  f'{sim_ms:.2f} ms/frame', flush=True)
+                  f'{sim_ms:.2f} ms CPU/frame', flush=True)
             seqs, seed = [], 700
             gestures = ['hit', 'hug'] if a.quick else ['hit', 'hug', 'wave', 'raise_both', 'clap', 'point_left']
             for g in gestures:
@@ -96,8 +100,8 @@ def main():
             'perception.led_correct_lit_fraction': metric(
                 det['led_correct_lit_fraction'], 'fraction of lit frames with the right LED colour', 'target >= 0.99',
                 lit_frames=det['lit_frames'], off_correct=det['led_correct_off_fraction'], conditions=cond),
-            'perception.sim_ms_per_frame': metric(sim_ms, 'ms per 320x240 simulator frame (median, one core)',
-                                                  'target <= 3.3 ms'),
+            'perception.sim_ms_per_frame': metric(sim_ms, 'ms CPU time per 320x240 simulator frame (median, one core)',
+                                                  'target <= 3.3 ms', wall_ms=det['ms_per_frame']),
             'perception.segmentation_within_03s_fraction': metric(
                 seg['both_within_03_fraction'], 'fraction of gestures with start and end within 0.3 s',
                 'target >= 0.95', found=seg['found_fraction'], start=seg['start_within_03_fraction'],

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
@@ -44,6 +45,13 @@ double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * v.size()))];
+}
+
+// CPU time of this thread, ms: on a shared machine, wall time also counts the time other processes had the core.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 HogSvmDetectorFile syntheticDetector() {
@@ -81,11 +89,14 @@ int speed(int frames) {
   }
   PerceptionOptions o = g_options;
   Perception p(o, std::make_unique<HogSvmSubjectDetector>(o.detector, syntheticDetector()));
-  std::vector<double> total, detect, motion, limbs, light, haar;
+  std::vector<double> total, detect, motion, limbs, light, haar, cpu, haar_cpu;
   int found = 0, full = 0;
   for (int i = 0; i < frames; ++i) {
+    const double c0 = threadCpuMs();
     const PerceptionResult r = p.process(images[i], false, i / 30.0, i);
+    const double c1 = threadCpuMs();
     if (i < 30) continue;  // warm-up second: the background model is still learning
+    cpu.push_back(c1 - c0);
     total.push_back(r.times.total);
     detect.push_back(r.times.detect);
     motion.push_back(r.times.motion);
@@ -103,17 +114,21 @@ int speed(int frames) {
   for (int i = 30; i < frames; ++i) {
     cv::cvtColor(images[i], grey, cv::COLOR_BGR2GRAY);
     std::vector<cv::Rect> faces;
+    const double c0 = threadCpuMs();
     const auto t0 = Clock::now();
     face.detectMultiScale(grey, faces);
     haar.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    haar_cpu.push_back(threadCpuMs() - c0);
   }
   std::printf(
       "{\"ms_per_frame\": %.4f, \"mean_ms\": %.4f, \"p95_ms\": %.4f, \"detect_ms\": %.4f, \"motion_ms\": %.4f, "
       "\"limbs_ms\": %.4f, \"light_ms\": %.4f, \"ref_haar_face_ms_per_frame\": %.4f, \"frames\": %zu, "
-      "\"subject_found_fraction\": %.4f, \"full_search_fraction\": %.4f}\n",
+      "\"subject_found_fraction\": %.4f, \"full_search_fraction\": %.4f, \"cpu_ms_per_frame\": %.4f, "
+      "\"ref_haar_face_cpu_ms\": %.4f}\n",
       median(total), std::accumulate(total.begin(), total.end(), 0.0) / total.size(), percentile(total, 0.95),
       median(detect), median(motion), median(limbs), median(light), median(haar), total.size(),
-      static_cast<double>(found) / total.size(), static_cast<double>(full) / total.size());
+      static_cast<double>(found) / total.size(), static_cast<double>(full) / total.size(), median(cpu),
+      median(haar_cpu));
   return 0;
 }
 
@@ -128,7 +143,7 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
   const HogSvmDetectorFile models = HogSvmDetectorFile::load(detector_file);
   int frames = 0, visible = 0, head_ok = 0, torso_ok = 0, both_ok = 0, false_det = 0, lit = 0, lit_ok = 0,
       off = 0, off_ok = 0;
-  std::vector<double> ious, ms, st_detect, st_motion, st_limbs;
+  std::vector<double> ious, ms, cpu_ms, st_detect, st_motion, st_limbs;
   for (const std::string& dir : dirs) {
     const YAML::Node gt = YAML::LoadFile(dir + "/ground_truth.yaml");
     std::map<std::string, std::vector<YAML::Node>> by_viewer;
@@ -139,7 +154,9 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
         const YAML::Node& f = list[i];
         const cv::Mat img = cv::imread(dir + "/" + f["image"].as<std::string>(), cv::IMREAD_COLOR);
         if (img.empty()) throw std::runtime_error(dir + ": cannot read " + f["image"].as<std::string>());
+        const double c0 = threadCpuMs();
         const PerceptionResult r = p.process(img, false, f["time"].as<double>(), static_cast<std::uint32_t>(i));
+        cpu_ms.push_back(threadCpuMs() - c0);
         ms.push_back(r.times.total);
         st_detect.push_back(r.times.detect);
         st_motion.push_back(r.times.motion);
@@ -178,10 +195,11 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
       "{\"frames\": %d, \"frames_with_head\": %d, \"head_iou06_fraction\": %.4f, \"torso_iou06_fraction\": %.4f, "
       "\"both_iou06_fraction\": %.4f, \"median_head_iou\": %.4f, \"false_detection_fraction\": %.4f, "
       "\"lit_frames\": %d, \"led_correct_lit_fraction\": %.4f, \"off_frames\": %d, \"led_correct_off_fraction\": %.4f, "
-      "\"ms_per_frame\": %.4f, \"detect_ms\": %.4f, \"motion_ms\": %.4f, \"limbs_ms\": %.4f}\n",
+      "\"ms_per_frame\": %.4f, \"detect_ms\": %.4f, \"motion_ms\": %.4f, \"limbs_ms\": %.4f, "
+      "\"cpu_ms_per_frame\": %.4f}\n",
       frames, visible, frac(head_ok, visible), frac(torso_ok, visible), frac(both_ok, visible), median(ious),
       frac(false_det, frames), lit, frac(lit_ok, lit), off, frac(off_ok, off), median(ms),
-      median(st_detect), median(st_motion), median(st_limbs));
+      median(st_detect), median(st_motion), median(st_limbs), median(cpu_ms));
   return 0;
 }
 
