@@ -70,6 +70,7 @@ Limbs LimbExtractor::extract(const cv::Mat& foreground, const SubjectDetection& 
                              const cv::Mat* background_grey) const {
   Limbs limbs;
   if (!subject.found || foreground.empty()) return limbs;
+  for (int side = 0; side < 2; ++side) limbs[side].shoulder = shoulders(subject)[side];  // even without a limb
   const double h = std::max(2.0, subject.head.height);
   const cv::Rect2d& T = subject.torso;
   const cv::Size size = foreground.size();

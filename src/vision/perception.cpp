@@ -83,10 +83,10 @@ common::FeatureGraph FeatureGraphBuilder::build(const SubjectDetection& s, Limbs
   int hands[2] = {-1, -1};
   for (int i = 0; i < 2; ++i) {
     const Limb& l = limbs[i];
-    const cv::Point2d shoulder = l.found ? l.shoulder : cv::Point2d();
-    if (!l.found) continue;
-    const int sh = add(shoulder_kind[i], shoulder, 0.8 * s.torso_confidence);
+    // Shoulders belong to the torso: present whenever the subject is, so graphs of one gesture keep their shape.
+    const int sh = add(shoulder_kind[i], l.shoulder, 0.8 * s.torso_confidence);
     edge(torso, sh);
+    if (!l.found) continue;
     const int el = add(elbow_kind[i], l.elbow, l.elbow_confidence * l.hand_confidence);
     edge(sh, el);
     hands[i] = add(hand_kind[i], l.hand, l.hand_confidence);

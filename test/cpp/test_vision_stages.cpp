@@ -113,6 +113,8 @@ TEST_P(LimbsAtKnownAngles, HandElbowAndAngleMatchTheDrawing) {
   const int sh = g.find(VertexKind::LeftShoulder), hand = g.find(VertexKind::LeftHand);
   ASSERT_GE(sh, 0);
   ASSERT_GE(hand, 0);
+  EXPECT_GE(g.find(VertexKind::RightShoulder), 0) << "shoulders belong to the torso, limb or not";
+  EXPECT_LT(g.find(VertexKind::RightHand), 0) << "no moving right limb, no right hand";
   const double measured = std::atan2(g.vertices[hand].y - g.vertices[sh].y, g.vertices[hand].x - g.vertices[sh].x);
   const cv::Point2d d = handTip(t, 0) - t.shoulder[0];
   const double truth_angle = std::atan2(-d.y, d.x);
