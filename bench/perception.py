@@ -68,7 +68,8 @@ def main():
             det = run_json([bench, '--eval', '--detector-file', a.detector, '--every', '2', *dirs])
             sim_ms = det['cpu_ms_per_frame']
             print(f'[perception] detection on {det["frames"]} simulator frames: head+torso IoU>=0.6 in '
-                  f'{100 * det["both_iou06_fraction"]:.1f} %, false detections {100 * det["false_detection_fraction"]:.1f} %,'
+                  f'{100 * det["both_iou06_fraction"]:.1f} %, false detections {100 * det["false_detection_fraction"]:.1f} % '
+                  f'(robot-free frames: {100 * det["robot_free_false_fraction"]:.1f} % of {det["robot_free_frames"]}),'
                   f' LED right in {100 * det["led_correct_lit_fraction"]:.1f} % of {det["lit_frames"]} lit frames, '
                   f'{sim_ms:.2f} ms CPU/frame', flush=True)
             seqs, seed = [], 700
@@ -95,8 +96,11 @@ def main():
                 head=det['head_iou06_fraction'], torso=det['torso_iou06_fraction'],
                 median_head_iou=det['median_head_iou'], frames=det['frames'], conditions=cond),
             'perception.false_detection_fraction': metric(
-                det['false_detection_fraction'], 'fraction of frames with a head reported off the true head',
-                'target <= 0.02', frames=det['frames'], conditions=cond),
+                max(det['false_detection_fraction'], det['robot_free_false_fraction']),
+                'fraction of frames with a false head (the worse of: off the true head; any head in robot-free frames)',
+                'target <= 0.02', frames=det['frames'], off_target=det['false_detection_fraction'],
+                robot_free_frames=det['robot_free_frames'], robot_free=det['robot_free_false_fraction'],
+                conditions=cond + '; robot-free frames = the room columns beside the robot, stretched to 320x240'),
             'perception.led_correct_lit_fraction': metric(
                 det['led_correct_lit_fraction'], 'fraction of lit frames with the right LED colour', 'target >= 0.99',
                 lit_frames=det['lit_frames'], off_correct=det['led_correct_off_fraction'], conditions=cond),

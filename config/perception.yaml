@@ -26,6 +26,7 @@ detector:
   torso_height_ratio: 2.0   # torso height / head height. Default 2.0
   torso_offset_ratio: 0.1   # gap head bottom -> torso top / head height. Default 0.1
   hough_min_circles: 0      # Hough-circle verification (thesis §6.3.1): circles a head box needs, 0 = off. Default 0
+  require_torso: true       # a new subject needs a detected torso below its head (hog_svm with a torso model). Default true
 
 motion:
   history: 500              # frames; MOG2 learning rate after warm-up = 1/history. Default 500

@@ -142,7 +142,7 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
   o.detector.hog_svm_file = detector_file;
   const HogSvmDetectorFile models = HogSvmDetectorFile::load(detector_file);
   int frames = 0, visible = 0, head_ok = 0, torso_ok = 0, both_ok = 0, false_det = 0, lit = 0, lit_ok = 0,
-      off = 0, off_ok = 0;
+      off = 0, off_ok = 0, robot_free = 0, robot_free_false = 0;
   std::vector<double> ious, ms, cpu_ms, st_detect, st_motion, st_limbs;
   for (const std::string& dir : dirs) {
     const YAML::Node gt = YAML::LoadFile(dir + "/ground_truth.yaml");
@@ -179,6 +179,29 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
         } else {
           false_det += r.subject.found;
         }
+        // Robot-free frames of the same room: the columns left and right of the robot (arms included), joined
+        // and stretched back to the frame size; a fresh detector (full search) must find nothing there.
+        if (hv && f["torso"]["visible"].as<bool>() && i % (10 * every) == 0) {
+          const double x0 = std::min(th.x, tt.x) - 1.3 * tt.width;
+          const double x1 = std::max(th.x + th.width, tt.x + tt.width) + 1.3 * tt.width;
+          const int l = std::clamp(static_cast<int>(x0), 0, img.cols), r0 = std::clamp(static_cast<int>(x1), 0, img.cols);
+          if (l + (img.cols - r0) >= img.cols / 3) {
+            cv::Mat parts, free;
+            if (l > 0 && r0 < img.cols) cv::hconcat(img.colRange(0, l), img.colRange(r0, img.cols), parts);
+            else parts = l > 0 ? img.colRange(0, l) : img.colRange(r0, img.cols);
+            cv::resize(parts, free, img.size());
+            cv::Mat grey;
+            cv::cvtColor(free, grey, cv::COLOR_BGR2GRAY);
+            HogSvmSubjectDetector fresh(o.detector, models);
+            ++robot_free;
+            const SubjectDetection d = fresh.detect(grey);
+            robot_free_false += d.found;
+            if (d.found && std::getenv("GL_TRACE_DIR")) {
+              cv::rectangle(free, d.head, cv::Scalar(0, 255, 255));
+              cv::imwrite(std::string(std::getenv("GL_TRACE_DIR")) + "/fp" + std::to_string(robot_free) + ".png", free);
+            }
+          }
+        }
         const LedColour truth = parseLed(f["observed_leds"].as<std::string>());
         if (truth != LedColour::Off) {
           ++lit;
@@ -196,10 +219,11 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
       "\"both_iou06_fraction\": %.4f, \"median_head_iou\": %.4f, \"false_detection_fraction\": %.4f, "
       "\"lit_frames\": %d, \"led_correct_lit_fraction\": %.4f, \"off_frames\": %d, \"led_correct_off_fraction\": %.4f, "
       "\"ms_per_frame\": %.4f, \"detect_ms\": %.4f, \"motion_ms\": %.4f, \"limbs_ms\": %.4f, "
-      "\"cpu_ms_per_frame\": %.4f}\n",
+      "\"cpu_ms_per_frame\": %.4f, \"robot_free_frames\": %d, \"robot_free_false_fraction\": %.4f}\n",
       frames, visible, frac(head_ok, visible), frac(torso_ok, visible), frac(both_ok, visible), median(ious),
       frac(false_det, frames), lit, frac(lit_ok, lit), off, frac(off_ok, off), median(ms),
-      median(st_detect), median(st_motion), median(st_limbs), median(cpu_ms));
+      median(st_detect), median(st_motion), median(st_limbs), median(cpu_ms), robot_free,
+      frac(robot_free_false, robot_free));
   return 0;
 }
 

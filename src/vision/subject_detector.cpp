@@ -82,13 +82,15 @@ int SubjectDetector::countCircles(const cv::Mat& grey, const cv::Rect2d& box) co
   return static_cast<int>(circles.size());
 }
 
-std::optional<Candidate> SubjectDetector::choose(const std::vector<Candidate>& candidates, const cv::Mat& grey) const {
+std::optional<Candidate> SubjectDetector::choose(const std::vector<Candidate>& candidates, const cv::Mat& grey,
+                                                 bool acquiring) {
   for (const Candidate& c : candidates) {  // best first
     if (have_) {
       const cv::Point2d d = centre(c.box) - centre(last_.head);
       if (std::hypot(d.x, d.y) > options_.max_jump * last_.head.height) continue;
     }
     if (options_.hough_min_circles > 0 && countCircles(grey, c.box) < options_.hough_min_circles) continue;
+    if (acquiring && options_.require_torso && detectsTorso() && !findTorso(grey, c.box)) continue;
     return c;
   }
   return std::nullopt;
@@ -110,11 +112,11 @@ SubjectDetection SubjectDetector::detect(const cv::Mat& grey) {
     const cv::Rect2d& h = last_.head;
     const double m = o.track_margin * h.height;
     const cv::Rect roi = clipped({h.x - m, h.y - m, h.width + 2 * m, h.height + 2 * m}, grey.size());
-    best = choose(findHeads(grey, roi, h.height / 1.3, h.height * 1.3), grey);
+    best = choose(findHeads(grey, roi, h.height / 1.3, h.height * 1.3), grey, false);
     if (!best) full = true;
   }
   if (full) {
-    best = choose(findHeads(grey, region, o.min_head_fraction * H, o.max_head_fraction * H), grey);
+    best = choose(findHeads(grey, region, o.min_head_fraction * H, o.max_head_fraction * H), grey, !have_);
     last_full_ = frame_;
     out.full_search = true;
   }

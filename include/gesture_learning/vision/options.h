@@ -28,6 +28,9 @@ struct DetectorOptions {
   double torso_width_ratio = 1.6, torso_height_ratio = 2.0, torso_offset_ratio = 0.1;
   // Hough-circle verification (thesis §6.3.1): a box must contain at least this many circles (0 = off).
   int hough_min_circles = 0;
+  // A subject is acquired (first frame, after losing it) only with a torso detected below the head (thesis: a
+  // robot sees both head and torso of the other); tracking then accepts an inferred torso.
+  bool require_torso = true;
 };
 
 struct MotionOptions {
@@ -115,6 +118,7 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("detector/torso_height_ratio", d.torso_height_ratio);
   f("detector/torso_offset_ratio", d.torso_offset_ratio);
   f("detector/hough_min_circles", d.hough_min_circles);
+  f("detector/require_torso", d.require_torso);
   auto& m = o.motion;
   f("motion/history", m.history);
   f("motion/var_threshold", m.var_threshold);

@@ -54,13 +54,15 @@ class SubjectDetector {
   virtual std::optional<Candidate> findTorso(const cv::Mat& grey, const cv::Rect2d& head) { return std::nullopt; }
   // 0..1 from a raw score.
   virtual double confidenceOf(double score) const = 0;
+  // Whether findTorso() can detect (not only infer) a torso: then a new subject needs one below its head.
+  virtual bool detectsTorso() const { return false; }
   cv::Rect2d inferredTorso(const cv::Rect2d& head) const;
   int countCircles(const cv::Mat& grey, const cv::Rect2d& box) const;
 
   DetectorOptions options_;
 
  private:
-  std::optional<Candidate> choose(const std::vector<Candidate>& candidates, const cv::Mat& grey) const;
+  std::optional<Candidate> choose(const std::vector<Candidate>& candidates, const cv::Mat& grey, bool acquiring);
   long frame_ = 0, last_full_ = -1000000;
   bool have_ = false;
   SubjectDetection last_;
@@ -126,6 +128,7 @@ class HogSvmSubjectDetector : public SubjectDetector {
   std::vector<Candidate> findHeads(const cv::Mat& grey, const cv::Rect& roi, double min_h, double max_h) override;
   std::optional<Candidate> findTorso(const cv::Mat& grey, const cv::Rect2d& head) override;
   double confidenceOf(double score) const override;
+  bool detectsTorso() const override { return !models_.torso.empty(); }
 
  private:
   HogSvmDetectorFile models_;
