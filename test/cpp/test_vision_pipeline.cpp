@@ -263,16 +263,22 @@ TEST(SubjectDetection, TrainedHogSvmFindsHeadAndTorsoOnUnseenBackgrounds) {
 
   std::vector<FigureTruth> truths;
   const auto test = syntheticTrainingSet(60, 11, 99, &truths);  // other backgrounds, other poses
-  int head_ok = 0, torso_ok = 0;
+  int head_ok = 0, torso_ok = 0, head_ok_with_torso = 0;
   for (std::size_t i = 0; i < test.size(); ++i) {
     DetectorOptions o;
+    o.require_torso = false;
     HogSvmSubjectDetector d(o, loaded);  // fresh per image: every image is a first frame (full search)
     const SubjectDetection s = d.detect(test[i].grey);
     head_ok += s.found && iou(s.head, truths[i].head_box) >= 0.6;
     torso_ok += s.found && iou(s.torso, truths[i].torso_box) >= 0.6;
+    // Requiring a detected torso to acquire a subject trades some recall (arms drawn over the torso) for precision.
+    HogSvmSubjectDetector strict(DetectorOptions{}, loaded);
+    const SubjectDetection t = strict.detect(test[i].grey);
+    head_ok_with_torso += t.found && iou(t.head, truths[i].head_box) >= 0.6;
   }
   EXPECT_GE(head_ok, 0.95 * test.size());
   EXPECT_GE(torso_ok, 0.9 * test.size());
+  EXPECT_GE(head_ok_with_torso, 0.85 * test.size());
   // Empty scenes: nothing is found.
   int false_detections = 0;
   for (std::uint32_t b = 20; b < 30; ++b) {
