@@ -10,6 +10,8 @@
 //       (dir, viewer) is one tracked sequence.
 //   perception_bench --segments LIST.yaml --detector-file F
 //       Gesture segmentation on simulator sequences (idle render + gesture render + idle tail, see segmentEval).
+// Looking, not measuring: GL_TRACE=1 prints the per-frame energy of --segments, GL_TRACE_DIR=DIR writes debug
+// views there (every 5th frame of --segments, false heads of the robot-free frames of --eval).
 #include "gesture_learning/vision/perception.h"
 
 #include <opencv2/core/utility.hpp>
