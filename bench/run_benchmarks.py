@@ -10,9 +10,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 BENCHMARKS = [
     ('zero_copy.py', ['--seconds', '5']),
     ('sim.py', []),
-    ('learning.py', []),
+    ('perception.py', []),
     ('recognition.py', []),
     ('evolution.py', ['--seconds', '2']),
+    ('learning.py', []),
 ]
 
 

@@ -8,3 +8,4 @@ add_rostest_gtest(test_perception_wiring test/rostest/perception_wiring.test tes
 add_dependencies(test_perception_wiring ${${PROJECT_NAME}_EXPORTED_TARGETS} gesture_learning_nodelets)
 target_link_libraries(test_perception_wiring ${catkin_LIBRARIES})
 gl_add_gtest(test_vision_ego_motion test/cpp/test_vision_ego_motion.cpp gesture_learning_vision)
+add_rostest(test/rostest/sim_perception.test DEPENDENCIES test_perception_wiring)

@@ -26,6 +26,7 @@ detector:
   torso_height_ratio: 2.0   # torso height / head height. Default 2.0
   torso_offset_ratio: 0.1   # gap head bottom -> torso top / head height. Default 0.1
   hough_min_circles: 0      # Hough-circle verification (thesis §6.3.1): circles a head box needs, 0 = off. Default 0
+  require_torso: true       # a new subject needs a detected torso below its head (hog_svm with a torso model). Default true
 
 motion:
   history: 500              # frames; MOG2 learning rate after warm-up = 1/history. Default 500
@@ -34,6 +35,8 @@ motion:
   warmup_s: 1.0             # s of fast background learning at the start (subject assumed still). Default 1.0
   opening_fraction: 0.01    # erosion+dilation kernel, fraction of image width (3 px at 320). Default 0.01
   closing_fraction: 0.015   # hole-closing kernel, fraction of image width, 0 = off. Default 0.015
+  colour: true              # MOG2 on colour (true) or grey (false, cheaper, blind to equal-brightness colour changes). Default true
+  background_refresh: 10    # frames between read-outs of the background image used by the ghost test. Default 10
   energy_opening: 0.2       # head heights (>= 5 px); extra opening of the mask the motion energy counts, 0 = off. Default 0.2
   camera_motion_fraction: 0.35  # fraction of the whole image; more foreground than this = the camera moved: the background starts over. Default 0.35
 

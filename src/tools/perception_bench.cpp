@@ -10,6 +10,8 @@
 //       (dir, viewer) is one tracked sequence.
 //   perception_bench --segments LIST.yaml --detector-file F
 //       Gesture segmentation on simulator sequences (idle render + gesture render + idle tail, see segmentEval).
+// Looking, not measuring: GL_TRACE=1 prints the per-frame energy of --segments, GL_TRACE_DIR=DIR writes debug
+// views there (every 5th frame of --segments, false heads of the robot-free frames of --eval).
 #include "gesture_learning/vision/perception.h"
 
 #include <opencv2/core/utility.hpp>
@@ -19,6 +21,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
@@ -33,6 +36,8 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+PerceptionOptions g_options;  // --config (default: built-in defaults = config/perception.yaml)
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -42,6 +47,13 @@ double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * v.size()))];
+}
+
+// CPU time of this thread, ms: on a shared machine, wall time also counts the time other processes had the core.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 HogSvmDetectorFile syntheticDetector() {
@@ -77,13 +89,16 @@ int speed(int frames) {
     const int kind = (i / 150) % 3;
     images.push_back(scene.render(t >= 1 && t < 3 ? gesturePose(rest, kind, (t - 1) / 2) : rest, i));
   }
-  PerceptionOptions o;
+  PerceptionOptions o = g_options;
   Perception p(o, std::make_unique<HogSvmSubjectDetector>(o.detector, syntheticDetector()));
-  std::vector<double> total, detect, motion, limbs, light, haar;
+  std::vector<double> total, detect, motion, limbs, light, haar, cpu, haar_cpu;
   int found = 0, full = 0;
   for (int i = 0; i < frames; ++i) {
+    const double c0 = threadCpuMs();
     const PerceptionResult r = p.process(images[i], false, i / 30.0, i);
+    const double c1 = threadCpuMs();
     if (i < 30) continue;  // warm-up second: the background model is still learning
+    cpu.push_back(c1 - c0);
     total.push_back(r.times.total);
     detect.push_back(r.times.detect);
     motion.push_back(r.times.motion);
@@ -101,21 +116,23 @@ int speed(int frames) {
   for (int i = 30; i < frames; ++i) {
     cv::cvtColor(images[i], grey, cv::COLOR_BGR2GRAY);
     std::vector<cv::Rect> faces;
+    const double c0 = threadCpuMs();
     const auto t0 = Clock::now();
     face.detectMultiScale(grey, faces);
     haar.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    haar_cpu.push_back(threadCpuMs() - c0);
   }
   std::printf(
       "{\"ms_per_frame\": %.4f, \"mean_ms\": %.4f, \"p95_ms\": %.4f, \"detect_ms\": %.4f, \"motion_ms\": %.4f, "
       "\"limbs_ms\": %.4f, \"light_ms\": %.4f, \"ref_haar_face_ms_per_frame\": %.4f, \"frames\": %zu, "
-      "\"subject_found_fraction\": %.4f, \"full_search_fraction\": %.4f}\n",
+      "\"subject_found_fraction\": %.4f, \"full_search_fraction\": %.4f, \"cpu_ms_per_frame\": %.4f, "
+      "\"ref_haar_face_cpu_ms\": %.4f}\n",
       median(total), std::accumulate(total.begin(), total.end(), 0.0) / total.size(), percentile(total, 0.95),
       median(detect), median(motion), median(limbs), median(light), median(haar), total.size(),
-      static_cast<double>(found) / total.size(), static_cast<double>(full) / total.size());
+      static_cast<double>(found) / total.size(), static_cast<double>(full) / total.size(), median(cpu),
+      median(haar_cpu));
   return 0;
 }
-
-PerceptionOptions g_options;  // --config (default: built-in defaults = config/perception.yaml)
 
 LedColour parseLed(const std::string& s) {
   return s == "red" ? LedColour::Red : s == "green" ? LedColour::Green : LedColour::Off;
@@ -127,8 +144,8 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
   o.detector.hog_svm_file = detector_file;
   const HogSvmDetectorFile models = HogSvmDetectorFile::load(detector_file);
   int frames = 0, visible = 0, head_ok = 0, torso_ok = 0, both_ok = 0, false_det = 0, lit = 0, lit_ok = 0,
-      off = 0, off_ok = 0;
-  std::vector<double> ious, ms;
+      off = 0, off_ok = 0, robot_free = 0, robot_free_false = 0;
+  std::vector<double> ious, ms, cpu_ms, st_detect, st_motion, st_limbs;
   for (const std::string& dir : dirs) {
     const YAML::Node gt = YAML::LoadFile(dir + "/ground_truth.yaml");
     std::map<std::string, std::vector<YAML::Node>> by_viewer;
@@ -139,8 +156,13 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
         const YAML::Node& f = list[i];
         const cv::Mat img = cv::imread(dir + "/" + f["image"].as<std::string>(), cv::IMREAD_COLOR);
         if (img.empty()) throw std::runtime_error(dir + ": cannot read " + f["image"].as<std::string>());
+        const double c0 = threadCpuMs();
         const PerceptionResult r = p.process(img, false, f["time"].as<double>(), static_cast<std::uint32_t>(i));
+        cpu_ms.push_back(threadCpuMs() - c0);
         ms.push_back(r.times.total);
+        st_detect.push_back(r.times.detect);
+        st_motion.push_back(r.times.motion);
+        st_limbs.push_back(r.times.limbs);
         ++frames;
         const bool hv = f["head"]["visible"].as<bool>();
         const cv::Rect2d th(f["head"]["x"].as<double>(), f["head"]["y"].as<double>(), f["head"]["width"].as<double>(),
@@ -159,6 +181,29 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
         } else {
           false_det += r.subject.found;
         }
+        // Robot-free frames of the same room: the columns left and right of the robot (arms included), joined
+        // and stretched back to the frame size; a fresh detector (full search) must find nothing there.
+        if (hv && f["torso"]["visible"].as<bool>() && i % (10 * every) == 0) {
+          const double x0 = std::min(th.x, tt.x) - 1.3 * tt.width;
+          const double x1 = std::max(th.x + th.width, tt.x + tt.width) + 1.3 * tt.width;
+          const int l = std::clamp(static_cast<int>(x0), 0, img.cols), r0 = std::clamp(static_cast<int>(x1), 0, img.cols);
+          if (l + (img.cols - r0) >= img.cols / 3) {
+            cv::Mat parts, free;
+            if (l > 0 && r0 < img.cols) cv::hconcat(img.colRange(0, l), img.colRange(r0, img.cols), parts);
+            else parts = l > 0 ? img.colRange(0, l) : img.colRange(r0, img.cols);
+            cv::resize(parts, free, img.size());
+            cv::Mat grey;
+            cv::cvtColor(free, grey, cv::COLOR_BGR2GRAY);
+            HogSvmSubjectDetector fresh(o.detector, models);
+            ++robot_free;
+            const SubjectDetection d = fresh.detect(grey);
+            robot_free_false += d.found;
+            if (d.found && std::getenv("GL_TRACE_DIR")) {
+              cv::rectangle(free, d.head, cv::Scalar(0, 255, 255));
+              cv::imwrite(std::string(std::getenv("GL_TRACE_DIR")) + "/fp" + std::to_string(robot_free) + ".png", free);
+            }
+          }
+        }
         const LedColour truth = parseLed(f["observed_leds"].as<std::string>());
         if (truth != LedColour::Off) {
           ++lit;
@@ -175,9 +220,12 @@ int eval(const std::string& detector_file, const std::vector<std::string>& dirs,
       "{\"frames\": %d, \"frames_with_head\": %d, \"head_iou06_fraction\": %.4f, \"torso_iou06_fraction\": %.4f, "
       "\"both_iou06_fraction\": %.4f, \"median_head_iou\": %.4f, \"false_detection_fraction\": %.4f, "
       "\"lit_frames\": %d, \"led_correct_lit_fraction\": %.4f, \"off_frames\": %d, \"led_correct_off_fraction\": %.4f, "
-      "\"ms_per_frame\": %.4f}\n",
+      "\"ms_per_frame\": %.4f, \"detect_ms\": %.4f, \"motion_ms\": %.4f, \"limbs_ms\": %.4f, "
+      "\"cpu_ms_per_frame\": %.4f, \"robot_free_frames\": %d, \"robot_free_false_fraction\": %.4f}\n",
       frames, visible, frac(head_ok, visible), frac(torso_ok, visible), frac(both_ok, visible), median(ious),
-      frac(false_det, frames), lit, frac(lit_ok, lit), off, frac(off_ok, off), median(ms));
+      frac(false_det, frames), lit, frac(lit_ok, lit), off, frac(off_ok, off), median(ms),
+      median(st_detect), median(st_motion), median(st_limbs), median(cpu_ms), robot_free,
+      frac(robot_free_false, robot_free));
   return 0;
 }
 

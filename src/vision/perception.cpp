@@ -83,10 +83,10 @@ common::FeatureGraph FeatureGraphBuilder::build(const SubjectDetection& s, Limbs
   int hands[2] = {-1, -1};
   for (int i = 0; i < 2; ++i) {
     const Limb& l = limbs[i];
-    const cv::Point2d shoulder = l.found ? l.shoulder : cv::Point2d();
-    if (!l.found) continue;
-    const int sh = add(shoulder_kind[i], shoulder, 0.8 * s.torso_confidence);
+    // Shoulders belong to the torso: present whenever the subject is, so graphs of one gesture keep their shape.
+    const int sh = add(shoulder_kind[i], l.shoulder, 0.8 * s.torso_confidence);
     edge(torso, sh);
+    if (!l.found) continue;
     const int el = add(elbow_kind[i], l.elbow, l.elbow_confidence * l.hand_confidence);
     edge(sh, el);
     hands[i] = add(hand_kind[i], l.hand, l.hand_confidence);
@@ -172,7 +172,7 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
   r.times.detect = msSince(t);
   t = Clock::now();
 
-  const cv::Mat& fg = motion_.apply(img, stamp);
+  const cv::Mat& fg = motion_.apply(options_.motion.colour ? img : grey_, stamp);
   const cv::Rect region = motionRegion(r.subject, fg.size());
   if (region.area() > 0) {
     // At least 5 px: jitter flicker is 1-3 px wide at any distance.

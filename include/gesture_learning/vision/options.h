@@ -28,6 +28,9 @@ struct DetectorOptions {
   double torso_width_ratio = 1.6, torso_height_ratio = 2.0, torso_offset_ratio = 0.1;
   // Hough-circle verification (thesis §6.3.1): a box must contain at least this many circles (0 = off).
   int hough_min_circles = 0;
+  // A subject is acquired (first frame, after losing it) only with a torso detected below the head (thesis: a
+  // robot sees both head and torso of the other); tracking then accepts an inferred torso.
+  bool require_torso = true;
 };
 
 struct MotionOptions {
@@ -37,6 +40,8 @@ struct MotionOptions {
   double warmup_s = 1.0;          // seconds of fast background learning at the start (subject assumed idle)
   double opening_fraction = 0.01; // erosion/dilation kernel as a fraction of image width (3 px at 320)
   double closing_fraction = 0.015; // dilation/erosion that closes holes in limbs (0 = off); 5 px at 320
+  bool colour = true;             // MOG2 on colour (true) or grey (false, about 3x cheaper)
+  int background_refresh = 10;    // frames between read-outs of the background image for the ghost test
   double energy_opening = 0.2;    // extra opening of the mask the motion energy counts, head heights (0 = off):
                                   // flicker at edges from camera jitter is thin, a moving limb is not
   double camera_motion_fraction = 0.35;  // when this much of the whole image is foreground, the camera itself
@@ -115,6 +120,7 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("detector/torso_height_ratio", d.torso_height_ratio);
   f("detector/torso_offset_ratio", d.torso_offset_ratio);
   f("detector/hough_min_circles", d.hough_min_circles);
+  f("detector/require_torso", d.require_torso);
   auto& m = o.motion;
   f("motion/history", m.history);
   f("motion/var_threshold", m.var_threshold);
@@ -122,6 +128,8 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("motion/warmup_s", m.warmup_s);
   f("motion/opening_fraction", m.opening_fraction);
   f("motion/closing_fraction", m.closing_fraction);
+  f("motion/colour", m.colour);
+  f("motion/background_refresh", m.background_refresh);
   f("motion/energy_opening", m.energy_opening);
   f("motion/camera_motion_fraction", m.camera_motion_fraction);
   auto& l = o.limbs;
