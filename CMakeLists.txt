@@ -59,7 +59,8 @@ set(GL_PYTHON_SCRIPTS
   scripts/generate_nao_urdf
   scripts/make_digits_dataset
   scripts/perform_gestures
-  scripts/train_nao_detector)
+  scripts/train_nao_detector
+  test/rostest/test_closed_loop.py)
 include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -81,4 +82,5 @@ if(CATKIN_ENABLE_TESTING)
   include(cmake/vision_tests.cmake)
   include(cmake/recognition_tests.cmake)
   include(cmake/learning_tests.cmake)
+  include(cmake/experiment_tests.cmake)
 endif()

@@ -22,6 +22,7 @@
   <!-- the learner's persisted state: it resumes from this file when restarted (delete it for a fresh table) -->
   <arg name="state_file" default="$(env ROS_HOME)/gesture_learning/learner_state_$(arg gesture_set)_seed$(arg seed).json"/>
   <arg name="randomise" default="true"/>               <!-- domain randomisation of the rendering -->
+  <arg name="required" default="true"/>               <!-- the run ends when the demonstrator and monitor end -->
   <arg name="manager" default="experiment_manager"/>
   <arg name="demonstrator_manager" default="$(arg manager)"/>
   <arg name="learner_host" default="localhost"/>
@@ -78,7 +79,7 @@
       <param name="nodelet/classifier_file" value="$(arg models)/$(arg gesture_set)_reactions/classifier.yaml"/>
       <param name="nodelet/marker_frame" value="learner/base_link"/>
     </node>
-    <node machine="demonstrator_host" pkg="gesture_learning" type="demonstrator_node" name="demonstrator" output="screen" required="true">
+    <node machine="demonstrator_host" pkg="gesture_learning" type="demonstrator_node" name="demonstrator" output="screen" required="$(arg required)">
       <rosparam command="load" file="$(find gesture_learning)/config/experiment.yaml"/>
       <rosparam command="load" file="$(find gesture_learning)/config/gesture_sets/$(arg gesture_set).yaml" ns="gesture_set_spec"/>
       <param name="experiment/gesture_set" value="$(arg gesture_set)"/>
@@ -88,7 +89,7 @@
     </node>
   </group>
 
-  <node pkg="gesture_learning" type="experiment_monitor" name="experiment_monitor" output="screen" required="true">
+  <node pkg="gesture_learning" type="experiment_monitor" name="experiment_monitor" output="screen" required="$(arg required)">
     <rosparam command="load" file="$(find gesture_learning)/config/experiment.yaml"/>
     <rosparam command="load" file="$(find gesture_learning)/config/gesture_sets/$(arg gesture_set).yaml" ns="gesture_set_spec"/>
     <param name="experiment/gesture_set" value="$(arg gesture_set)"/>

@@ -1,0 +1,2 @@
+# Tests of the integrated experiment: the closed loop under rostest (the ROS-free core is tested by pytest).
+add_rostest(test/rostest/closed_loop.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
