@@ -52,6 +52,7 @@ class ClosedLoop(unittest.TestCase):
         self.assertGreaterEqual(len(interactions), n, 'too few interactions finished')
         self.assertGreaterEqual(tables[-1][1].updates, n, 'the learner did not update after every light')
 
+        checked = 0
         for k, it in enumerate(interactions[:n], start=1):
             where = f'interaction {k}'
             self.assertEqual(it.index, k, where)
@@ -73,10 +74,14 @@ class ClosedLoop(unittest.TestCase):
             ended = [e for e in events if e.robot == 'learner' and e.phase == PrimitiveEvent.ENDED and
                      e.execution_id == reaction.execution_id]
             self.assertTrue(ended and ended[0].header.stamp <= it.header.stamp, f'{where}: light before the reaction ended')
-            # the table update that followed this light moved the executed reaction of the perceived row
+            # the table update that followed this light moved the executed reaction of the perceived row (the
+            # table is latched: a test that starts late may miss the tables before its first one)
             after = [t for stamp, t in tables if t.updates == k]
             before = [t for stamp, t in tables if t.updates == k - 1]
-            self.assertTrue(after and before, f'{where}: no table before/after update {k}')
+            self.assertTrue(after, f'{where}: no table after update {k}')
+            if not before:
+                continue
+            checked += 1
             t0, t1 = before[-1], after[0]
             row, col = t1.gestures.index(recognition.label), t1.reactions.index(reaction.primitive)
             i = row * len(t1.reactions) + col
@@ -85,6 +90,7 @@ class ClosedLoop(unittest.TestCase):
                 self.assertGreater(change, 0, f'{where}: green for {reaction.primitive} but its value fell')
             else:
                 self.assertLess(change, 0, f'{where}: red for {reaction.primitive} but its value rose')
+        self.assertGreaterEqual(checked, n - 1, 'too few consecutive tables seen to check the updates')
 
 
 if __name__ == '__main__':

@@ -93,7 +93,8 @@ class LearnerBridge:
                 return
             # Ego-motion: a segment that began while this robot was itself moving (its reaction moves its
             # camera, and arms may enter the view) shows its own movement, not the other robot's gesture.
-            if self.moving_until is not None and msg.segment.start < self.moving_until:
+            if self.moving_until is not None and not msg.segment.start.is_zero() and \
+                    msg.segment.start < self.moving_until:  # (a classification without segment times is not gated)
                 rospy.loginfo(f'learner: ignoring {msg.label!r}: its segment began while this robot was moving')
                 return
             try:
