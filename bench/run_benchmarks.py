@@ -14,6 +14,7 @@ BENCHMARKS = [
     ('recognition.py', []),
     ('evolution.py', ['--seconds', '2']),
     ('learning.py', []),
+    ('experiment.py', ['--seeds', '10']),
 ]
 
 

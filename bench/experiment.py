@@ -1,0 +1,77 @@
+#!/usr/bin/python3
+"""Closed-loop benchmark (issue: the integrated experiment): the whole two-robot loop, vision on both sides,
+over simulator seeds. Per run: was the mapping learnt within --within interactions and kept to the end; the
+real-time factor of the whole loop (two cameras at 30 Hz); the reaction latency (end of the demonstrator's gesture
+to the start of the learner's reaction, simulated time). Merges experiment.* into bench/results.json."""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ros_launch import free_port  # noqa: E402
+from results_file import merge, metric  # noqa: E402
+
+
+def run(gesture_set, seed, interactions, folder):
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f'http://127.0.0.1:{port}')
+    name = f'{gesture_set}-seed{seed}'
+    state = os.path.join(folder, f'state-{name}.json')
+    t0 = time.time()
+    subprocess.run(['roslaunch', '-p', str(port), 'gesture_learning', 'experiment.launch',
+                    f'gesture_set:={gesture_set}', f'seed:={seed}', f'interactions:={interactions}',
+                    'real_time_factor:=0', f'results_dir:={folder}', f'run:={name}', f'state_file:={state}'],
+                   env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=1200)
+    with open(os.path.join(folder, name, 'summary.json')) as f:
+        summary = json.load(f)['summary']
+    summary['wall_s'] = time.time() - t0
+    return summary
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument('--set', default='two', help='gesture set (config/gesture_sets)')
+    ap.add_argument('--seeds', type=int, default=10, help='simulator seeds 1..N')
+    ap.add_argument('--interactions', type=int, default=14)
+    ap.add_argument('--within', type=int, default=10, help='learnt (and kept) within this many interactions')
+    ap.add_argument('--out', default=None, help='keep the runs here (default: a temporary folder)')
+    a = ap.parse_args()
+    folder = a.out or tempfile.mkdtemp(prefix='gl_bench_experiment_')
+    runs = []
+    for seed in range(1, a.seeds + 1):
+        s = run(a.set, seed, a.interactions, folder)
+        learnt = s['first_stable_full_mapping']
+        runs.append(s)
+        print(f'[experiment] {a.set} seed {seed}: learnt from {learnt or "never"}, greens {s["green_rate"]:.2f}, '
+              f'recognition {s["recognition_accuracy"]:.2f}, RTF {s["real_time_factor"]:.2f}, '
+              f'latency {s["reaction_latency_ms_median"]:.0f} ms, {s["wall_s"]:.0f} s wall', flush=True)
+    ok = sum(1 for s in runs if s['first_stable_full_mapping'] and s['first_stable_full_mapping'] <= a.within)
+    rtf = statistics.median(s['real_time_factor'] for s in runs)
+    latency = statistics.median(s['reaction_latency_ms_median'] for s in runs)
+    recognition = statistics.median(s['recognition_accuracy'] for s in runs)
+    print(f'[experiment] {a.set}: learnt within {a.within} in {ok}/{len(runs)} seeds; median RTF {rtf:.2f}; '
+          f'median reaction latency {latency:.0f} ms; median in-loop recognition {recognition:.2f}')
+    merge({
+        f'experiment.{a.set}.seeds_learnt_within_{a.within}': metric(
+            ok, f'seeds of {len(runs)}', f'target >= 9 of 10 (2 gestures, 10 interactions); thesis never closed the loop',
+            first_stable_full_mapping=[s['first_stable_full_mapping'] for s in runs], interactions=a.interactions),
+        'experiment.real_time_factor': metric(
+            rtf, 'simulated s per wall s (median over runs)', 'target >= 2 (whole loop, two cameras at 30 Hz, 2 cores)',
+            per_run=[round(s['real_time_factor'], 3) for s in runs], gesture_set=a.set),
+        'experiment.reaction_latency_ms': metric(
+            latency, 'ms simulated (median of per-run medians)', 'target <= 100 ms: end of gesture to start of reaction',
+            per_run=[round(s['reaction_latency_ms_median'], 1) for s in runs], gesture_set=a.set),
+        f'experiment.{a.set}.in_loop_recognition_accuracy': metric(
+            recognition, 'fraction of gestures recognised right (median over runs)', 'offline kfold accuracy of the model',
+            per_run=[s['recognition_accuracy'] for s in runs]),
+    })
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
