@@ -51,7 +51,7 @@ target_link_libraries(gesture_learning_nodelets ${GL_NODELET_LIBRARIES} ${catkin
 
 # Python executables (thin mains over src/gesture_learning); each part appends its own.
 set(GL_PYTHON_SCRIPTS scripts/check_dataset scripts/demonstrator_node scripts/experiment_monitor
-  scripts/perform_gestures scripts/train_nao_detector)
+  scripts/perform_gestures scripts/train_nao_detector scripts/playback_monitor)
 include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

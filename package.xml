@@ -33,6 +33,7 @@
   <depend>urdf</depend>
   <depend>kdl_parser</depend>
   <depend>rosbag</depend>
+  <depend>roslib</depend>
 
   <build_depend>bullet</build_depend>
   <build_export_depend>bullet</build_export_depend>

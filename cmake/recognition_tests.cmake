@@ -8,3 +8,8 @@ add_rostest_gtest(test_recognition_nodelet test/rostest/recognition_nodelet.test
   test/rostest/test_recognition_nodelet.cpp)
 add_dependencies(test_recognition_nodelet ${${PROJECT_NAME}_EXPORTED_TARGETS} gesture_learning_nodelets)
 target_link_libraries(test_recognition_nodelet gesture_learning_recognition ${catkin_LIBRARIES})
+
+# Simulator -> Perception -> Recognition in one manager: a gesture classified, the marker published, 0 image copies.
+add_rostest_gtest(test_sim_recognition test/rostest/sim_recognition.test test/rostest/test_sim_recognition.cpp)
+add_dependencies(test_sim_recognition ${${PROJECT_NAME}_EXPORTED_TARGETS} gesture_learning_nodelets)
+target_link_libraries(test_sim_recognition ${catkin_LIBRARIES})

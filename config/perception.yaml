@@ -53,8 +53,11 @@ limbs:
 segmenter:
   mode: motion              # motion | oracle (simulator PrimitiveEvents on `primitive_events`, ablation only). Default motion
   oracle_robot: ""          # oracle: robot whose primitives count, "" = any. Default ""
-  start_threshold: 0.02     # motion energy (moving fraction of the subject region) that starts a gesture. Default 0.02
-  stop_threshold: 0.012     # motion energy below which the subject is still (hysteresis, <= start). Default 0.012
+  # 0.013 / 0.010 instead of the code defaults (recognition, 2026-12-13): on simulator recordings stop_sign (arm
+  # straight at the camera, foreshortened) peaks at 0.014-0.024 window-averaged energy and 0.02 missed 7 of 20; the
+  # still robot stays below 0.009 (480 idle frames), so 0.013 keeps a 1.4x margin. docs/RECOGNITION.md, Datasets.
+  start_threshold: 0.013    # motion energy (moving fraction of the subject region) that starts a gesture. Default 0.02
+  stop_threshold: 0.010     # motion energy below which the subject is still (hysteresis, <= start). Default 0.012
   energy_window_s: 0.3      # s; motion energy is averaged over this window (a trembling or jittered view flickers). Default 0.3
   min_gesture_s: 0.4        # s; shorter motions are not gestures. Default 0.4
   min_pause_s: 0.5          # s of stillness that end a gesture. Default 0.5

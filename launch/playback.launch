@@ -1,0 +1,49 @@
+<!-- Perception and recognition on a recorded bag (record_gestures.launch), in one nodelet manager, on the bag's
+     clock; playback_monitor prints each classification next to the ground truth and the accuracy at the end.
+     roslaunch gesture_learning playback.launch bag:=/tmp/two.bag detectors:=D.yaml classifier:=C.yaml class_names:="[hit, hug]"
+     For reaction bags (perform:=reactions): robot:=demonstrator performer:=learner. -->
+<launch>
+  <arg name="bag"/>
+  <arg name="robot" default="learner"/>            <!-- the observer: its camera was recorded -->
+  <arg name="performer" default="demonstrator"/>   <!-- whose PrimitiveEvents are the ground truth -->
+  <arg name="detectors" default=""/>               <!-- detectors.yaml (docs/MODEL_FORMATS.md) -->
+  <arg name="classifier" default=""/>              <!-- classifier.yaml -->
+  <arg name="class_names" default="[]"/>           <!-- e.g. "[hit, hug]"; [] = accept the model's names -->
+  <arg name="detector_file" default="$(find gesture_learning)/models/nao_detector.yaml"/>  <!-- subject detector -->
+  <arg name="detector_type" default="hog_svm"/>
+  <arg name="segmenter_mode" default="motion"/>    <!-- motion | oracle (from the bag's /primitive_events) -->
+  <arg name="rate" default="1.0"/>                 <!-- rosbag play rate; perception must keep up (about 1 on 2 cores) -->
+  <arg name="delay" default="2.0"/>                <!-- s before playing: the nodelets subscribe first -->
+  <arg name="manager" default="playback_manager"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+    <param name="num_worker_threads" value="2"/>
+  </node>
+  <group ns="$(arg robot)">
+    <!-- oracle segmentation reads the global ground-truth topic -->
+    <remap from="/$(arg robot)/primitive_events" to="/primitive_events"/>
+    <include file="$(find gesture_learning)/launch/perception.launch">
+      <arg name="manager" value="/$(arg manager)"/>
+      <arg name="detector_file" value="$(arg detector_file)"/>
+      <arg name="detector_type" value="$(arg detector_type)"/>
+      <arg name="segmenter_mode" value="$(arg segmenter_mode)"/>
+    </include>
+    <param name="perception/segmenter/oracle_robot" value="$(arg performer)"/>
+  </group>
+  <include file="$(find gesture_learning)/launch/recognition.launch">
+    <arg name="robot" value="$(arg robot)"/>
+    <arg name="manager" value="/$(arg manager)"/>
+    <arg name="detectors" value="$(arg detectors)"/>
+    <arg name="classifier" value="$(arg classifier)"/>
+    <arg name="class_names" value="$(arg class_names)"/>
+    <arg name="marker_frame" value="$(arg performer)/base_footprint"/>
+  </include>
+  <!-- Only the camera and the ground truth: the bag's own /clock would fight rosbag play's. -->
+  <node pkg="rosbag" type="play" name="player" output="log"
+        args="--clock -d $(arg delay) -r $(arg rate) $(arg bag) --topics /$(arg robot)/camera/image_raw /primitive_events"/>
+  <node pkg="gesture_learning" type="playback_monitor" name="playback_monitor" ns="$(arg robot)" output="screen"
+        required="true">
+    <param name="performer" value="$(arg performer)"/>
+  </node>
+</launch>

@@ -1,0 +1,1 @@
+"""Recognition helpers in Python (ROS-free): matching classifications to the simulator's ground truth."""

@@ -1,0 +1,131 @@
+"""extract_dataset on a small synthetic bag (a figure that raises a block "arm" during each ground-truth execution):
+oracle and motion segmentation, labels from the performer's PrimitiveEvents, byte-identical output on a second run,
+clear errors for a missing bag, a wrong camera topic and a wrong performer."""
+import filecmp
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+TOOL = os.path.join(ROOT, '.ws', 'devel', 'lib', 'gesture_learning', 'extract_dataset')
+rosbag = pytest.importorskip('rosbag')
+rospy = pytest.importorskip('rospy')
+msgs = pytest.importorskip('gesture_learning.msg')
+from sensor_msgs.msg import Image  # noqa: E402
+
+pytestmark = pytest.mark.skipif(not os.path.exists(TOOL), reason='extract_dataset not built (make build)')
+
+FPS = 30.0
+# (label, start s, end s) performed by the demonstrator; the learner does one thing that must not count.
+EXECUTIONS = [('hit', 2.0, 3.2), ('hug', 4.5, 5.9), ('hit', 7.2, 8.4)]
+
+
+def frame(t, rng):
+    img = np.full((240, 320, 3), 90, np.uint8)
+    img[60:200, 130:190] = (160, 150, 140)  # a still body
+    for label, s, e in EXECUTIONS:
+        if s <= t <= e:
+            phase = (t - s) / (e - s)
+            lift = int(100 * np.sin(np.pi * phase))
+            x0 = 190 if label == 'hit' else 60
+            img[max(10, 150 - lift):160, x0:x0 + 70] = (230, 230, 230)  # an arm swinging up and down
+    img += rng.integers(0, 3, img.shape, dtype=np.uint8)  # sensor noise, seeded
+    return img
+
+
+def write_bag(path, camera='/learner/camera/image_raw', duration=10.0):
+    rng = np.random.default_rng(7)
+    with rosbag.Bag(path, 'w') as bag:
+        events = []
+        for k, (label, s, e) in enumerate(EXECUTIONS, start=1):
+            events += [(s, 'demonstrator', label, msgs.PrimitiveEvent.STARTED, k),
+                       (e, 'demonstrator', label, msgs.PrimitiveEvent.ENDED, k)]
+        events += [(5.0, 'learner', 'evade', msgs.PrimitiveEvent.STARTED, 1),
+                   (5.5, 'learner', 'evade', msgs.PrimitiveEvent.ENDED, 1)]
+        for t, robot, label, phase, k in sorted(events):
+            ev = msgs.PrimitiveEvent(robot=robot, primitive=label, phase=phase, execution_id=k, success=True)
+            ev.header.stamp = rospy.Time.from_sec(t)
+            bag.write('/primitive_events', ev, ev.header.stamp)
+        for i in range(int(duration * FPS)):
+            t = i / FPS
+            img = frame(t, rng)
+            m = Image(height=240, width=320, encoding='rgb8', step=960, data=img.tobytes())
+            m.header.stamp = rospy.Time.from_sec(t)
+            m.header.seq = i
+            bag.write(camera, m, m.header.stamp)
+
+
+@pytest.fixture(scope='module')
+def bag(tmp_path_factory):
+    p = str(tmp_path_factory.mktemp('bag') / 'synthetic.bag')
+    write_bag(p)
+    return p
+
+
+def run(*args):
+    return subprocess.run([TOOL, *args, '--quiet'], capture_output=True, text=True, timeout=120)
+
+
+def labels(folder):
+    with open(os.path.join(folder, 'labels.csv')) as f:
+        rows = [line.strip().split(',') for line in f][1:]
+    return rows
+
+
+def same_tree(a, b):
+    ca = sorted(os.path.relpath(os.path.join(d, f), a) for d, _, fs in os.walk(a) for f in fs)
+    cb = sorted(os.path.relpath(os.path.join(d, f), b) for d, _, fs in os.walk(b) for f in fs)
+    assert ca == cb
+    _, mismatch, errors = filecmp.cmpfiles(a, b, ca, shallow=False)
+    assert mismatch == [] and errors == []
+
+
+def test_oracle_segmentation_labels_every_execution_and_is_byte_identical(bag, tmp_path):
+    a, b = str(tmp_path / 'a'), str(tmp_path / 'b')
+    for out in (a, b):
+        r = run('--bag', bag, '--out', out, '--segmentation', 'oracle')
+        assert r.returncode == 0, r.stderr
+    rows = labels(a)
+    assert [r[1] for r in rows] == ['hit', 'hug', 'hit']
+    assert [r[0] for r in rows] == ['hit_000.yaml', 'hug_000.yaml', 'hit_001.yaml']
+    assert os.path.exists(os.path.join(a, 'sequences', 'hug_000.yaml'))
+    assert 'missed: 0' in open(os.path.join(a, 'extraction.yaml')).read()
+    same_tree(a, b)
+
+
+def test_motion_segmentation_finds_the_gestures(bag, tmp_path):
+    out = str(tmp_path / 'm')
+    r = run('--bag', bag, '--out', out, '--segmentation', 'motion')
+    assert r.returncode == 0, r.stderr
+    rows = labels(out)
+    assert sorted(r[1] for r in rows) == ['hit', 'hit', 'hug'], r.stdout
+    csv = open(os.path.join(out, 'extraction.csv')).read()
+    assert csv.count(',found') == 3
+
+
+def test_missing_bag_is_a_clear_error(tmp_path):
+    r = run('--bag', str(tmp_path / 'none.bag'), '--out', str(tmp_path / 'o'))
+    assert r.returncode != 0
+    assert 'none.bag: no such bag' in r.stderr
+
+
+def test_wrong_camera_topic_names_the_topics_there_are(bag, tmp_path):
+    r = run('--bag', bag, '--out', str(tmp_path / 'o'), '--camera', '/demonstrator/camera/image_raw')
+    assert r.returncode != 0
+    assert 'no topic /demonstrator/camera/image_raw' in r.stderr
+    assert '/learner/camera/image_raw' in r.stderr
+
+
+def test_wrong_performer_is_a_clear_error(bag, tmp_path):
+    r = run('--bag', bag, '--out', str(tmp_path / 'o'), '--performer', 'nobody')
+    assert r.returncode != 0
+    assert "robot 'nobody'" in r.stderr
+
+
+def test_bad_arguments_exit_2(tmp_path):
+    r = run('--out', str(tmp_path / 'o'))
+    assert r.returncode == 2
+    r = run('--bag', 'x.bag', '--out', str(tmp_path / 'o'), '--segmentation', 'magic')
+    assert r.returncode == 2 and 'motion or oracle' in r.stderr
