@@ -59,6 +59,7 @@ set(GL_PYTHON_SCRIPTS
   scripts/generate_nao_urdf
   scripts/make_digits_dataset
   scripts/perform_gestures
+  scripts/playback_monitor
   scripts/train_nao_detector
   test/rostest/test_closed_loop.py)
 include(cmake/learning.cmake)
