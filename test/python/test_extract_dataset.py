@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-TOOL = os.path.join(ROOT, '.ws', 'devel', 'lib', 'gesture_learning', 'extract_dataset')
+TOOL = os.path.join(os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws')), 'devel', 'lib', 'gesture_learning', 'extract_dataset')
 rosbag = pytest.importorskip('rosbag')
 rospy = pytest.importorskip('rospy')
 msgs = pytest.importorskip('gesture_learning.msg')
