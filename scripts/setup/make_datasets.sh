@@ -43,6 +43,9 @@ for spec in "${SPECS[@]}"; do
   "$BIN/extract_dataset" --bag "$bag" --out "$dir" --segmentation "$SEGMENTATION" \
     --camera "/$observer/camera/image_raw" --performer "$performer"
   t2=$(date +%s)
+  # A loaded machine makes the recorder (another process) fall behind and drop messages: say so, loudly.
+  missing=$(sed -n 's/^images_missing: *//p' "$dir/extraction.yaml")
+  [ "${missing:-0}" = 0 ] || echo "[datasets] WARNING $name: $missing images missing from the recording (the recorder fell behind: machine loaded?)"
   "$BIN/dtw_baseline" "$dir" --quiet | tee "$dir/dtw_baseline.txt"
   t3=$(date +%s)
   echo "[datasets] $name: record $((t1 - t0)) s, extract $((t2 - t1)) s, dtw $((t3 - t2)) s; $(du -sh "$dir" | cut -f1) in $dir"

@@ -3,6 +3,7 @@
 The order is shuffled per round from the seed, so classes interleave in the recording; every execution gets its own
 perturbation seed (thesis: uniform +-2 cm per waypoint coordinate)."""
 import random
+import time
 
 import actionlib
 import rospy
@@ -66,4 +67,7 @@ def run():
         rospy.sleep(pause)
     rospy.loginfo(f'performer: done, {len(order)} executions, {failures} failed')
     if p.get('shutdown_when_done', True):
+        # The recorder is another process and may lag behind (a loaded machine): give it wall time to write the
+        # last images and events before the launch shuts down, or the last executions lose their ENDED events.
+        time.sleep(float(p.get('drain_s', 3.0)))
         rospy.signal_shutdown('all gestures performed')
