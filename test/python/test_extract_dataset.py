@@ -129,3 +129,23 @@ def test_bad_arguments_exit_2(tmp_path):
     assert r.returncode == 2
     r = run('--bag', 'x.bag', '--out', str(tmp_path / 'o'), '--segmentation', 'magic')
     assert r.returncode == 2 and 'motion or oracle' in r.stderr
+
+
+def test_video_with_a_segments_csv(tmp_path):
+    cv2 = pytest.importorskip('cv2')
+    video, segments = str(tmp_path / 'v.avi'), str(tmp_path / 'v.csv')
+    rng = np.random.default_rng(7)
+    w = cv2.VideoWriter(video, cv2.VideoWriter_fourcc(*'MJPG'), FPS, (320, 240))
+    for i in range(int(9 * FPS)):
+        w.write(cv2.cvtColor(frame(i / FPS, rng), cv2.COLOR_RGB2BGR))
+    w.release()
+    with open(segments, 'w') as f:
+        f.write('start,end,label\n' + ''.join(f'{s},{e},{label}\n' for label, s, e in EXECUTIONS))
+    out = str(tmp_path / 'o')
+    r = run('--video', video, '--segments', segments, '--out', out, '--segmentation', 'oracle')
+    assert r.returncode == 0, r.stderr
+    assert [row[1] for row in labels(out)] == ['hit', 'hug', 'hit']
+    with open(segments, 'w') as f:
+        f.write('begin,stop\n1,2\n')
+    r = run('--video', video, '--segments', segments, '--out', out)
+    assert r.returncode == 1 and 'header start,end,label' in r.stderr
