@@ -34,6 +34,10 @@ objective:
   # the classes a detector's objective separates (Fisher ratio of its output, positive classes vs the rest):
   # mixed = detectors 0..K-1 one class each, then seeded random halves; one_vs_rest; random_halves. default mixed
   targets: mixed
+  # fraction of the training rows (per class, seeded, at least 2 each) a detector's objective is measured on, its
+  # own subsample per detector (bagging): with 2-4 classes the detectors share dichotomies and, on all rows,
+  # evolve into copies of each other; 1 = all rows (no bagging); unitless in (0, 1]; default 1.0
+  sample_fraction: 1.0
 
 classifier:               # multi-layer perceptron over the detector outputs: OpenCV ANN_MLP trained with RPROP
   hidden_layers: [32]     # hidden layer sizes; neurons; default [32] (thesis 300-300 overfits 20-80 examples/class)

@@ -137,6 +137,26 @@ def test_cppns_grow_and_objective_improves(tmp_path):
     assert bk['detectors'][0]['archive_size'] > 0
 
 
+
+def test_objective_subsample_is_stratified_seeded_and_per_detector(tmp_path):
+    y = np.array([0] * 10 + [1] * 6)
+    assert bank.objective_rows(y, 1.0, 3, 0) is None                     # default: every row
+    r0 = bank.objective_rows(y, 0.5, 3, 0)
+    assert r0 == bank.objective_rows(y, 0.5, 3, 0)                        # seeded
+    assert r0 != bank.objective_rows(y, 0.5, 3, 1)                        # each detector its own view
+    assert np.bincount(y[r0]).tolist() == [5, 3]                          # stratified
+    assert np.bincount(y[bank.objective_rows(y, 0.01, 3, 0)]).tolist() == [2, 2]   # at least 2 per class
+    # the objective really is measured on the subsample: its champions differ from the all-rows run's
+    s_all = small_settings(tmp_path, bank={'detectors': 2, 'generations': 4})
+    s_sub = small_settings(tmp_path, bank={'detectors': 2, 'generations': 4}, objective={'sample_fraction': 0.3})
+    mats, yy = toy_data()
+    X = preprocessing.preprocess_all(mats, 6, s_all['preprocessing'])
+    a = bank.evolve_bank(X, yy, s_all, seed=5, progress=False)['detectors']
+    b = bank.evolve_bank(X, yy, s_sub, seed=5, progress=False)['detectors']
+    assert [d['objective'] for d in a] != [d['objective'] for d in b]
+    with pytest.raises(bank.SettingsError, match='objective.sample_fraction'):
+        small_settings(tmp_path, objective={'sample_fraction': 0})
+
 def _evolve_to_files(tmp_path, name, settings, workers=1, scheduler=None, stop=None, ckpt=None):
     mats, y = toy_data(classes=3, n_per_class=8)
     X = preprocessing.preprocess_all(mats, 6, settings['preprocessing'])

@@ -27,7 +27,7 @@ DEFAULTS = {
              'descriptor_examples': 120},
     'novelty': {'k': 15, 'archive_threshold': 0.05, 'lower_after': 5, 'lower_factor': 0.95, 'raise_above': 4,
                 'raise_factor': 1.2, 'archive_max_size': 300, 'objective_mix': 0.8},
-    'objective': {'targets': 'mixed'},
+    'objective': {'targets': 'mixed', 'sample_fraction': 1.0},
     'classifier': {'hidden_layers': [32], 'max_iterations': 300, 'epsilon': 1e-6, 'rprop_dw0': 0.1,
                    'curve_every': 10, 'alpha': 1.0, 'beta': 1.0, 'validation_folds': 3},
 }
@@ -92,6 +92,7 @@ def validate(s: Dict, source: str) -> None:
     need(int(nov['k']) >= 1, 'novelty.k', 'must be >= 1')
     need(0 <= float(nov['objective_mix']) <= 1, 'novelty.objective_mix', 'must be in [0, 1]')
     need(s['objective']['targets'] in TARGETS, 'objective.targets', f'must be one of {TARGETS}')
+    need(0 < float(s['objective']['sample_fraction']) <= 1, 'objective.sample_fraction', 'must be in (0, 1]')
     cl = s['classifier']
     need(isinstance(cl['hidden_layers'], list) and all(isinstance(h, int) and h > 0 for h in cl['hidden_layers']),
          'classifier.hidden_layers', 'must be a list of positive integers (may be empty)')
@@ -111,6 +112,24 @@ def positive_classes(n_classes: int, detector_id: int, run_seed: int, targets: s
         return [detector_id % n_classes]
     rng = np.random.default_rng([int(run_seed), int(detector_id), 2])
     return sorted(int(c) for c in rng.choice(n_classes, size=n_classes // 2, replace=False))
+
+
+def objective_rows(y: np.ndarray, fraction: float, run_seed: int, detector_id: int) -> Optional[List[int]]:
+    """The training rows a detector's objective is measured on: a seeded, stratified subsample (without
+    replacement, at least 2 rows per class) of the given fraction, its own for every detector, or None (all rows)
+    for fraction 1. Why: with few classes every detector gets the same dichotomy (with 2 classes exactly the
+    same), and on all rows their evolutions converge to copies of one detector; subsampling (bagging) makes each
+    detector fit its own view of the data, so the bank keeps more information for the classifier."""
+    if float(fraction) >= 1.0:
+        return None
+    y = np.asarray(y)
+    rng = np.random.default_rng([int(run_seed), int(detector_id), 3])
+    rows = []
+    for c in np.unique(y):
+        members = np.flatnonzero(y == c)
+        take = min(len(members), max(2, int(round(float(fraction) * len(members)))))
+        rows.extend(int(r) for r in rng.choice(members, size=take, replace=False))
+    return sorted(rows)
 
 
 def descriptor_rows(y: np.ndarray, m: int, run_seed: int) -> np.ndarray:
@@ -150,6 +169,7 @@ def evolve_bank(X: np.ndarray, y: np.ndarray, settings: Dict, seed: int, workers
     for d in range(int(settings['bank']['detectors'])):
         spec = {'detector_id': d, 'seed': detector_seed(seed, d),
                 'positive_classes': positive_classes(n_classes, d, seed, settings['objective']['targets']),
+                'objective_rows': objective_rows(y, float(settings['objective']['sample_fraction']), seed, d),
                 'checkpoint_dir': checkpoint_dir}
         if stop_after_generation and d in stop_after_generation:
             spec['stop_after_generation'] = stop_after_generation[d]

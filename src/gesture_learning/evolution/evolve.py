@@ -86,6 +86,8 @@ def task_digest(shared: Dict, spec: Dict) -> str:
     h.update(json.dumps(shared['settings'], sort_keys=True).encode())
     h.update(shared['neat_ini'].encode())
     h.update(json.dumps([spec['detector_id'], spec['seed'], spec['positive_classes']]).encode())
+    if spec.get('objective_rows') is not None:
+        h.update(json.dumps(spec['objective_rows']).encode())
     return h.hexdigest()
 
 
@@ -130,6 +132,9 @@ def _evolve(shared: Dict, spec: Dict, rng: random.Random) -> Dict:
     y = np.asarray(shared['y'], dtype=np.int64)
     rows = np.asarray(shared['descriptor_rows'], dtype=np.int64)
     positive = np.isin(y, spec['positive_classes'])
+    # the objective's rows (objective.sample_fraction, bank.objective_rows); novelty always sees the descriptor rows
+    orows = np.arange(len(y)) if spec.get('objective_rows') is None else np.asarray(spec['objective_rows'],
+                                                                                    dtype=np.int64)
     digest = task_digest(shared, spec)
     ckpt_dir = spec.get('checkpoint_dir')
     ckpt_path = result_path = None
@@ -165,7 +170,7 @@ def _evolve(shared: Dict, spec: Dict, rng: random.Random) -> Dict:
         Y = cppn.detector_outputs(W, b, X)                 # (n_train, pop)
         descriptors = Y[rows].T                            # (pop, n_descriptor)
         novelty = novelty_scores(descriptors, archive.array(descriptors.shape[1]), int(nov['k']))
-        objective = fisher_separation(Y, positive)
+        objective = fisher_separation(Y[orows], positive[orows])
         top = float(novelty.max())
         fitness = (1.0 - mix) * (novelty / top if top > 0 else novelty) + mix * objective
         for g, f in zip(genomes, fitness):
