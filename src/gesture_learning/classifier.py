@@ -12,6 +12,8 @@ import numpy as np
 import yaml
 from scipy.optimize import minimize_scalar
 
+from gesture_learning import model_files
+
 CLASSIFIER_FORMAT = 'gesture_learning/classifier'
 
 
@@ -163,26 +165,12 @@ def to_yaml(model: Dict) -> str:
 
 
 def write(path: str, model: Dict) -> None:
-    tmp = path + '.tmp'
-    with open(tmp, 'w') as f:
-        f.write(to_yaml(model))
-    import os
-    os.replace(tmp, path)
+    model_files.write_atomically(path, to_yaml(model))
 
 
 def read(path: str) -> Dict:
     """Reads classifier.yaml, refusing other formats/versions with the file and field named."""
-    try:
-        with open(path) as f:
-            m = yaml.safe_load(f)
-    except OSError as e:
-        raise ValueError(f'{path}: cannot open: {e.strerror}') from None
-    except yaml.YAMLError as e:
-        raise ValueError(f'{path}: not valid YAML: {e}') from None
-    if not isinstance(m, dict) or m.get('format') != CLASSIFIER_FORMAT:
-        raise ValueError(f"{path}: field 'format' is not '{CLASSIFIER_FORMAT}'")
-    if m.get('version') != 1:
-        raise ValueError(f"{path}: field 'version' is {m.get('version')!r}, this reader knows version 1")
+    m = model_files.read_versioned(path, CLASSIFIER_FORMAT)
     for field in ('class_names', 'inputs', 'input_scale', 'layers', 'output_scale', 'probabilities'):
         if field not in m:
             raise ValueError(f"{path}: field '{field}' is missing")

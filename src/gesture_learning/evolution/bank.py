@@ -11,7 +11,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 import yaml
 
-from .. import preprocessing
+from .. import model_files, preprocessing
 from . import cppn
 from .evolve import detector_seed, evolve_detector, make_neat_config
 
@@ -222,26 +222,12 @@ def bank_to_yaml(bank: Dict, settings: Dict, class_names: Sequence[str]) -> str:
 
 
 def write_bank(path: str, bank: Dict, settings: Dict, class_names: Sequence[str]) -> None:
-    text = bank_to_yaml(bank, settings, class_names)
-    tmp = path + '.tmp'
-    with open(tmp, 'w') as f:
-        f.write(text)
-    os.replace(tmp, path)
+    model_files.write_atomically(path, bank_to_yaml(bank, settings, class_names))
 
 
 def read_bank(path: str) -> Dict:
     """Reads detectors.yaml; returns {'size', 'preprocessing', 'W' (D, S*S), 'b' (D,), 'doc'}."""
-    try:
-        with open(path) as f:
-            doc = yaml.safe_load(f)
-    except OSError as e:
-        raise ValueError(f'{path}: cannot open: {e.strerror}') from None
-    except yaml.YAMLError as e:
-        raise ValueError(f'{path}: not valid YAML: {e}') from None
-    if not isinstance(doc, dict) or doc.get('format') != DETECTORS_FORMAT:
-        raise ValueError(f"{path}: field 'format' is not '{DETECTORS_FORMAT}'")
-    if doc.get('version') != 1:
-        raise ValueError(f"{path}: field 'version' is {doc.get('version')!r}, this reader knows version 1")
+    doc = model_files.read_versioned(path, DETECTORS_FORMAT)
     S = doc.get('substrate_size')
     if not isinstance(S, int) or S < 1:
         raise ValueError(f"{path}: field 'substrate_size' must be a positive integer")
