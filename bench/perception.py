@@ -73,7 +73,9 @@ def main():
                   f' LED right in {100 * det["led_correct_lit_fraction"]:.1f} % of {det["lit_frames"]} lit frames, '
                   f'{sim_ms:.2f} ms CPU/frame', flush=True)
             seqs, seed = [], 700
-            gestures = ['hit', 'hug'] if a.quick else ['hit', 'hug', 'wave', 'raise_both', 'clap', 'point_left']
+            # every gesture the demonstrator can show; the first six keep the seeds (701-718) of earlier reports
+            gestures = ['hit', 'hug'] if a.quick else ['hit', 'hug', 'wave', 'raise_both', 'clap', 'point_left',
+                                                       'raise_left', 'raise_right', 'point_right', 'beckon', 'stop_sign']
             for g in gestures:
                 for d in [0.8, 1.1, 1.5]:
                     seed += 1

@@ -38,6 +38,7 @@ motion:
   colour: true              # MOG2 on colour (true) or grey (false, cheaper, blind to equal-brightness colour changes). Default true
   background_refresh: 10    # frames between read-outs of the background image used by the ghost test. Default 10
   energy_opening: 0.2       # head heights (>= 5 px); extra opening of the mask the motion energy counts, 0 = off. Default 0.2
+  own_robot: ""              # the robot whose camera this is; its own primitives freeze the background ("" = unknown; the launch files set it). Default ""
   camera_motion_fraction: 0.35  # fraction of the whole image; more foreground than this = the camera moved: the background starts over. Default 0.35
 
 limbs:
@@ -57,14 +58,15 @@ limbs:
 segmenter:
   mode: motion              # motion | oracle (simulator PrimitiveEvents on `primitive_events`, ablation only). Default motion
   oracle_robot: ""          # oracle: robot whose primitives count, "" = any. Default ""
-  # 0.013 / 0.010 instead of the code defaults (recognition, 2026-12-13): on simulator recordings stop_sign (arm
-  # straight at the camera, foreshortened) peaks at 0.014-0.024 window-averaged energy and 0.02 missed 7 of 20; the
-  # still robot stays below 0.009 (480 idle frames), so 0.013 keeps a 1.4x margin. docs/RECOGNITION.md, Datasets.
-  start_threshold: 0.013    # motion energy (moving fraction of the subject region) that starts a gesture. Default 0.02
-  stop_threshold: 0.010     # motion energy below which the subject is still (hysteresis, <= start). Default 0.012
-  energy_window_s: 0.3      # s; motion energy is averaged over this window (a trembling or jittered view flickers). Default 0.3
+  # Chosen on 33 simulator sequences (11 gestures x 3 distances, seeds 901-933, not the benchmark's seeds):
+  # start and end within 0.3 s in 97 %; the mean over the window with a 0.5 s pause gave 67 % (flicker after the
+  # gesture at 1.5 m kept it open). docs/PERCEPTION.md, Segmentation.
+  start_threshold: 0.02     # motion energy (moving fraction of the subject region) that starts a gesture. Default 0.02
+  stop_threshold: 0.010     # motion energy below which the subject is still (hysteresis, <= start). Default 0.010
+  energy_window_s: 0.3      # s; motion energy is summarised over this window (a trembling or jittered view flickers). Default 0.3
+  energy_statistic: median  # median | mean of the window; the median ignores flicker bursts shorter than half the window. Default median
   min_gesture_s: 0.4        # s; shorter motions are not gestures. Default 0.4
-  min_pause_s: 0.5          # s of stillness that end a gesture. Default 0.5
+  min_pause_s: 0.03         # s of stillness that end a gesture: one frame at 30 Hz in which the window's median is still (a pose held mid-gesture stays foreground, so is not still). Default 0.03
   max_gesture_s: 20.0       # s; a segment is closed after this long in any case. Default 20
 
 feedback_light:

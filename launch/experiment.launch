@@ -44,11 +44,15 @@
 
   <!-- the learner: sees the demonstrator, recognises its gesture, reacts, learns -->
   <group ns="learner">
+    <!-- its own primitives (and, for segmentation:=oracle, the other's) -->
+    <remap from="primitive_events" to="/primitive_events"/>
     <include file="$(find gesture_learning)/launch/perception.launch">
       <arg name="manager" value="/$(arg manager)"/>
       <arg name="detector_file" value="$(arg models)/nao_detector.yaml"/>
       <arg name="segmenter_mode" value="$(arg segmentation)"/>
+      <arg name="own_robot" value="learner"/>
     </include>
+    <param name="perception/segmenter/oracle_robot" value="demonstrator"/>  <!-- segmentation:=oracle: the other's primitives -->
     <node pkg="nodelet" type="nodelet" name="recognition" args="load gesture_learning/Recognition /$(arg manager)" output="screen">
       <rosparam command="load" file="$(find gesture_learning)/config/recognition.yaml"/>
       <param name="nodelet/detectors_file" value="$(arg models)/$(arg gesture_set)/detectors.yaml"/>
@@ -68,11 +72,15 @@
 
   <!-- the demonstrator: shows gestures, sees the learner's reaction, lights green or red -->
   <group ns="demonstrator">
+    <!-- its own primitives (and, for segmentation:=oracle, the other's) -->
+    <remap from="primitive_events" to="/primitive_events"/>
     <include file="$(find gesture_learning)/launch/perception.launch">
       <arg name="manager" value="/$(arg demonstrator_manager)"/>
       <arg name="detector_file" value="$(arg models)/nao_detector.yaml"/>
       <arg name="segmenter_mode" value="$(arg segmentation)"/>
+      <arg name="own_robot" value="demonstrator"/>
     </include>
+    <param name="perception/segmenter/oracle_robot" value="learner"/>  <!-- segmentation:=oracle: the other's primitives -->
     <node pkg="nodelet" type="nodelet" name="recognition" args="load gesture_learning/Recognition /$(arg demonstrator_manager)" output="screen">
       <rosparam command="load" file="$(find gesture_learning)/config/recognition.yaml"/>
       <param name="nodelet/detectors_file" value="$(arg models)/$(arg gesture_set)_reactions/detectors.yaml"/>

@@ -7,11 +7,14 @@
   <arg name="detector_file" default="$(find gesture_learning)/models/nao_detector.yaml"/>
   <arg name="detector_type" default="hog_svm"/>
   <arg name="segmenter_mode" default="motion"/>
+  <!-- the robot whose camera this is: its own primitives freeze the background model ("" = unknown) -->
+  <arg name="own_robot" default=""/>
   <node pkg="nodelet" type="nodelet" name="perception" args="load gesture_learning/Perception $(arg manager)">
     <rosparam command="load" file="$(arg config)"/>
     <param name="detector/hog_svm_file" value="$(arg detector_file)"/>
     <param name="detector/type" value="$(arg detector_type)"/>
     <param name="segmenter/mode" value="$(arg segmenter_mode)"/>
+    <param name="motion/own_robot" value="$(arg own_robot)"/>
     <remap from="image" to="$(arg image)"/>
   </node>
 </launch>

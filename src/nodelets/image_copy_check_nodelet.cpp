@@ -22,8 +22,9 @@ class ImageCopyCheckNodelet : public nodelet::Nodelet {
   void onInit() override {
     getPrivateNodeHandle().param("copy_images", copy_images_, false);
     stats_publisher_ = getNodeHandle().advertise<gesture_learning::CopyStats>("copy_stats", 10);
+    // the auditor exists before the first frame can arrive
+    auditor_ = std::make_unique<CopyAuditor>(getNodeHandle().resolveName("image"));
     subscriber_ = getNodeHandle().subscribe("image", 5, &ImageCopyCheckNodelet::onImage, this);
-    auditor_ = std::make_unique<CopyAuditor>(subscriber_.getTopic());
   }
 
   void onImage(const sensor_msgs::ImageConstPtr& image) {

@@ -59,13 +59,17 @@ class PerceptionNodelet : public nodelet::Nodelet {
     light_pub_ = nh.advertise<FeedbackLight>("feedback_light", 10);
     stats_pub_ = nh.advertise<CopyStats>("copy_stats", 10);
     debug_pub_ = nh.advertise<sensor_msgs::Image>("debug_image", 2);
-    image_sub_ = nh.subscribe("image", 2, &PerceptionNodelet::onImage, this);
-    if (options.segmenter.mode == "oracle")
+    // Oracle segmentation reads the ground truth; own_robot reads only its own robot's events (its own motion).
+    if (options.segmenter.mode == "oracle" || !options.motion.own_robot.empty())
       events_sub_ = nh.subscribe("primitive_events", 50, &PerceptionNodelet::onEvent, this);
-    auditor_ = std::make_unique<common::CopyAuditor>(image_sub_.getTopic());
+    // Everything onImage uses exists before the image subscription does: a simulator in the same manager
+    // publishes from its first step, and a frame can arrive before subscribe() returns.
+    const std::string image_topic = nh.resolveName("image");
+    auditor_ = std::make_unique<common::CopyAuditor>(image_topic);
     // Lockstep: a simulator in this process waits until this nodelet is done with each frame.
-    common::ImageProvenance::instance().registerConsumer(image_sub_.getTopic());
-    lockstep_topic_ = image_sub_.getTopic();
+    common::ImageProvenance::instance().registerConsumer(image_topic);
+    lockstep_topic_ = image_topic;
+    image_sub_ = nh.subscribe("image", 2, &PerceptionNodelet::onImage, this);
     NODELET_INFO("Perception: %s -> %s, detector %s, segmentation %s", image_sub_.getTopic().c_str(),
                  features_pub_.getTopic().c_str(), options.detector.type.c_str(), options.segmenter.mode.c_str());
   }

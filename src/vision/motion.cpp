@@ -20,7 +20,7 @@ void MotionExtractor::reset() {
   open_kernel_.release();
 }
 
-const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp) {
+const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool frozen) {
   if (frames_ == 0) start_stamp_ = stamp;
   if (open_kernel_.empty()) {
     auto kernel = [&](double fraction) {
@@ -31,8 +31,9 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp) {
     close_kernel_ = options_.closing_fraction > 0 ? kernel(options_.closing_fraction) : cv::Mat();
   }
   warming_up_ = stamp - start_stamp_ < options_.warmup_s;
-  const double rate = warming_up_ ? 1.0 / static_cast<double>(frames_ + 1)
-                                  : 1.0 / static_cast<double>(std::max(1, options_.history));
+  const double rate = frozen && !warming_up_ ? 0.0
+                     : warming_up_          ? 1.0 / static_cast<double>(frames_ + 1)
+                                            : 1.0 / static_cast<double>(std::max(1, options_.history));
   if (!options_.colour && image.channels() == 3) cv::cvtColor(image, grey_, cv::COLOR_BGR2GRAY);  // order irrelevant
   const cv::Mat& input = (!options_.colour && image.channels() == 3) ? grey_ : image;
   mog_->apply(input, raw_, rate);
@@ -40,7 +41,7 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp) {
   // Ego-motion: when most of the image changed at once, the camera moved, not the subject. The old background
   // no longer lies under the pixels; start over from this frame (a new warm-up, during which nothing counts as
   // motion), instead of reporting the whole room as a moving limb for the next history frames.
-  if (!warming_up_ && cv::countNonZero(raw_) > options_.camera_motion_fraction * static_cast<double>(raw_.total())) {
+  if (!warming_up_ && !frozen && cv::countNonZero(raw_) > options_.camera_motion_fraction * static_cast<double>(raw_.total())) {
     reset();
     start_stamp_ = stamp;
     mog_->apply(input, raw_, 1.0);

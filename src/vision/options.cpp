@@ -25,6 +25,8 @@ void validate(const PerceptionOptions& o) {
           "motion/camera_motion_fraction", "must be in (0, 1] (1 = never restart the background)");
   require(o.segmenter.stop_threshold <= o.segmenter.start_threshold, "segmenter/stop_threshold",
           "must be <= start_threshold (hysteresis)");
+  require(o.segmenter.energy_statistic == "median" || o.segmenter.energy_statistic == "mean",
+          "segmenter/energy_statistic", "must be median or mean");
   require(o.segmenter.mode == "motion" || o.segmenter.mode == "oracle", "segmenter/mode", "must be motion or oracle");
   require(o.light.min_lit_fraction > 0 && o.light.full_lit_fraction >= o.light.min_lit_fraction,
           "feedback_light/min_lit_fraction", "must be > 0 and <= full_lit_fraction");

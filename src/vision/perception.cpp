@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace gesture_learning::vision {
 namespace {
@@ -136,7 +137,20 @@ void Perception::reset() {
 
 void Perception::addPrimitiveEvent(const std::string& robot, const std::string& primitive, bool started,
                                    double stamp) {
-  oracle_segmenter_.addEvent(robot, primitive, started, stamp);
+  if (oracle_) oracle_segmenter_.addEvent(robot, primitive, started, stamp);
+  if (options_.motion.own_robot.empty() || robot != options_.motion.own_robot) return;
+  if (started) {
+    own_motion_.emplace_back(stamp, std::numeric_limits<double>::infinity());
+    while (own_motion_.size() > 8) own_motion_.pop_front();  // frames arrive in order; old intervals are done
+  } else if (!own_motion_.empty() && std::isinf(own_motion_.back().second)) {
+    own_motion_.back().second = stamp;
+  }
+}
+
+bool Perception::ownMotionAt(double stamp) const {
+  for (const auto& [start, end] : own_motion_)
+    if (stamp >= start && stamp <= end) return true;
+  return false;
 }
 
 PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stamp, std::uint32_t seq) {
@@ -172,7 +186,8 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
   r.times.detect = msSince(t);
   t = Clock::now();
 
-  const cv::Mat& fg = motion_.apply(options_.motion.colour ? img : grey_, stamp);
+  const bool own_motion = ownMotionAt(stamp);
+  const cv::Mat& fg = motion_.apply(options_.motion.colour ? img : grey_, stamp, own_motion);
   const cv::Rect region = motionRegion(r.subject, fg.size());
   if (region.area() > 0) {
     // At least 5 px: jitter flicker is 1-3 px wide at any distance.
@@ -198,7 +213,9 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
       if (e.phase == SegmentEvent::Phase::Started) graph_.setReference(r.subject);
     if (!r.in_gesture) graph_.clearReference();
   } else {
-    if (auto e = motion_segmenter_.update(stamp, r.motion_energy)) r.segments.push_back(*e);
+    // While the observer itself moves, what moves in its view is mostly itself (its arms, its camera): the
+    // segmenter sees stillness, so no gesture of the other robot is started (or kept open) by its own motion.
+    if (auto e = motion_segmenter_.update(stamp, own_motion ? 0.0 : r.motion_energy)) r.segments.push_back(*e);
     const bool moving = motion_segmenter_.moving();
     if (moving && !was_moving_) graph_.setReference(r.subject);  // onset = the gesture's start once confirmed
     if (!moving) graph_.clearReference();

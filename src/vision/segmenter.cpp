@@ -1,5 +1,7 @@
 #include "gesture_learning/vision/segmenter.h"
 
+#include <algorithm>
+
 namespace gesture_learning::vision {
 
 MotionSegmenter::MotionSegmenter(SegmenterOptions options) : options_(std::move(options)) {}
@@ -14,16 +16,25 @@ void MotionSegmenter::reset() {
 
 std::optional<SegmentEvent> MotionSegmenter::update(double stamp, double raw_energy) {
   const SegmenterOptions& o = options_;
-  // Mean over the window. Its delay (about half the window) is taken out of the reported onset; the end is not
-  // backdated: a motion ending in a slow return to rest keeps moving a little after the mean falls below the low
-  // threshold, which the window's lag roughly makes up for.
+  // Median (or mean) over the window. Its delay (about half the window) is taken out of the reported onset; the
+  // end is not backdated: a motion ending in a slow return to rest keeps moving a little after the statistic falls
+  // below the low threshold, which the window's lag roughly makes up for.
   window_.emplace_back(stamp, raw_energy);
   window_sum_ += raw_energy;
   while (window_.size() > 1 && window_.front().first <= stamp - o.energy_window_s) {
     window_sum_ -= window_.front().second;
     window_.pop_front();
   }
-  const double energy = window_sum_ / window_.size();
+  double energy = window_sum_ / window_.size();
+  if (o.energy_statistic == "median" && window_.size() > 2) {
+    // A handful of values (0.3 s at 30 Hz): a copy and nth_element cost less than keeping an order statistic tree.
+    sorted_.clear();
+    for (const auto& v : window_) sorted_.push_back(v.second);
+    const std::size_t mid = sorted_.size() / 2;
+    std::nth_element(sorted_.begin(), sorted_.begin() + mid, sorted_.end());
+    energy = sorted_[mid];
+    if (sorted_.size() % 2 == 0) energy = 0.5 * (energy + *std::max_element(sorted_.begin(), sorted_.begin() + mid));
+  }
   const double delay = window_.size() > 1 ? 0.5 * (stamp - window_.front().first) : 0.0;
   auto event = [&](SegmentEvent::Phase phase, double end, std::uint32_t frames) {
     SegmentEvent e;

@@ -143,24 +143,69 @@ TEST(Segmenter, HysteresisAndMinimumDurations) {
   EXPECT_EQ(events[3].id, 2u);
 }
 
-TEST(Segmenter, TheAveragingWindowEndsAGestureDespiteFlicker) {
+TEST(Segmenter, TheWindowEndsAGestureDespiteFlicker) {
   // After the gesture the view flickers (camera jitter, a trembling robot): single frames above the low threshold.
   auto energy = [](int i) { return i >= 30 && i < 90 ? 0.1 : (i % 4 == 0 ? 0.03 : 0.0); };
-  for (double window : {0.0, 0.3}) {
-    SegmenterOptions o;
-    o.energy_window_s = window;
-    MotionSegmenter s(o);
-    int ended = 0;
-    double end = 0;
-    for (int i = 0; i < 200; ++i)
-      if (auto e = s.update(i / 30.0, energy(i)); e && e->phase == SegmentEvent::Phase::Ended) ++ended, end = e->end;
-    if (window == 0.0) {
-      EXPECT_EQ(ended, 0) << "without averaging the flicker keeps the gesture open";
-    } else {
-      EXPECT_EQ(ended, 1);
-      EXPECT_NEAR(end, 3.0, 0.3);  // the window lags an abrupt stop by up to its length; 0.3 s is the target
+  for (const char* statistic : {"mean", "median"}) {
+    for (double window : {0.0, 0.3}) {
+      SegmenterOptions o;
+      o.energy_window_s = window;
+      o.energy_statistic = statistic;
+      o.min_pause_s = 0.5;  // the mean needs the long pause: its level sinks below the low threshold only slowly
+      o.stop_threshold = 0.012;  // the flicker's mean is 0.0075: below this threshold, near the default 0.010
+      MotionSegmenter s(o);
+      int ended = 0;
+      double end = 0;
+      for (int i = 0; i < 200; ++i)
+        if (auto e = s.update(i / 30.0, energy(i)); e && e->phase == SegmentEvent::Phase::Ended) ++ended, end = e->end;
+      if (window == 0.0) {
+        EXPECT_EQ(ended, 0) << statistic << ": without a window the flicker keeps the gesture open";
+      } else {
+        EXPECT_EQ(ended, 1) << statistic;
+        EXPECT_NEAR(end, 3.0, 0.3) << statistic;  // the window lags an abrupt stop by up to its length
+      }
     }
   }
+}
+
+TEST(Segmenter, TheMedianIgnoresFlickerBurstsThatTheMeanCounts) {
+  // Two-frame bursts in every six frames after the gesture, as camera jitter gives at 1.5 m: the window's mean
+  // stays at 0.017, above the low threshold, so the mean keeps the gesture open; the median is 0.
+  auto energy = [](int i) { return i >= 30 && i < 90 ? 0.1 : (i % 6 < 2 ? 0.05 : 0.0); };
+  for (const char* statistic : {"mean", "median"}) {
+    SegmenterOptions o;
+    o.energy_statistic = statistic;
+    MotionSegmenter s(o);
+    std::vector<SegmentEvent> ended;
+    for (int i = 0; i < 200; ++i)
+      if (auto e = s.update(i / 30.0, energy(i)); e && e->phase == SegmentEvent::Phase::Ended) ended.push_back(*e);
+    if (std::string(statistic) == "mean") {
+      EXPECT_TRUE(ended.empty()) << "the mean counts the bursts";
+    } else {
+      ASSERT_EQ(ended.size(), 1u);
+      EXPECT_NEAR(ended[0].start, 1.0, 0.1);
+      EXPECT_NEAR(ended[0].end, 3.0, 0.3);  // the window's lag (half of it) plus a burst
+      // decided soon after the motion stopped: the reaction of a robot waiting for the segment can start at once
+      EXPECT_LT(ended[0].stamp - 3.0, 0.35);
+    }
+  }
+}
+
+TEST(Segmenter, APoseHeldMidGestureDoesNotEndIt) {
+  // Background subtraction keeps a held, raised arm foreground: the energy dips while it is held, but stays above
+  // the low threshold, so the short pause of the defaults does not split the gesture.
+  auto energy = [](double t) {
+    if (t >= 1.0 && t < 1.5) return 0.08;  // raising
+    if (t >= 1.5 && t < 2.3) return 0.04;  // held
+    if (t >= 2.3 && t < 2.8) return 0.08;  // lowering back to rest
+    return 0.0;
+  };
+  MotionSegmenter s{SegmenterOptions{}};
+  std::vector<SegmentEvent> ended;
+  for (int i = 0; i < 4 * 30; ++i)
+    if (auto e = s.update(i / 30.0, energy(i / 30.0)); e && e->phase == SegmentEvent::Phase::Ended) ended.push_back(*e);
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_NEAR(ended[0].end, 2.8, 0.2);
 }
 
 TEST(Segmenter, OracleFollowsGroundTruthEventsOfItsRobot) {
@@ -177,6 +222,27 @@ TEST(Segmenter, OracleFollowsGroundTruthEventsOfItsRobot) {
   EXPECT_DOUBLE_EQ(events[0].start, 1.0);
   EXPECT_DOUBLE_EQ(events[1].end, 2.0);
   EXPECT_NEAR(events[1].frames, 30, 1);
+}
+
+TEST(Segmentation, NoGestureIsFoundWhileTheObserverItselfMoves) {
+  // The same gesture twice; during the first the observer executes a primitive of its own (its own events).
+  // Only the second is a gesture of the other robot.
+  SyntheticScene scene;
+  PerceptionOptions o;
+  o.motion.own_robot = "me";
+  TruthPipeline p(o);
+  p.perception->addPrimitiveEvent("me", "block", true, 1.3);
+  p.perception->addPrimitiveEvent("me", "block", false, 3.3);
+  const FigurePose rest = restPose(160, 150, 28);
+  const std::vector<Shown> shown = {{0, 1.5, 3.0}, {0, 4.5, 6.0}};
+  std::vector<SegmentEvent> ended;
+  playSequence(rest, shown, 7.5, [&](int i, const FigurePose& pose, double t) {
+    for (const auto& e : p.step(scene, pose, t, i).segments)
+      if (e.phase == SegmentEvent::Phase::Ended) ended.push_back(e);
+  });
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_NEAR(ended[0].start, 4.5, 0.3);
+  EXPECT_NEAR(ended[0].end, 6.0, 0.3);
 }
 
 TEST(Segmentation, GesturesWithPausesAreFoundWithin300ms) {

@@ -79,6 +79,50 @@ TEST(Motion, StillSceneHasNoForegroundAndAMovedArmHas) {
   EXPECT_GT(cv::countNonZero(fg), 0.5 * FigureProportions::kArmThickness * 30 * 2.1 * 30);
 }
 
+TEST(Motion, AFrozenBackgroundKeepsTheObserverSeeingThroughItsOwnMotion) {
+  // The observer's own arm sweeps through most of its view (more than camera_motion_fraction) and leaves again.
+  // Learning: the background restarts when the arm comes and again when it goes (ego-motion rule), so the
+  // observer is blind (warming up) just when the other robot starts to react. Frozen (the observer knows it is
+  // moving): no restart, and the view is clean and usable the moment the arm has gone.
+  SyntheticScene scene;
+  const FigurePose rest = restPose(160, 140, 30);
+  for (bool frozen : {false, true}) {
+    MotionExtractor m(MotionOptions{});
+    int i = 0;
+    for (; i < 45; ++i) m.apply(scene.render(rest, i), i / kFps);
+    for (; i < 75; ++i) {  // 1 s with the observer's arm over 60 % of the image
+      cv::Mat frame = scene.render(rest, i);
+      cv::rectangle(frame, cv::Rect(0, 0, frame.cols, frame.rows * 6 / 10), cv::Scalar(40, 40, 160), cv::FILLED);
+      m.apply(frame, i / kFps, frozen);
+    }
+    for (; i < 80; ++i) m.apply(scene.render(rest, i), i / kFps);  // the arm has gone
+    const int left = cv::countNonZero(m.foreground());
+    EXPECT_EQ(left, 0) << (frozen ? "frozen" : "learning");
+    if (frozen) {
+      EXPECT_EQ(m.cameraMotions(), 0);
+      EXPECT_FALSE(m.warmingUp()) << "a frozen background must stay usable";
+    } else {
+      EXPECT_EQ(m.cameraMotions(), 2);
+      EXPECT_TRUE(m.warmingUp()) << "expected the learning model to be blind after the restart";
+    }
+  }
+}
+
+TEST(Perception, OwnMotionComesFromTheObserversOwnPrimitivesOnly) {
+  PerceptionOptions o;
+  o.detector.type = "haar";
+  o.motion.own_robot = "demonstrator";
+  Perception p(o);
+  p.addPrimitiveEvent("learner", "block", true, 1.0);   // the other robot: not own motion
+  p.addPrimitiveEvent("demonstrator", "hit", true, 2.0);
+  EXPECT_FALSE(p.ownMotionAt(1.5));
+  EXPECT_TRUE(p.ownMotionAt(2.5));                        // open until its end arrives
+  p.addPrimitiveEvent("learner", "block", false, 3.0);
+  p.addPrimitiveEvent("demonstrator", "hit", false, 4.0);
+  EXPECT_TRUE(p.ownMotionAt(3.9));
+  EXPECT_FALSE(p.ownMotionAt(4.1));
+}
+
 struct LimbCase {
   double shoulder_angle, elbow_bend, head;
 };

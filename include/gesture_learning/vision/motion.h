@@ -15,7 +15,8 @@ class MotionExtractor {
   // Updates the background model with `image` (8-bit, 1 or 3 channels) taken at `stamp` seconds and returns the
   // cleaned foreground mask (CV_8UC1, 0 or 255). During warm-up the model learns fast (mean of the frames so far);
   // afterwards at 1/history per frame, so a pose held for about 0.1*history frames fades into the background.
-  const cv::Mat& apply(const cv::Mat& image, double stamp);
+  // `frozen`: the background model does not learn from this frame and is not restarted (the observer itself moves).
+  const cv::Mat& apply(const cv::Mat& image, double stamp, bool frozen = false);
   const cv::Mat& foreground() const { return foreground_; }
   bool warmingUp() const { return warming_up_; }
   // How often the background started over because the camera itself moved (ego-motion).

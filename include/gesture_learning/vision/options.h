@@ -46,6 +46,11 @@ struct MotionOptions {
                                   // flicker at edges from camera jitter is thin, a moving limb is not
   double camera_motion_fraction = 0.35;  // when this much of the whole image is foreground, the camera itself
                                          // moved (the robot stepped or turned): the background starts over
+  // The robot whose camera this is ("" = unknown). While it executes a primitive of its own (its PrimitiveEvents:
+  // what it knows of its own motor commands, not ground truth about the other robot), the background model is
+  // frozen: its own arms crossing its view, or its camera moving with it, must not be learnt into the background,
+  // nor restart it; its primitives end at their start pose, where the frozen background fits again.
+  std::string own_robot;
 };
 
 struct LimbOptions {
@@ -66,10 +71,15 @@ struct SegmenterOptions {
   std::string mode = "motion";    // "motion" or "oracle" (ground-truth PrimitiveEvents, ablation only)
   std::string oracle_robot;       // oracle: the robot whose primitives count (empty: any)
   double start_threshold = 0.02;  // motion energy that starts a gesture (fraction of the subject region)
-  double stop_threshold = 0.012;  // motion energy below which the subject is still (hysteresis)
-  double energy_window_s = 0.3;   // motion energy is averaged over this window (camera jitter flickers edges)
+  double stop_threshold = 0.010;  // motion energy below which the subject is still (hysteresis)
+  double energy_window_s = 0.3;   // motion energy is summarised over this window (camera jitter flickers edges)
+  // "median" or "mean" of the window. The median ignores flicker bursts shorter than half the window, which the
+  // mean turns into a level that keeps a finished gesture open; it lags an abrupt start or stop by half the window.
+  std::string energy_statistic = "median";
   double min_gesture_s = 0.4;     // shorter motions are not gestures
-  double min_pause_s = 0.5;       // stillness that ends a gesture
+  // Stillness that ends a gesture. Short, because the energy is background-subtraction foreground: a pose held
+  // mid-gesture stays foreground (it differs from the learnt rest pose), so only the return to rest reads as still.
+  double min_pause_s = 0.03;  // one frame at 30 Hz: the window median already says the last 0.15 s were still
   double max_gesture_s = 20.0;    // a segment is closed after this long in any case
 };
 
@@ -132,6 +142,7 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("motion/background_refresh", m.background_refresh);
   f("motion/energy_opening", m.energy_opening);
   f("motion/camera_motion_fraction", m.camera_motion_fraction);
+  f("motion/own_robot", m.own_robot);
   auto& l = o.limbs;
   f("limbs/min_area", l.min_area);
   f("limbs/touch_margin", l.touch_margin);
@@ -151,6 +162,7 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("segmenter/start_threshold", s.start_threshold);
   f("segmenter/stop_threshold", s.stop_threshold);
   f("segmenter/energy_window_s", s.energy_window_s);
+  f("segmenter/energy_statistic", s.energy_statistic);
   f("segmenter/min_gesture_s", s.min_gesture_s);
   f("segmenter/min_pause_s", s.min_pause_s);
   f("segmenter/max_gesture_s", s.max_gesture_s);

@@ -14,6 +14,7 @@
 #include <opencv2/core.hpp>
 
 #include <array>
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -67,8 +68,11 @@ class Perception {
   // image: 8-bit, 1, 3 or 4 channels (`rgb` gives the channel order of colour images); stamp in seconds.
   // Never throws on bad frames: returns ok = false with the reason.
   PerceptionResult process(const cv::Mat& image, bool rgb, double stamp, std::uint32_t seq);
-  // Oracle segmentation input (PrimitiveEvent ground truth).
+  // A PrimitiveEvent: oracle segmentation input (ground truth, ablation only) and, for options.motion.own_robot,
+  // the observer's own motion (it freezes the background model while the observer moves).
   void addPrimitiveEvent(const std::string& robot, const std::string& primitive, bool started, double stamp);
+  // Whether the observer itself was executing a primitive at `stamp` (its own events only).
+  bool ownMotionAt(double stamp) const;
   void reset();
   const PerceptionOptions& options() const { return options_; }
 
@@ -82,6 +86,7 @@ class Perception {
   OracleSegmenter oracle_segmenter_;
   FeedbackLightDetector light_;
   bool oracle_ = false, was_moving_ = false;
+  std::deque<std::pair<double, double>> own_motion_;  // [start, end] of the observer's own primitives, end = inf while open
   cv::Mat grey_, energy_mask_;
 };
 

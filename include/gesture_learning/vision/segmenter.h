@@ -44,6 +44,7 @@ class MotionSegmenter {
   std::uint32_t frames_ = 0, frames_at_last_active_ = 0, next_id_ = 1;
   std::deque<std::pair<double, double>> window_;  // (stamp, energy) of the averaging window
   double window_sum_ = 0;
+  std::vector<double> sorted_;  // scratch for the window's median
 };
 
 class OracleSegmenter {
