@@ -23,12 +23,23 @@ def run(gesture_set, seed, interactions, folder):
     name = f'{gesture_set}-seed{seed}'
     state = os.path.join(folder, f'state-{name}.json')
     t0 = time.time()
-    subprocess.run(['roslaunch', '-p', str(port), 'gesture_learning', 'experiment.launch',
-                    f'gesture_set:={gesture_set}', f'seed:={seed}', f'interactions:={interactions}',
-                    'real_time_factor:=0', f'results_dir:={folder}', f'run:={name}', f'state_file:={state}'],
-                   env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=1200)
-    with open(os.path.join(folder, name, 'summary.json')) as f:
-        summary = json.load(f)['summary']
+    try:
+        subprocess.run(['roslaunch', '-p', str(port), 'gesture_learning', 'experiment.launch',
+                        f'gesture_set:={gesture_set}', f'seed:={seed}', f'interactions:={interactions}',
+                        'real_time_factor:=0', f'results_dir:={folder}', f'run:={name}', f'state_file:={state}'],
+                       env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=60 * interactions)
+    except subprocess.TimeoutExpired:
+        pass  # counted below as a run without a report
+    try:
+        with open(os.path.join(folder, name, 'summary.json')) as f:
+            data = json.load(f)
+        summary = data['summary']
+        summary['problems'] = data.get('health', {}).get('problems', [])
+    except (OSError, ValueError, KeyError) as e:
+        print(f'[experiment] {name}: no report ({e}); counted as not learnt', flush=True)
+        summary = {'first_stable_full_mapping': None, 'green_rate': 0.0, 'recognition_accuracy': 0.0,
+                   'real_time_factor': float('nan'), 'reaction_latency_ms_median': float('nan'),
+                   'problems': [f'no report: {e}']}
     summary['wall_s'] = time.time() - t0
     return summary
 
@@ -41,7 +52,8 @@ def main():
     ap.add_argument('--within', type=int, default=10, help='learnt (and kept) within this many interactions')
     ap.add_argument('--out', default=None, help='keep the runs here (default: a temporary folder)')
     a = ap.parse_args()
-    folder = a.out or tempfile.mkdtemp(prefix='gl_bench_experiment_')
+    # absolute: roslaunch runs the monitor in ROS_HOME, where a relative folder would end up
+    folder = os.path.abspath(a.out) if a.out else tempfile.mkdtemp(prefix='gl_bench_experiment_')
     runs = []
     for seed in range(1, a.seeds + 1):
         s = run(a.set, seed, a.interactions, folder)
@@ -49,21 +61,27 @@ def main():
         runs.append(s)
         print(f'[experiment] {a.set} seed {seed}: learnt from {learnt or "never"}, greens {s["green_rate"]:.2f}, '
               f'recognition {s["recognition_accuracy"]:.2f}, RTF {s["real_time_factor"]:.2f}, '
-              f'latency {s["reaction_latency_ms_median"]:.0f} ms, {s["wall_s"]:.0f} s wall', flush=True)
+              f'latency {s["reaction_latency_ms_median"]:.0f} ms, {s["wall_s"]:.0f} s wall'
+              + (f', problems: {"; ".join(s["problems"])}' if s['problems'] else ''), flush=True)
     ok = sum(1 for s in runs if s['first_stable_full_mapping'] and s['first_stable_full_mapping'] <= a.within)
-    rtf = statistics.median(s['real_time_factor'] for s in runs)
-    latency = statistics.median(s['reaction_latency_ms_median'] for s in runs)
-    recognition = statistics.median(s['recognition_accuracy'] for s in runs)
+    def median_of(key):  # over the runs that measured it
+        values = [s[key] for s in runs if s.get(key) is not None and s[key] == s[key]]
+        return statistics.median(values) if values else float('nan')
+    rtf, latency = median_of('real_time_factor'), median_of('reaction_latency_ms_median')
+    recognition = median_of('recognition_accuracy')
     print(f'[experiment] {a.set}: learnt within {a.within} in {ok}/{len(runs)} seeds; median RTF {rtf:.2f}; '
           f'median reaction latency {latency:.0f} ms; median in-loop recognition {recognition:.2f}')
+    targets = {'two': '>= 9 of 10 seeds within 10 interactions', 'five': '>= 8 of 10 seeds within 40 interactions'}
+    # the whole-loop speed and latency are headline figures of the two-gesture experiment; other sets get their own
+    prefix = 'experiment.' if a.set == 'two' else f'experiment.{a.set}.'
     merge({
         f'experiment.{a.set}.seeds_learnt_within_{a.within}': metric(
-            ok, f'seeds of {len(runs)}', f'target >= 9 of 10 (2 gestures, 10 interactions); thesis never closed the loop',
+            ok, f'seeds of {len(runs)}', f'target {targets.get(a.set, "none set")}; thesis never closed the loop',
             first_stable_full_mapping=[s['first_stable_full_mapping'] for s in runs], interactions=a.interactions),
-        'experiment.real_time_factor': metric(
+        f'{prefix}real_time_factor': metric(
             rtf, 'simulated s per wall s (median over runs)', 'target >= 2 (whole loop, two cameras at 30 Hz, 2 cores)',
             per_run=[round(s['real_time_factor'], 3) for s in runs], gesture_set=a.set),
-        'experiment.reaction_latency_ms': metric(
+        f'{prefix}reaction_latency_ms': metric(
             latency, 'ms simulated (median of per-run medians)', 'target <= 100 ms: end of gesture to start of reaction',
             per_run=[round(s['reaction_latency_ms_median'], 1) for s in runs], gesture_set=a.set),
         f'experiment.{a.set}.in_loop_recognition_accuracy': metric(

@@ -15,6 +15,8 @@ BENCHMARKS = [
     ('evolution.py', ['--seconds', '2']),
     ('learning.py', []),
     ('experiment.py', ['--seeds', '10']),
+    # the 5-gesture loop: too long for CI (about 25 minutes)
+    ('experiment.py', ['--set', 'five', '--seeds', '10', '--interactions', '40', '--within', '40']),
 ]
 
 

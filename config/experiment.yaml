@@ -9,3 +9,6 @@ experiment:
   reaction_perception: vision      # vision | oracle | noisy:P (P = probability the reaction is seen right)
   pause_between: 1.0               # s (simulated): idle time between interactions (lets segmentation close)
 
+# Experiment monitor: what counts as trouble (reported live and in the report's Problems section).
+silence_s: 2.0                     # s (simulated) without feature graphs from a robot = its perception is silent. Default 2.0
+stall_wall_s: 30.0                 # s (wall) without feature graphs from any robot = the simulator's manager died; the run ends. Default 30

@@ -44,7 +44,8 @@ node:
   min_light_confidence: 0.5         # ignore lights seen less surely than this, 0..1, default 0.5
   feedback_timeout: 20.0            # s after the reaction ends; no light by then -> interaction dropped, default 20
   action_timeout: 60.0              # s for the reaction primitive to finish, default 60
-  ego_motion_settle: 0.5           # s after its own reaction during which new segments are its own motion, default 0.5
+  ego_motion_settle: 0.5            # s after its own reaction during which new segments are its own motion, default 0.5
+  light_settle: 0.5                 # s after the other robot's light went off (and before it came on) during which new segments are the light, default 0.5
   perturb: true                     # ask the simulator to perturb the reaction's waypoints (thesis ±2 cm), default true
   marker_frame: world               # frame of the rviz markers, default world
   table_origin: [0.0, -1.5, 1.5]    # m, where the table grid is drawn in marker_frame, default [0, -1.5, 1.5]

@@ -46,3 +46,15 @@ def test_report_files(tmp_path):
         assert f'({picture})' in text
     assert len(open(tmp_path / 'interactions.jsonl').readlines()) == 5
     assert json.load(open(tmp_path / 'summary.json'))['parameters']['seed'] == 1
+
+
+def test_report_lists_the_problems_of_the_run(tmp_path):
+    health = {'problems': ['   12.00 s  perception of demonstrator silent since 10.00 s'],
+              'invalid_classifications': {}}
+    path = write_report(str(tmp_path), RUN, EXPECTED, {'gesture_set': 'two'}, health)
+    text = open(path).read()
+    assert 'problems during the run: 1' in text and '## Problems' in text
+    assert 'perception of demonstrator silent' in text
+    assert json.load(open(tmp_path / 'summary.json'))['health'] == health
+    clean = write_report(str(tmp_path / 'clean'), RUN, EXPECTED, {'gesture_set': 'two'})
+    assert 'problems during the run: none' in open(clean).read()

@@ -66,8 +66,9 @@ class ClosedLoop(unittest.TestCase):
             self.assertTrue(seen, f'{where}: the learner recognised nothing during {it.gesture}')
             recognition = seen[0]
             # its reaction started after the recognition, and the light came after the reaction
+            # (it may start while the demonstrator settles into its rest pose, a little before the gesture's end)
             reactions = [e for e in events if e.robot == 'learner' and e.phase == PrimitiveEvent.STARTED and
-                         e.header.stamp >= it.gesture_end and e.header.stamp <= it.header.stamp]
+                         e.header.stamp >= it.gesture_start and e.header.stamp <= it.header.stamp]
             self.assertTrue(reactions, f'{where}: no reaction between the gesture and the light')
             reaction = reactions[0]
             self.assertLessEqual(recognition.header.stamp, reaction.header.stamp + rospy.Duration(0.05), where)
@@ -91,6 +92,20 @@ class ClosedLoop(unittest.TestCase):
             else:
                 self.assertLess(change, 0, f'{where}: red for {reaction.primitive} but its value rose')
         self.assertGreaterEqual(checked, n - 1, 'too few consecutive tables seen to check the updates')
+
+    def test_the_demonstrator_pipeline_runs_in_the_manager_it_was_given(self):
+        # Two hosts are emulated as two managers (and two namespaces) on one host: the demonstrator's perception and
+        # recognition must live in their own manager, the learner's in the shared one.
+        manager = rospy.get_param('~demonstrator_manager', '')
+        if not manager:
+            self.skipTest('one manager for both robots in this launch')
+        from nodelet.srv import NodeletList
+        loaded = {}
+        for name in (manager, rospy.get_param('~manager', 'experiment_manager')):
+            rospy.wait_for_service(f'/{name}/list', timeout=60)
+            loaded[name] = set(rospy.ServiceProxy(f'/{name}/list', NodeletList)().nodelets)
+        self.assertEqual(loaded[manager], {'/demonstrator/perception', '/demonstrator/recognition'}, loaded)
+        self.assertTrue({'/learner/perception', '/learner/recognition'} <= loaded['experiment_manager'], loaded)
 
 
 if __name__ == '__main__':

@@ -77,8 +77,9 @@ def summarise(interactions: List[Interaction], expected: Dict[str, Sequence[str]
 
 
 def write_report(folder: str, interactions: List[Interaction], expected: Dict[str, Sequence[str]],
-                 parameters: dict) -> str:
-    """Writes report.md, summary.json, interactions.jsonl and the pictures into `folder`; returns report.md."""
+                 parameters: dict, health: Optional[dict] = None) -> str:
+    """Writes report.md, summary.json, interactions.jsonl and the pictures into `folder`; returns report.md.
+    `health`: RunHealth.summary() of the run (problems seen while it ran), if any."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
@@ -90,7 +91,7 @@ def write_report(folder: str, interactions: List[Interaction], expected: Dict[st
         for it in interactions:
             f.write(json.dumps(dataclasses.asdict(it)) + '\n')
     with open(os.path.join(folder, 'summary.json'), 'w') as f:
-        json.dump({'summary': summary, 'parameters': parameters}, f, indent=2)
+        json.dump({'summary': summary, 'parameters': parameters, 'health': health or {}}, f, indent=2)
 
     # learning curve: rows right after each interaction, and the running green rate
     idx = [it.index for it in interactions]
@@ -157,6 +158,8 @@ def write_report(folder: str, interactions: List[Interaction], expected: Dict[st
         f"learner's recognition accuracy: {s['recognition_accuracy']:.2f}",
         f"- reaction latency (end of gesture → start of reaction, simulated): {latency} median",
         f"- real-time factor: {rtf}",
+        f"- problems during the run: {len((health or {}).get('problems', [])) or 'none'}"
+        + ('' if not (health or {}).get('problems') else ' (see Problems below)'),
         '', '![learning curve](learning_curve.png)', '', '![table over time](table_over_time.png)', '',
         '![confusion](confusion.png)', '', '## Interactions', '',
         '| # | state | shown | recognised | reaction | seen as | light |', '|---|---|---|---|---|---|---|']
@@ -164,6 +167,8 @@ def write_report(folder: str, interactions: List[Interaction], expected: Dict[st
         lines.append(f'| {it.index} | {it.state} | {it.gesture_shown} | {it.gesture_recognised or "—"} '
                      f'({it.recognition_confidence:.2f}) | {it.reaction or "—"} | {it.reaction_perceived or "—"} | '
                      f'{it.light} |')
+    if (health or {}).get('problems'):
+        lines += ['', '## Problems', '', '```', *health['problems'], '```']
     lines += ['', '## Parameters', '', '```', json.dumps(parameters, indent=2), '```', '']
     path = os.path.join(folder, 'report.md')
     with open(path, 'w') as f:

@@ -9,9 +9,10 @@ import time
 import rospy
 
 from gesture_learning.experiment.demonstrator import ExperimentConfigError, read_states
+from gesture_learning.experiment.health import RunHealth
 from gesture_learning.experiment.report import Interaction as Record
 from gesture_learning.experiment.report import summarise, write_report
-from gesture_learning.msg import ConfidenceTable, GestureClassification, Interaction, PrimitiveEvent
+from gesture_learning.msg import ConfidenceTable, FeatureGraph, GestureClassification, Interaction, PrimitiveEvent
 
 
 def best_per_gesture(table):
@@ -50,6 +51,14 @@ class ExperimentMonitor:
         self.wall0 = time.time()
         self.sim0 = None
         self.done = threading.Event()
+        self.health = RunHealth([self.learner_robot, self.demonstrator_robot], float(p.get('silence_s', 2.0)))
+        self.stall_wall_s = float(p.get('stall_wall_s', 30.0))
+        self.last_output_wall = None    # wall time of the last feature graph of any robot
+        threading.Thread(target=self.watch_wall_clock, daemon=True).start()
+        for robot in (self.learner_robot, self.demonstrator_robot):
+            rospy.Subscriber(f'/{robot}/features', FeatureGraph, self.on_features, callback_args=robot, queue_size=5)
+        rospy.Subscriber(p.get('demonstrator_gesture_topic', f'/{self.demonstrator_robot}/gesture'),
+                         GestureClassification, self.on_demonstrator_recognition, queue_size=10)
         rospy.Subscriber('/experiment/interaction', Interaction, self.on_interaction, queue_size=10)
         rospy.Subscriber(p.get('learner_gesture_topic', '/learner/gesture'), GestureClassification,
                          self.on_recognition, queue_size=10)
@@ -58,13 +67,40 @@ class ExperimentMonitor:
         rospy.Subscriber(p.get('events_topic', '/primitive_events'), PrimitiveEvent, self.on_event, queue_size=50)
         rospy.Timer(rospy.Duration(0.5), self.on_timer)
 
+    def problem(self, p):
+        if p is not None:
+            rospy.logwarn(f'experiment: {p.what}')
+            print(f'[experiment] PROBLEM at {p.sim_time:.2f} s: {p.what}', flush=True)
+
+    def watch_wall_clock(self):
+        """When the simulator dies, simulated time stops and no sim-time timer fires: watch the wall clock."""
+        while not rospy.is_shutdown() and not self.done.is_set():
+            time.sleep(1.0)
+            with self.lock:
+                last = self.last_output_wall
+                if last is not None and time.time() - last > self.stall_wall_s:
+                    self.problem(self.health.stalled(rospy.Time.now().to_sec(), time.time() - last))
+                    self.done.set()
+
+    def on_features(self, msg, robot):
+        with self.lock:
+            self.last_output_wall = time.time()
+            self.problem(self.health.perception_alive(robot, msg.header.stamp.to_sec()))
+
     def on_recognition(self, msg):
         with self.lock:
             self.recognitions.append(msg)
+            self.problem(self.health.classification(self.learner_robot, rospy.Time.now().to_sec(), msg.valid, msg.error))
+
+    def on_demonstrator_recognition(self, msg):
+        with self.lock:
+            self.problem(self.health.classification(self.demonstrator_robot, rospy.Time.now().to_sec(), msg.valid,
+                                                    msg.error))
 
     def on_table(self, msg):
         with self.lock:
             self.table = msg
+            self.problem(self.health.learner_table(rospy.Time.now().to_sec(), msg.updates))
 
     def on_event(self, msg):
         with self.lock:
@@ -83,6 +119,8 @@ class ExperimentMonitor:
 
     def on_timer(self, _):
         with self.lock:
+            for p in self.health.tick(rospy.Time.now().to_sec()):
+                self.problem(p)
             # the last interaction: give the learner a moment (simulated) to publish its updated table
             if self.pending and rospy.Time.now() - self.pending[1] > rospy.Duration(1.5):
                 self.finalise()
@@ -94,7 +132,10 @@ class ExperimentMonitor:
         self.pending = None
         start, end = msg.gesture_start, msg.gesture_end
         rec = self.recognition_of(start, end)
-        reaction = next((e for e in self.reactions if e.header.stamp >= end), None)
+        # The learner reacts to the gesture it saw; it may start while the demonstrator is still settling into its
+        # rest pose (its segmenter ends a gesture when the motion has all but stopped), so before `end`: the
+        # latency is then negative. It never reacts during the gesture's main part (it is idle, waiting).
+        reaction = next((e for e in self.reactions if e.header.stamp >= start), None)
         now = rospy.Time.now().to_sec()
         record = Record(
             index=msg.index, state=msg.state, gesture_shown=msg.gesture,
@@ -106,7 +147,7 @@ class ExperimentMonitor:
             wall_time=time.time() - self.wall0, sim_time=now - (self.sim0 if self.sim0 is not None else now))
         self.records.append(record)
         self.recognitions = [r for r in self.recognitions if r.segment.end > end]
-        self.reactions = [e for e in self.reactions if e.header.stamp > end]
+        self.reactions = [e for e in self.reactions if e.header.stamp > (reaction.header.stamp if reaction else end)]
         row = ', '.join(f'{g}→{b or "?"}' for g, b in record.table_best.items())
         print(f'[{record.index:3d}] shown {record.gesture_shown:<10} recognised {record.gesture_recognised or "—":<10} '
               f'reaction {record.reaction or "—":<10} light {record.light.upper():<5} table {row}', flush=True)
@@ -124,10 +165,12 @@ class ExperimentMonitor:
             if self.pending:
                 self.finalise()
             records = list(self.records)
-        path = write_report(self.folder, records, self.expected, self.parameters)
+            health = self.health.summary()
+        path = write_report(self.folder, records, self.expected, self.parameters, health)
         s = summarise(records, self.expected)
         print(f'[experiment] {s["interactions"]} interactions, mapping learnt from interaction '
               f'{s["first_stable_full_mapping"] or "never"}, rows right {s["rows_correct_final"]:.2f}, '
-              f'greens {s["green_rate"]:.2f}', flush=True)
+              f'greens {s["green_rate"]:.2f}, problems {len(health["problems"]) or "none"}'
+              f'{" (run aborted)" if health["aborted"] else ""}', flush=True)
         print(f'[experiment] report: {os.path.abspath(path)}', flush=True)
         return path

@@ -16,6 +16,7 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
+from gesture_learning.learning.segment_gate import SegmentGate
 from gesture_learning.learning.session import ConfigError, LearnerSession
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight,
                                   GestureClassification)
@@ -50,6 +51,7 @@ class LearnerBridge:
             'action_timeout': float(node.get('action_timeout', 60.0)),
             'perturb': bool(node.get('perturb', True)),
             'ego_motion_settle': float(node.get('ego_motion_settle', 0.5)),
+            'light_settle': float(node.get('light_settle', 0.5)),
             'marker_frame': str(node.get('marker_frame', 'world')),
             'table_origin': [float(x) for x in node.get('table_origin', [0.0, -1.5, 1.5])],
             'cell_size': float(node.get('cell_size', 0.2)),
@@ -59,7 +61,8 @@ class LearnerBridge:
         self.state = IDLE
         self.goal_start = None
         self.reaction_end = None
-        self.moving_until = None     # segments starting before this show the robot's own motion
+        # segments that began during its own motion or the other robot's light show no gesture
+        self.gate = SegmentGate(self.opt['ego_motion_settle'], self.opt['light_settle'])
         self.light_onset = None      # stamp at which the currently lit colour came on
         self.light_colour = FeedbackLight.OFF
         resumed = self.session.resume()
@@ -91,11 +94,11 @@ class LearnerBridge:
             if self.state != IDLE:
                 rospy.loginfo_throttle(5, f'learner: busy ({self.state}); ignoring gesture {msg.label!r}')
                 return
-            # Ego-motion: a segment that began while this robot was itself moving (its reaction moves its
-            # camera, and arms may enter the view) shows its own movement, not the other robot's gesture.
-            if self.moving_until is not None and not msg.segment.start.is_zero() and \
-                    msg.segment.start < self.moving_until:  # (a classification without segment times is not gated)
-                rospy.loginfo(f'learner: ignoring {msg.label!r}: its segment began while this robot was moving')
+            # Ego-motion (its reaction moves its camera, arms may enter the view) and the other robot's LEDs
+            # switching (background subtraction reads that as motion) make segments that show no gesture.
+            admitted, why = self.gate.admits(None if msg.segment.start.is_zero() else msg.segment.start.to_sec())
+            if not admitted:
+                rospy.loginfo(f'learner: ignoring {msg.label!r}: {why}')
                 return
             try:
                 reaction = self.session.react(msg.label, msg.class_names, msg.probabilities)
@@ -118,7 +121,7 @@ class LearnerBridge:
         with self.lock:
             if self.state != EXECUTING:
                 return
-            self.moving_until = rospy.Time.now() + rospy.Duration(self.opt['ego_motion_settle'])
+            self.gate.own_motion_ended(rospy.Time.now().to_sec())
             if status == GoalStatus.SUCCEEDED and result is not None and result.success:
                 self.state = AWAITING_LIGHT
                 self.reaction_end = rospy.Time.now()
@@ -134,6 +137,7 @@ class LearnerBridge:
             msg.confidence >= self.opt['min_light_confidence']
         colour = msg.colour if lit else FeedbackLight.OFF
         with self.lock:
+            self.gate.light(lit, stamp.to_sec())
             if colour != self.light_colour:
                 self.light_colour = colour
                 self.light_onset = stamp if lit else None

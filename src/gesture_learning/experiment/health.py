@@ -1,0 +1,89 @@
+"""What went wrong during a run, in words a researcher can act on (ROS-free; the monitor feeds it).
+
+Three kinds of trouble are told apart:
+- a robot's perception falls silent (its nodelet died, or its camera stopped) while simulated time goes on;
+- a recogniser answers with invalid classifications (a broken or mismatched model file names itself there);
+- the learner restarted: its table came back (resumed from its state file) or came back smaller (lost);
+- everything stalls: simulated time stopped because the simulator's manager died (watched on the wall clock).
+Each problem is reported once when it starts, and once more when it ends (perception back, learner resumed)."""
+import dataclasses
+from typing import Dict, List, Optional
+
+
+@dataclasses.dataclass
+class Problem:
+    sim_time: float
+    what: str
+
+    def line(self) -> str:
+        return f'{self.sim_time:8.2f} s  {self.what}'
+
+
+class RunHealth:
+    def __init__(self, robots, silence_s: float = 2.0):
+        if silence_s <= 0:
+            raise ValueError('run health: silence_s must be > 0 s')
+        self.silence_s = float(silence_s)
+        self.last_seen: Dict[str, Optional[float]] = {r: None for r in robots}
+        self.silent: Dict[str, bool] = {r: False for r in robots}
+        self.invalid_errors: Dict[str, Dict[str, int]] = {}
+        self.learner_updates: Optional[int] = None
+        self.learner_tables = 0
+        self.problems: List[Problem] = []
+        self.aborted = False
+
+    def _report(self, t: float, what: str) -> Problem:
+        p = Problem(t, what)
+        self.problems.append(p)
+        return p
+
+    def perception_alive(self, robot: str, t: float) -> Optional[Problem]:
+        """A perception output (feature graph) of `robot` stamped `t`."""
+        self.last_seen[robot] = t
+        if self.silent.get(robot):
+            self.silent[robot] = False
+            return self._report(t, f'perception of {robot} is back')
+        return None
+
+    def tick(self, t: float) -> List[Problem]:
+        """Simulated time is `t`: perception silent for longer than silence_s is a problem."""
+        out = []
+        for robot, seen in self.last_seen.items():
+            if seen is not None and not self.silent[robot] and t - seen > self.silence_s:
+                self.silent[robot] = True
+                out.append(self._report(t, f'perception of {robot} silent since {seen:.2f} s (nodelet dead or camera '
+                                           f'stopped?): no feature graphs for {t - seen:.1f} s'))
+        return out
+
+    def classification(self, robot: str, t: float, valid: bool, error: str) -> Optional[Problem]:
+        """A GestureClassification of `robot`'s recogniser; an invalid one is reported once per distinct error."""
+        if valid:
+            return None
+        errors = self.invalid_errors.setdefault(robot, {})
+        errors[error] = errors.get(error, 0) + 1
+        if errors[error] == 1:
+            return self._report(t, f'{robot} recogniser: invalid classification: {error}')
+        return None
+
+    def learner_table(self, t: float, updates: int) -> Optional[Problem]:
+        """A ConfidenceTable of the learner. The learner publishes it when it starts and after each update, so a
+        table whose update count did not grow is a new start of the node."""
+        self.learner_tables += 1
+        previous, self.learner_updates = self.learner_updates, int(updates)
+        if previous is None or updates > previous:
+            return None
+        if updates == previous:
+            return self._report(t, f'learner restarted; it resumed its table ({updates} updates)')
+        return self._report(t, f'learner restarted and lost its table: {previous} updates before, {updates} now')
+
+    def stalled(self, t: float, wall_s: float) -> Problem:
+        """Nothing came from any robot's perception for `wall_s` seconds of wall time: simulated time itself
+        stopped (a nodelet manager holding the simulator died), so no sim-time check can fire. The run is over."""
+        self.aborted = True
+        return self._report(t, f'no perception output from any robot for {wall_s:.0f} s of wall time, simulated '
+                               f'time stands at {t:.2f} s: the simulator or its nodelet manager died (see the '
+                               f'roslaunch output); the run ends here')
+
+    def summary(self) -> dict:
+        return {'aborted': self.aborted, 'problems': [p.line() for p in self.problems],
+                'invalid_classifications': {r: sum(e.values()) for r, e in self.invalid_errors.items()}}
