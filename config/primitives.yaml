@@ -141,13 +141,15 @@ primitives:
           - {t: 1.4, xyz: [0.13, -0.10, 0.20]}
   stop_sign:
     role: gesture
-    description: "stretch the right arm straight forward at shoulder height (stop!)"
+    # The hand goes up in front of the shoulder, palm out. It first stretched straight towards the observer at
+    # shoulder height, which a camera sees foreshortened: 17 of 20 executions moved too little to be segmented.
+    description: "raise the right hand in front of the shoulder, palm out (stop!)"
     tracks:
       - effector: RArm
         mode: absolute
         waypoints:
-          - {t: 0.5, xyz: [0.21, -0.10, 0.12]}
-          - {t: 1.2, xyz: [0.21, -0.10, 0.12]}
+          - {t: 0.5, xyz: [0.12, -0.12, 0.26]}
+          - {t: 1.2, xyz: [0.12, -0.12, 0.26]}
   # --- learner reactions (thesis §4.1: evade by moving aside or block; hug back) ---
   evade:
     role: reaction

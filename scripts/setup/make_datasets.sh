@@ -2,7 +2,9 @@
 # Records and extracts every simulated gesture dataset (used by `make train`); docs/RECOGNITION.md has the timings.
 #   scripts/setup/make_datasets.sh [set:perform ...]     default: two four ten two:reactions five:reactions
 # Environment: SEED (1), TRIALS (20), OUT (results/datasets), BAGS (results/bags), KEEP_BAGS (0), RTF (2),
-#              SEGMENTATION (motion), FORCE (0: a dataset folder that already has labels.csv is kept).
+#              SEGMENTATION (motion), FORCE (0: a dataset folder that already has labels.csv is kept),
+#              SEEDS ("": one recording at SEED; "101 102 103": one recording of TRIALS per seed, i.e. per lighting
+#              and colour randomisation, all extracted into one dataset <set>[_reactions]_seeds<first>-<last>).
 # Each dataset: roslaunch record_gestures.launch -> bag, extract_dataset -> OUT/<set>[_reactions]_seed<SEED>/,
 # dtw_baseline (leave-one-out) -> dtw_baseline.txt in the folder; the bag is deleted unless KEEP_BAGS=1.
 # One recording at a time, on a master of its own (a free port), so it can run beside other ROS work.
@@ -12,6 +14,8 @@ cd "$GL_ROOT"
 SEED=${SEED:-1}; TRIALS=${TRIALS:-20}; OUT=${OUT:-results/datasets}; BAGS=${BAGS:-results/bags}
 KEEP_BAGS=${KEEP_BAGS:-0}; RTF=${RTF:-2}; SEGMENTATION=${SEGMENTATION:-motion}; FORCE=${FORCE:-0}
 SPECS=("$@"); [ ${#SPECS[@]} -eq 0 ] && SPECS=(two four ten two:reactions five:reactions)
+read -r -a seeds <<< "${SEEDS:-$SEED}"
+suffix="seed${seeds[0]}"; [ ${#seeds[@]} -gt 1 ] && suffix="seeds${seeds[0]}-${seeds[-1]}"
 mkdir -p "$OUT" "$BAGS"
 BIN="$GL_WS/devel/lib/gesture_learning"
 [ -x "$BIN/extract_dataset" ] || { echo "[datasets] $BIN/extract_dataset missing: run make build" >&2; exit 1; }
@@ -22,25 +26,30 @@ t_all=$(date +%s)
 for spec in "${SPECS[@]}"; do
   set_name=${spec%%:*}; perform=gestures; [[ "$spec" == *:* ]] && perform=${spec#*:}
   case "$perform" in
-    gestures) performer=demonstrator; observer=learner; name="${set_name}_seed${SEED}";;
-    reactions) performer=learner; observer=demonstrator; name="${set_name}_reactions_seed${SEED}";;
+    gestures) performer=demonstrator; observer=learner; name="${set_name}_${suffix}";;
+    reactions) performer=learner; observer=demonstrator; name="${set_name}_reactions_${suffix}";;
     *) echo "[datasets] $spec: perform must be gestures or reactions" >&2; exit 2;;
   esac
   [ -f "config/gesture_sets/$set_name.yaml" ] || { echo "[datasets] no gesture set config/gesture_sets/$set_name.yaml" >&2; exit 2; }
-  dir="$OUT/$name"; bag="$BAGS/$name.bag"
+  dir="$OUT/$name"
   if [ -f "$dir/labels.csv" ] && [ "$FORCE" != 1 ]; then
     echo "[datasets] $name: $dir exists, kept (FORCE=1 to redo)"; continue
   fi
-  echo "[datasets] $name: recording $set_name $perform, $TRIALS trials, seed $SEED (RTF $RTF) -> $bag"
   t0=$(date +%s)
-  roslaunch -p "$port" gesture_learning record_gestures.launch set:="$set_name" perform:="$perform" \
-    trials:="$TRIALS" seed:="$SEED" randomise:=true real_time_factor:="$RTF" bag:="$(realpath -m "$bag")" \
-    2>&1 | grep --line-buffered -E "performer: \[|performer: done|ERROR|FATAL" || true
+  bags=(); bag_args=()
+  for seed in "${seeds[@]}"; do
+    bag="$BAGS/${name}_s${seed}.bag"
+    echo "[datasets] $name: recording $set_name $perform, $TRIALS trials, seed $seed (RTF $RTF) -> $bag"
+    roslaunch -p "$port" gesture_learning record_gestures.launch set:="$set_name" perform:="$perform" \
+      trials:="$TRIALS" seed:="$seed" randomise:=true real_time_factor:="$RTF" bag:="$(realpath -m "$bag")" \
+      2>&1 | grep --line-buffered -E "performer: \[|performer: done|ERROR|FATAL" || true
+    [ -f "$bag" ] || { echo "[datasets] $name: recording wrote no bag ($bag)" >&2; exit 1; }
+    bags+=("$bag"); bag_args+=(--bag "$bag")
+  done
   t1=$(date +%s)
-  [ -f "$bag" ] || { echo "[datasets] $name: recording wrote no bag ($bag)" >&2; exit 1; }
-  echo "[datasets] $name: recorded $(du -h "$bag" | cut -f1) in $((t1 - t0)) s; extracting ($SEGMENTATION segmentation)"
+  echo "[datasets] $name: recorded $(du -ch "${bags[@]}" | tail -1 | cut -f1) in $((t1 - t0)) s; extracting ($SEGMENTATION segmentation)"
   rm -rf "$dir"
-  "$BIN/extract_dataset" --bag "$bag" --out "$dir" --segmentation "$SEGMENTATION" \
+  "$BIN/extract_dataset" "${bag_args[@]}" --out "$dir" --segmentation "$SEGMENTATION" \
     --camera "/$observer/camera/image_raw" --performer "$performer"
   t2=$(date +%s)
   # A loaded machine makes the recorder (another process) fall behind and drop messages: say so, loudly.
@@ -49,6 +58,6 @@ for spec in "${SPECS[@]}"; do
   "$BIN/dtw_baseline" "$dir" --quiet | tee "$dir/dtw_baseline.txt"
   t3=$(date +%s)
   echo "[datasets] $name: record $((t1 - t0)) s, extract $((t2 - t1)) s, dtw $((t3 - t2)) s; $(du -sh "$dir" | cut -f1) in $dir"
-  [ "$KEEP_BAGS" = 1 ] || rm -f "$bag"
+  [ "$KEEP_BAGS" = 1 ] || rm -f "${bags[@]}"
 done
 echo "[datasets] all done in $(( $(date +%s) - t_all )) s"

@@ -5,7 +5,8 @@
 #   3. detectors (HyperNEAT + novelty search) and classifier (Rprop)    -> models/<set>/{detectors,classifier}.yaml
 #   4. evaluation (stratified 5-fold over seeds, with baselines)        -> models/<set>/evaluation.json
 # TRAIN_SETS (default "two two_reactions five five_reactions four ten"), TRAIN_SEED (1), GL_WORKERS (2),
-# TRAIN_EVAL_SEEDS (1), TRAIN_FORCE (1: record the datasets again; 0: keep existing ones) tune it.
+# TRAIN_EVAL_SEEDS (1), TRAIN_FORCE (1: record the datasets again; 0: keep existing ones), TRAIN_MULTI_SEED_SETS
+# ("two_reactions": recorded under several randomisations) and TRAIN_MULTI_SEEDS ("101 102 103 104") tune it.
 set -eo pipefail
 source "$(dirname "$0")/env.sh"
 set -u
@@ -19,13 +20,29 @@ step() { echo "[train] $(date +%T) (+$(( $(date +%s) - t0 )) s) $*"; }
 step "1/4 NAO subject detector from simulator renders"
 rosrun gesture_learning train_nao_detector --out "$GL_ROOT/models/nao_detector.yaml" 2>&1 | grep -v "loop detected"
 
+# The demonstrator's reaction model for the demo sees ten lighting/colour randomisations in the experiments
+# (seeds 1-10): it is trained on four others, 5 trials per reaction each, instead of 20 trials under one.
+multi_seed_sets=${TRAIN_MULTI_SEED_SETS:-"two_reactions"}
+multi_seeds=${TRAIN_MULTI_SEEDS:-"101 102 103 104"}
+data_dir() {  # the dataset folder make_datasets.sh writes for a set
+  local s
+  for s in $multi_seed_sets; do
+    [ "$s" = "$1" ] && { set -- $multi_seeds; echo "$GL_ROOT/results/datasets/${s}_seeds$1-${!#}"; return; }
+  done
+  echo "$GL_ROOT/results/datasets/${1}_seed${seed}"
+}
 step "2/4 datasets: $sets"
-specs=()
-for set in $sets; do specs+=("$(echo "$set" | sed 's/_reactions$/:reactions/')"); done  # two_reactions -> two:reactions
-SEED="$seed" FORCE="${TRAIN_FORCE:-1}" bash "$GL_ROOT/scripts/setup/make_datasets.sh" "${specs[@]}"
+for set in $sets; do
+  spec=$(echo "$set" | sed 's/_reactions$/:reactions/')  # two_reactions -> two:reactions
+  if [[ " $multi_seed_sets " == *" $set "* ]]; then
+    SEEDS="$multi_seeds" TRIALS=5 FORCE="${TRAIN_FORCE:-1}" bash "$GL_ROOT/scripts/setup/make_datasets.sh" "$spec"
+  else
+    SEED="$seed" FORCE="${TRAIN_FORCE:-1}" bash "$GL_ROOT/scripts/setup/make_datasets.sh" "$spec"
+  fi
+done
 
 for set in $sets; do
-  data="$GL_ROOT/results/datasets/${set}_seed${seed}"
+  data=$(data_dir "$set")
   out="$GL_ROOT/models/$set"
   step "3/4 $set: evolving detectors and training the classifier on $data"
   rosrun gesture_learning evolve_detectors --data "$data" --out "$out" --seed "$seed" --workers "$workers" \

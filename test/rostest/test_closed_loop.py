@@ -74,7 +74,10 @@ class ClosedLoop(unittest.TestCase):
             self.assertLessEqual(recognition.header.stamp, reaction.header.stamp + rospy.Duration(0.05), where)
             ended = [e for e in events if e.robot == 'learner' and e.phase == PrimitiveEvent.ENDED and
                      e.execution_id == reaction.execution_id]
-            self.assertTrue(ended and ended[0].header.stamp <= it.header.stamp, f'{where}: light before the reaction ended')
+            # The demonstrator judges when its segmenter sees the reaction end, which happens as the return to rest
+            # eases out: up to a few frames before the primitive's formal end, never long before it.
+            self.assertTrue(ended and ended[0].header.stamp <= it.header.stamp + rospy.Duration(0.3),
+                            f'{where}: light before the reaction ended')
             # the table update that followed this light moved the executed reaction of the perceived row (the
             # table is latched: a test that starts late may miss the tables before its first one)
             after = [t for stamp, t in tables if t.updates == k]
