@@ -5,6 +5,7 @@ real-time factor of the whole loop (two cameras at 30 Hz); the reaction latency 
 to the start of the learner's reaction, simulated time). Merges experiment.* into bench/results.json."""
 import argparse
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -65,7 +66,7 @@ def main():
               + (f', problems: {"; ".join(s["problems"])}' if s['problems'] else ''), flush=True)
     ok = sum(1 for s in runs if s['first_stable_full_mapping'] and s['first_stable_full_mapping'] <= a.within)
     def median_of(key):  # over the runs that measured it
-        values = [s[key] for s in runs if s.get(key) is not None and s[key] == s[key]]
+        values = [s[key] for s in runs if s.get(key) is not None and math.isfinite(s[key])]
         return statistics.median(values) if values else float('nan')
     rtf, latency = median_of('real_time_factor'), median_of('reaction_latency_ms_median')
     recognition = median_of('recognition_accuracy')

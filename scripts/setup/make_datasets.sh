@@ -4,7 +4,8 @@
 # Environment: SEED (1), TRIALS (20), OUT (results/datasets), BAGS (results/bags), KEEP_BAGS (0), RTF (2),
 #              SEGMENTATION (motion), FORCE (0: a dataset folder that already has labels.csv is kept),
 #              SEEDS ("": one recording at SEED; "101 102 103": one recording of TRIALS per seed, i.e. per lighting
-#              and colour randomisation, all extracted into one dataset <set>[_reactions]_seeds<first>-<last>).
+#              and colour randomisation, all extracted into one dataset <set>[_reactions]_seeds<first>-<last>),
+#              PRINT_DIRS (1: only print each spec's dataset folder, the one naming rule train.sh relies on).
 # Each dataset: roslaunch record_gestures.launch -> bag, extract_dataset -> OUT/<set>[_reactions]_seed<SEED>/,
 # dtw_baseline (leave-one-out) -> dtw_baseline.txt in the folder; the bag is deleted unless KEEP_BAGS=1.
 # One recording at a time, on a master of its own (a free port), so it can run beside other ROS work.
@@ -16,7 +17,7 @@ KEEP_BAGS=${KEEP_BAGS:-0}; RTF=${RTF:-2}; SEGMENTATION=${SEGMENTATION:-motion}; 
 SPECS=("$@"); [ ${#SPECS[@]} -eq 0 ] && SPECS=(two four ten two:reactions five:reactions)
 read -r -a seeds <<< "${SEEDS:-$SEED}"
 suffix="seed${seeds[0]}"; [ ${#seeds[@]} -gt 1 ] && suffix="seeds${seeds[0]}-${seeds[-1]}"
-mkdir -p "$OUT" "$BAGS"
+[ "${PRINT_DIRS:-0}" = 1 ] || mkdir -p "$OUT" "$BAGS"
 BIN="$GL_WS/devel/lib/gesture_learning"
 [ -x "$BIN/extract_dataset" ] || { echo "[datasets] $BIN/extract_dataset missing: run make build" >&2; exit 1; }
 
@@ -32,6 +33,7 @@ for spec in "${SPECS[@]}"; do
   esac
   [ -f "config/gesture_sets/$set_name.yaml" ] || { echo "[datasets] no gesture set config/gesture_sets/$set_name.yaml" >&2; exit 2; }
   dir="$OUT/$name"
+  [ "${PRINT_DIRS:-0}" = 1 ] && { realpath -m "$dir"; continue; }
   if [ -f "$dir/labels.csv" ] && [ "$FORCE" != 1 ]; then
     echo "[datasets] $name: $dir exists, kept (FORCE=1 to redo)"; continue
   fi
@@ -60,4 +62,4 @@ for spec in "${SPECS[@]}"; do
   echo "[datasets] $name: record $((t1 - t0)) s, extract $((t2 - t1)) s, dtw $((t3 - t2)) s; $(du -sh "$dir" | cut -f1) in $dir"
   [ "$KEEP_BAGS" = 1 ] || rm -f "${bags[@]}"
 done
-echo "[datasets] all done in $(( $(date +%s) - t_all )) s"
+[ "${PRINT_DIRS:-0}" = 1 ] || echo "[datasets] all done in $(( $(date +%s) - t_all )) s"

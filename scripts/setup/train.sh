@@ -6,7 +6,8 @@
 #   4. evaluation (stratified 5-fold over seeds, with baselines)        -> models/<set>/evaluation.json
 # TRAIN_SETS (default "two two_reactions five five_reactions four ten"), TRAIN_SEED (1), GL_WORKERS (2),
 # TRAIN_EVAL_SEEDS (1), TRAIN_FORCE (1: record the datasets again; 0: keep existing ones), TRAIN_MULTI_SEED_SETS
-# ("two_reactions": recorded under several randomisations) and TRAIN_MULTI_SEEDS ("101 102 103 104") tune it.
+# ("two_reactions": recorded under several randomisations), TRAIN_MULTI_SEEDS ("101 102 103 104") and
+# TRAIN_MULTI_SEED_TRIALS (5 per seed) tune it.
 set -eo pipefail
 source "$(dirname "$0")/env.sh"
 set -u
@@ -21,28 +22,22 @@ step "1/4 NAO subject detector from simulator renders"
 rosrun gesture_learning train_nao_detector --out "$GL_ROOT/models/nao_detector.yaml" 2>&1 | grep -v "loop detected"
 
 # The demonstrator's reaction model for the demo sees ten lighting/colour randomisations in the experiments
-# (seeds 1-10): it is trained on four others, 5 trials per reaction each, instead of 20 trials under one.
+# (seeds 1-10): it is trained on four others, a few trials per reaction each, instead of 20 trials under one.
 multi_seed_sets=${TRAIN_MULTI_SEED_SETS:-"two_reactions"}
 multi_seeds=${TRAIN_MULTI_SEEDS:-"101 102 103 104"}
-data_dir() {  # the dataset folder make_datasets.sh writes for a set
-  local s
-  for s in $multi_seed_sets; do
-    [ "$s" = "$1" ] && { set -- $multi_seeds; echo "$GL_ROOT/results/datasets/${s}_seeds$1-${!#}"; return; }
-  done
-  echo "$GL_ROOT/results/datasets/${1}_seed${seed}"
+multi_seed_trials=${TRAIN_MULTI_SEED_TRIALS:-5}
+spec_of() { echo "$1" | sed 's/_reactions$/:reactions/'; }  # two_reactions -> two:reactions
+is_multi_seed() { [[ " $multi_seed_sets " == *" $1 "* ]]; }
+datasets() {  # make_datasets.sh for one set with its seeds and trials; VAR=value arguments after the set
+  local seeds="$seed" trials=${TRIALS:-20}
+  is_multi_seed "$1" && { seeds="$multi_seeds"; trials="$multi_seed_trials"; }
+  env "${@:2}" SEEDS="$seeds" TRIALS="$trials" bash "$GL_ROOT/scripts/setup/make_datasets.sh" "$(spec_of "$1")"
 }
 step "2/4 datasets: $sets"
-for set in $sets; do
-  spec=$(echo "$set" | sed 's/_reactions$/:reactions/')  # two_reactions -> two:reactions
-  if [[ " $multi_seed_sets " == *" $set "* ]]; then
-    SEEDS="$multi_seeds" TRIALS=5 FORCE="${TRAIN_FORCE:-1}" bash "$GL_ROOT/scripts/setup/make_datasets.sh" "$spec"
-  else
-    SEED="$seed" FORCE="${TRAIN_FORCE:-1}" bash "$GL_ROOT/scripts/setup/make_datasets.sh" "$spec"
-  fi
-done
+for set in $sets; do datasets "$set" FORCE="${TRAIN_FORCE:-1}"; done
 
 for set in $sets; do
-  data=$(data_dir "$set")
+  data=$(datasets "$set" PRINT_DIRS=1)  # the folder make_datasets.sh wrote
   out="$GL_ROOT/models/$set"
   step "3/4 $set: evolving detectors and training the classifier on $data"
   rosrun gesture_learning evolve_detectors --data "$data" --out "$out" --seed "$seed" --workers "$workers" \

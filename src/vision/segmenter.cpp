@@ -4,7 +4,8 @@
 
 namespace gesture_learning::vision {
 
-MotionSegmenter::MotionSegmenter(SegmenterOptions options) : options_(std::move(options)) {}
+MotionSegmenter::MotionSegmenter(SegmenterOptions options)
+    : options_(std::move(options)), median_(options_.energy_statistic == "median") {}
 
 void MotionSegmenter::reset() {
   window_.clear();
@@ -26,7 +27,7 @@ std::optional<SegmentEvent> MotionSegmenter::update(double stamp, double raw_ene
     window_.pop_front();
   }
   double energy = window_sum_ / window_.size();
-  if (o.energy_statistic == "median" && window_.size() > 2) {
+  if (median_ && window_.size() > 2) {
     // A handful of values (0.3 s at 30 Hz): a copy and nth_element cost less than keeping an order statistic tree.
     sorted_.clear();
     for (const auto& v : window_) sorted_.push_back(v.second);

@@ -39,6 +39,7 @@ class MotionSegmenter {
  private:
   enum class State { Idle, Candidate, Active };
   SegmenterOptions options_;
+  bool median_;  // options_.energy_statistic == "median", decided once
   State state_ = State::Idle;
   double onset_ = 0, last_active_ = 0, rise_ = -1;
   std::uint32_t frames_ = 0, frames_at_last_active_ = 0, next_id_ = 1;

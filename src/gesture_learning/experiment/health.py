@@ -1,11 +1,11 @@
 """What went wrong during a run, in words a researcher can act on (ROS-free; the monitor feeds it).
 
-Three kinds of trouble are told apart:
+Four kinds of trouble are told apart:
 - a robot's perception falls silent (its nodelet died, or its camera stopped) while simulated time goes on;
 - a recogniser answers with invalid classifications (a broken or mismatched model file names itself there);
 - the learner restarted: its table came back (resumed from its state file) or came back smaller (lost);
 - everything stalls: simulated time stopped because the simulator's manager died (watched on the wall clock).
-Each problem is reported once when it starts, and once more when it ends (perception back, learner resumed)."""
+Each problem is reported once; silent perception once more when it comes back."""
 import dataclasses
 from typing import Dict, List, Optional
 
@@ -28,7 +28,6 @@ class RunHealth:
         self.silent: Dict[str, bool] = {r: False for r in robots}
         self.invalid_errors: Dict[str, Dict[str, int]] = {}
         self.learner_updates: Optional[int] = None
-        self.learner_tables = 0
         self.problems: List[Problem] = []
         self.aborted = False
 
@@ -68,7 +67,6 @@ class RunHealth:
     def learner_table(self, t: float, updates: int) -> Optional[Problem]:
         """A ConfidenceTable of the learner. The learner publishes it when it starts and after each update, so a
         table whose update count did not grow is a new start of the node."""
-        self.learner_tables += 1
         previous, self.learner_updates = self.learner_updates, int(updates)
         if previous is None or updates > previous:
             return None

@@ -85,13 +85,15 @@ def write_report(folder: str, interactions: List[Interaction], expected: Dict[st
     import matplotlib.pyplot as plt
 
     os.makedirs(folder, exist_ok=True)
+    health = health or {}
+    problems = health.get('problems', [])
     summary = summarise(interactions, expected)
     gestures = list(expected)
     with open(os.path.join(folder, 'interactions.jsonl'), 'w') as f:
         for it in interactions:
             f.write(json.dumps(dataclasses.asdict(it)) + '\n')
     with open(os.path.join(folder, 'summary.json'), 'w') as f:
-        json.dump({'summary': summary, 'parameters': parameters, 'health': health or {}}, f, indent=2)
+        json.dump({'summary': summary, 'parameters': parameters, 'health': health}, f, indent=2)
 
     # learning curve: rows right after each interaction, and the running green rate
     idx = [it.index for it in interactions]
@@ -158,8 +160,7 @@ def write_report(folder: str, interactions: List[Interaction], expected: Dict[st
         f"learner's recognition accuracy: {s['recognition_accuracy']:.2f}",
         f"- reaction latency (end of gesture → start of reaction, simulated): {latency} median",
         f"- real-time factor: {rtf}",
-        f"- problems during the run: {len((health or {}).get('problems', [])) or 'none'}"
-        + ('' if not (health or {}).get('problems') else ' (see Problems below)'),
+        f"- problems during the run: {len(problems) or 'none'}" + (' (see Problems below)' if problems else ''),
         '', '![learning curve](learning_curve.png)', '', '![table over time](table_over_time.png)', '',
         '![confusion](confusion.png)', '', '## Interactions', '',
         '| # | state | shown | recognised | reaction | seen as | light |', '|---|---|---|---|---|---|---|']
@@ -167,8 +168,8 @@ def write_report(folder: str, interactions: List[Interaction], expected: Dict[st
         lines.append(f'| {it.index} | {it.state} | {it.gesture_shown} | {it.gesture_recognised or "—"} '
                      f'({it.recognition_confidence:.2f}) | {it.reaction or "—"} | {it.reaction_perceived or "—"} | '
                      f'{it.light} |')
-    if (health or {}).get('problems'):
-        lines += ['', '## Problems', '', '```', *health['problems'], '```']
+    if problems:
+        lines += ['', '## Problems', '', '```', *problems, '```']
     lines += ['', '## Parameters', '', '```', json.dumps(parameters, indent=2), '```', '']
     path = os.path.join(folder, 'report.md')
     with open(path, 'w') as f:
