@@ -18,4 +18,9 @@ pytest_rc=$?
 echo "[test] catkin_test_results"
 catkin_test_results "$results" | tail -3
 /usr/bin/python3 "$GL_ROOT/scripts/setup/summarise_tests.py" "$results" | tee "$GL_WS/test_summary.txt"
-exit "${PIPESTATUS[0]}"
+summary_rc=${PIPESTATUS[0]}
+# A pytest that was killed or crashed wrote no results: the summary above cannot count what never ran.
+case $pytest_rc in
+  0|1|5) exit "$summary_rc";;
+  *) echo "[test] pytest did not finish (exit $pytest_rc): its tests are missing from the count above"; exit 1;;
+esac
