@@ -12,7 +12,10 @@ catkin_make -j"${GL_JOBS:-2}" run_tests > "$GL_WS/test.log" 2>&1
 grep -E "^\[ *(RUN|  FAILED|       OK) *\]|FAILURE|\[ROSTEST\]|Ran [0-9]+ test" "$GL_WS/test.log" | grep -vE "^\[ RUN" | tail -80
 cd "$GL_ROOT" || exit 1
 echo "[test] pytest"
-/usr/bin/python3 -m pytest -q -p no:cacheprovider test/python --junitxml="$results/gesture_learning/pytest.xml"
+# A test that hangs dumps every thread's stack after GL_PYTEST_STACKS_S, and the whole suite (about 2 min) is
+# stopped after GL_PYTEST_LIMIT_S, so `make test` always ends and says why.
+timeout -k 30 "${GL_PYTEST_LIMIT_S:-600}" /usr/bin/python3 -m pytest -q -p no:cacheprovider \
+  -o faulthandler_timeout="${GL_PYTEST_STACKS_S:-300}" test/python --junitxml="$results/gesture_learning/pytest.xml"
 pytest_rc=$?
 [ $pytest_rc -eq 5 ] && echo "[test] pytest collected no tests"
 echo "[test] catkin_test_results"
@@ -22,5 +25,6 @@ summary_rc=${PIPESTATUS[0]}
 # A pytest that was killed or crashed wrote no results: the summary above cannot count what never ran.
 case $pytest_rc in
   0|1|5) exit "$summary_rc";;
+  124|137) echo "[test] pytest stopped after ${GL_PYTEST_LIMIT_S:-600} s: its tests are missing from the count above"; exit 1;;
   *) echo "[test] pytest did not finish (exit $pytest_rc): its tests are missing from the count above"; exit 1;;
 esac

@@ -226,17 +226,43 @@ def test_neat_draws_only_from_the_private_random():
     assert run(False) == run(True)
 
 
-def test_dask_path_runs_and_matches_local(tmp_path):
-    distributed = pytest.importorskip('distributed')
+def _dask_child(folder):
+    """Runs in a process of its own (see the test below): evolves through an in-process Dask cluster, handed in
+    as a Client and by address, and writes both detector files into `folder`."""
+    import faulthandler
+    import pathlib
+    import distributed
+    faulthandler.dump_traceback_later(DASK_CHILD_TIMEOUT_S - 20, exit=False)  # stacks before the parent kills us
+    tmp_path = pathlib.Path(folder)
     s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 3})
-    local, _ = _evolve_to_files(tmp_path, 'local', s)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None,
                                   silence_logs=40) as cluster:
         with distributed.Client(cluster) as client:
-            remote, _ = _evolve_to_files(tmp_path, 'dask', s, scheduler=client)
+            _evolve_to_files(tmp_path, 'dask', s, scheduler=client)
             # and by address, as --scheduler ADDRESS does
-            addressed, _ = _evolve_to_files(tmp_path, 'dask2', s, scheduler=cluster.scheduler_address)
-    assert remote == local == addressed
+            _evolve_to_files(tmp_path, 'dask2', s, scheduler=cluster.scheduler_address)
+
+
+DASK_CHILD_TIMEOUT_S = 180
+
+
+def test_dask_path_runs_and_matches_local(tmp_path):
+    pytest.importorskip('distributed')
+    s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 3})
+    local, _ = _evolve_to_files(tmp_path, 'local', s)
+    # The cluster runs in a child process: in pytest's own process it shares the interpreter with every earlier
+    # test's threads and process pools, and once hung there (no result, no stack). In a child, a hang becomes a
+    # failure of this test, with the child's stacks on stderr.
+    import multiprocessing
+    child = multiprocessing.get_context('spawn').Process(target=_dask_child, args=(str(tmp_path),))
+    child.start()
+    child.join(DASK_CHILD_TIMEOUT_S)
+    if child.is_alive():
+        child.kill()
+        child.join()
+        pytest.fail(f'the Dask path did not finish within {DASK_CHILD_TIMEOUT_S} s (stacks above)')
+    assert child.exitcode == 0, f'the Dask child failed (exit {child.exitcode}; its traceback is above)'
+    assert (tmp_path / 'dask.yaml').read_bytes() == local == (tmp_path / 'dask2.yaml').read_bytes()
 
 
 def test_bank_distinct_count():
