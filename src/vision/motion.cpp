@@ -1,8 +1,10 @@
 #include "gesture_learning/vision/motion.h"
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace gesture_learning::vision {
 
@@ -18,6 +20,59 @@ void MotionExtractor::reset() {
   // camera_motions_ survives a reset on purpose: it counts restarts over the extractor's life
   background_valid_ = false;
   open_kernel_.release();
+  reference_.release();  // the new background's view is the next frame's
+  shift_ = {0, 0};
+}
+
+const cv::Mat& MotionExtractor::stabilise(const cv::Mat& input, double rate) {
+  // A translation found by OpenCV's ECC (findTransformECC, sub-pixel) between the background's view and this
+  // frame, both reduced to stabilise_scale: jitter of a pixel or two needs sub-pixel accuracy (MOG2 sees a third
+  // of a pixel along a hard edge), and at a quarter size it costs well under a millisecond. The parts that moved in
+  // the last frame are masked out, so a large limb close to the camera does not drag the estimate along.
+  // cv::phaseCorrelate is cheaper but biased by up to 0.3 px for shifts under a pixel, and videostab is not in
+  // Debian's OpenCV build.
+  if (input.channels() == 3)
+    cv::cvtColor(input, grey_, cv::COLOR_BGR2GRAY);  // channel order irrelevant for a shift
+  else
+    grey_ = input;
+  const cv::Size reduced(std::max(16, static_cast<int>(grey_.cols * options_.stabilise_scale)),
+                         std::max(16, static_cast<int>(grey_.rows * options_.stabilise_scale)));
+  const double up = static_cast<double>(grey_.cols) / reduced.width;
+  cv::resize(grey_, small_, reduced, 0, 0, cv::INTER_AREA);
+  small_.convertTo(small_, CV_32F);
+  if (reference_.empty() || reference_.size() != small_.size()) {
+    reference_ = small_.clone();
+    shift_ = {0, 0};
+    return input;
+  }
+  still_.create(reduced, CV_8UC1);
+  still_.setTo(255);
+  if (!foreground_.empty() && foreground_.size() == input.size()) {
+    cv::resize(foreground_, moved_small_, reduced, 0, 0, cv::INTER_AREA);
+    cv::dilate(moved_small_, moved_small_, cv::Mat(), cv::Point(-1, -1), 2);
+    still_.setTo(0, moved_small_);
+  }
+  cv::Mat warp = cv::Mat::eye(2, 3, CV_32F);  // jitter is independent from frame to frame: start from none
+  shift_ = {0, 0};
+  if (cv::countNonZero(still_) < 0.25 * static_cast<double>(still_.total())) return input;  // too little room
+  try {
+    cv::findTransformECC(reference_, small_, warp, cv::MOTION_TRANSLATION,
+                         cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 10, 1e-3), still_, 3);
+  } catch (const cv::Exception&) {
+    return input;  // ECC did not converge (a featureless view): leave the frame as it is
+  }
+  const cv::Point2d reduced_shift(warp.at<float>(0, 2), warp.at<float>(1, 2));
+  if (std::hypot(reduced_shift.x, reduced_shift.y) * up > options_.stabilise_max_shift * input.cols)
+    return input;  // not jitter: the camera moved (the ego-motion restart handles that)
+  shift_ = up * reduced_shift;
+  const cv::Matx23d to_reference(1, 0, -shift_.x, 0, 1, -shift_.y);
+  cv::warpAffine(input, aligned_, to_reference, input.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  if (rate > 0) {  // the view follows the background, at its rate (lighting, a robot that moved for good)
+    cv::warpAffine(small_, aligned_small_, cv::Matx23d(1, 0, -reduced_shift.x, 0, 1, -reduced_shift.y),
+                   small_.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::accumulateWeighted(aligned_small_, reference_, rate);
+  }
+  return aligned_;
 }
 
 const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool frozen) {
@@ -34,8 +89,10 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool f
   const double rate = frozen && !warming_up_ ? 0.0
                      : warming_up_          ? 1.0 / static_cast<double>(frames_ + 1)
                                             : 1.0 / static_cast<double>(std::max(1, options_.history));
-  if (!options_.colour && image.channels() == 3) cv::cvtColor(image, grey_, cv::COLOR_BGR2GRAY);  // order irrelevant
-  const cv::Mat& input = (!options_.colour && image.channels() == 3) ? grey_ : image;
+  const bool stabilising = options_.stabilise_max_shift > 0;
+  const cv::Mat& view = stabilising ? stabilise(image, rate) : image;
+  if (!options_.colour && view.channels() == 3) cv::cvtColor(view, grey_, cv::COLOR_BGR2GRAY);  // order irrelevant
+  const cv::Mat& input = (!options_.colour && view.channels() == 3) ? grey_ : view;
   mog_->apply(input, raw_, rate);
   ++frames_;
   // Ego-motion: when most of the image changed at once, the camera moved, not the subject. The old background
@@ -44,7 +101,8 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool f
   if (!warming_up_ && !frozen && cv::countNonZero(raw_) > options_.camera_motion_fraction * static_cast<double>(raw_.total())) {
     reset();
     start_stamp_ = stamp;
-    mog_->apply(input, raw_, 1.0);
+    if (stabilising) stabilise(image, 0.0);  // the new background's view: this frame, as it is
+    mog_->apply(image.channels() == input.channels() ? image : input, raw_, 1.0);
     frames_ = 1;
     warming_up_ = true;
     ++camera_motions_;
@@ -53,6 +111,9 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool f
   cv::morphologyEx(raw_, foreground_, cv::MORPH_OPEN, open_kernel_);
   if (!close_kernel_.empty()) cv::morphologyEx(foreground_, foreground_, cv::MORPH_CLOSE, close_kernel_);
   if (warming_up_) foreground_.setTo(0);  // the model is not ready: nothing counts as motion yet
+  if (shift_.x != 0 || shift_.y != 0)  // back into the frame the subject detector and the limbs see
+    cv::warpAffine(foreground_, foreground_, cv::Matx23d(1, 0, shift_.x, 0, 1, shift_.y), foreground_.size(),
+                   cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
   return foreground_;
 }
 

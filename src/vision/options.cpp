@@ -21,6 +21,10 @@ void validate(const PerceptionOptions& o) {
   require(o.detector.head_region_left < o.detector.head_region_right, "detector/head_region_left",
           "must be < head_region_right");
   require(o.motion.history > 0, "motion/history", "must be > 0 frames");
+  require(o.motion.stabilise_max_shift >= 0 && o.motion.stabilise_max_shift < 0.5, "motion/stabilise_max_shift",
+          "must be in [0, 0.5) of the image width (0 = off)");
+  require(o.motion.stabilise_scale > 0 && o.motion.stabilise_scale <= 1, "motion/stabilise_scale",
+          "must be in (0, 1] of the image size");
   require(o.motion.camera_motion_fraction > 0 && o.motion.camera_motion_fraction <= 1,
           "motion/camera_motion_fraction", "must be in (0, 1] (1 = never restart the background)");
   require(o.segmenter.stop_threshold <= o.segmenter.start_threshold, "segmenter/stop_threshold",

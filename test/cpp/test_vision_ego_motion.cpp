@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
 using gesture_learning::vision::MotionExtractor;
 using gesture_learning::vision::MotionOptions;
 
@@ -24,6 +28,14 @@ cv::Mat view(int dx, int arm_y = -1) {
   cv::Mat v = room(cv::Rect(dx, 0, 320, 240)).clone();
   if (arm_y >= 0) cv::rectangle(v, cv::Rect(150, arm_y, 60, 14), cv::Scalar(250, 250, 250), cv::FILLED);
   return v;
+}
+
+// The same view shaken by a sub-pixel camera jitter (dx, dy) in pixels, as the simulator's randomised camera does.
+cv::Mat jittered(double dx, double dy, int arm_y = -1) {
+  cv::Mat out;
+  cv::warpAffine(view(40, arm_y), out, cv::Matx23d(1, 0, dx, 0, 1, dy), cv::Size(320, 240), cv::INTER_LINEAR,
+                 cv::BORDER_REPLICATE);
+  return out;
 }
 
 double foregroundFraction(const cv::Mat& mask) { return cv::countNonZero(mask) / static_cast<double>(mask.total()); }
@@ -64,6 +76,47 @@ TEST(EgoMotion, WithoutTheRestartTheOldBackgroundLingers) {  // the control: wha
   for (int dx = 4; dx <= 80; dx += 4, t += 1.0 / 30) motion.apply(view(dx), t);
   for (int i = 0; i < 45; ++i, t += 1.0 / 30) motion.apply(view(80), t);
   EXPECT_GT(foregroundFraction(motion.foreground()), 0.2);
+}
+
+// A camera that shakes by about a pixel per frame (std 1.2 px), from the first frame on: warm up for 2 s, then
+// 40 more frames; returns the largest foreground fraction of those, and the largest error of the measured shift.
+std::pair<double, double> shake(MotionExtractor& motion, int arm_from_y = -1) {
+  double t = 0;
+  cv::RNG rng(7);
+  // The background's view is the first frame's: shifts are measured from its jitter.
+  const double dx0 = rng.gaussian(1.2), dy0 = rng.gaussian(1.2);
+  motion.apply(jittered(dx0, dy0), t);
+  for (int i = 1; i < 60; ++i, t += 1.0 / 30) motion.apply(jittered(rng.gaussian(1.2), rng.gaussian(1.2)), t);
+  double worst = 0, shift_error = 0;
+  for (int i = 0; i < 40; ++i, t += 1.0 / 30) {
+    const double dx = rng.gaussian(1.2), dy = rng.gaussian(1.2);
+    const int arm = arm_from_y < 0 ? -1 : arm_from_y - 3 * i;
+    worst = std::max(worst, foregroundFraction(motion.apply(jittered(dx, dy, arm), t)));
+    if (std::hypot(dx - dx0, dy - dy0) < 0.03 * 320)  // beyond stabilise_max_shift nothing is corrected
+      shift_error = std::max(shift_error, std::hypot(motion.lastShift().x - (dx - dx0), motion.lastShift().y - (dy - dy0)));
+  }
+  return {worst, shift_error};
+}
+
+TEST(CameraJitter, IsRegisteredAwayBeforeTheBackgroundSubtraction) {
+  MotionExtractor motion(MotionOptions{});
+  const auto [worst, shift_error] = shake(motion);
+  EXPECT_LT(worst, 0.002) << "jitter flickers along the edges";
+  EXPECT_LT(shift_error, 0.35) << "the measured shift (px) is not the camera's";
+  EXPECT_EQ(motion.cameraMotions(), 0);
+}
+
+TEST(CameraJitter, WithoutStabilisationFlickersAlongEveryEdge) {  // the control: what the registration removes
+  MotionOptions options;
+  options.stabilise_max_shift = 0;
+  MotionExtractor motion(options);
+  EXPECT_GT(shake(motion).first, 0.01);
+  EXPECT_EQ(motion.lastShift(), cv::Point2d(0, 0));
+}
+
+TEST(CameraJitter, AMovingLimbStillShowsThroughTheJitter) {
+  MotionExtractor motion(MotionOptions{});
+  EXPECT_GT(shake(motion, 200).first, 0.005) << "the arm must show as foreground";
 }
 
 }  // namespace

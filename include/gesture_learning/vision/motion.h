@@ -1,5 +1,6 @@
 // Moving parts (thesis §2.8.1): background subtraction with OpenCV's MOG2, then an opening (erosion + dilation)
-// that removes speckle and a closing that fills small holes, both sized relative to the image.
+// that removes speckle and a closing that fills small holes, both sized relative to the image. Before the
+// subtraction each frame is registered to the background's view, so camera jitter does not flicker along edges.
 #pragma once
 
 #include "gesture_learning/vision/options.h"
@@ -21,6 +22,8 @@ class MotionExtractor {
   bool warmingUp() const { return warming_up_; }
   // How often the background started over because the camera itself moved (ego-motion).
   long cameraMotions() const { return camera_motions_; }
+  // The shift (pixels, frame relative to the background's view) removed from the last frame; 0 when off.
+  cv::Point2d lastShift() const { return shift_; }
   // Grey background image of the model (refreshed on first use after background_refresh frames: the model
   // changes at 1/history per frame, and reading it out costs as much as a model update).
   const cv::Mat& backgroundGrey();
@@ -29,7 +32,11 @@ class MotionExtractor {
  private:
   MotionOptions options_;
   cv::Ptr<cv::BackgroundSubtractorMOG2> mog_;
+  // Registers `input` to reference_ (the background's view); returns the frame MOG2 should see.
+  const cv::Mat& stabilise(const cv::Mat& input, double rate);
   cv::Mat grey_, raw_, foreground_, open_kernel_, close_kernel_, background_, background_grey_;
+  cv::Mat small_, reference_, aligned_, aligned_small_, still_, moved_small_;
+  cv::Point2d shift_{0, 0};
   bool background_valid_ = false, warming_up_ = true;
   double start_stamp_ = 0;
   long frames_ = 0, background_frame_ = -1000000;

@@ -46,6 +46,11 @@ struct MotionOptions {
                                   // flicker at edges from camera jitter is thin, a moving limb is not
   double camera_motion_fraction = 0.35;  // when this much of the whole image is foreground, the camera itself
                                          // moved (the robot stepped or turned): the background starts over
+  // Camera jitter: each frame is registered to the background's view (a shift, by phase correlation) before the
+  // background subtraction; a shift beyond this fraction of the image width is not jitter and is not corrected
+  // (0 = off).
+  double stabilise_max_shift = 0.03;
+  double stabilise_scale = 0.25;  // the registration works on the grey frame reduced to this fraction
   // The robot whose camera this is ("" = unknown). While it executes a primitive of its own (its PrimitiveEvents:
   // what it knows of its own motor commands, not ground truth about the other robot), the background model is
   // frozen: its own arms crossing its view, or its camera moving with it, must not be learnt into the background,
@@ -142,6 +147,8 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("motion/background_refresh", m.background_refresh);
   f("motion/energy_opening", m.energy_opening);
   f("motion/camera_motion_fraction", m.camera_motion_fraction);
+  f("motion/stabilise_max_shift", m.stabilise_max_shift);
+  f("motion/stabilise_scale", m.stabilise_scale);
   f("motion/own_robot", m.own_robot);
   auto& l = o.limbs;
   f("limbs/min_area", l.min_area);
