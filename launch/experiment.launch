@@ -59,7 +59,9 @@
       <param name="nodelet/classifier_file" value="$(arg models)/$(arg gesture_set)/classifier.yaml"/>
       <param name="nodelet/marker_frame" value="demonstrator/base_link"/>
     </node>
-    <node machine="learner_host" pkg="gesture_learning" type="learner_node" name="learner" output="screen">
+    <!-- respawned when it dies: it resumes from state_file, and the monitor reports the restart -->
+    <node machine="learner_host" pkg="gesture_learning" type="learner_node" name="learner" output="screen"
+          respawn="true" respawn_delay="1">
       <rosparam command="load" file="$(find gesture_learning)/config/learning.yaml"/>
       <!-- rows and columns only; the learner node never reads the states (the mapping) -->
       <rosparam command="load" file="$(find gesture_learning)/config/gesture_sets/$(arg gesture_set).yaml"/>
