@@ -21,7 +21,24 @@ void MotionExtractor::reset() {
   background_valid_ = false;
   open_kernel_.release();
   reference_.release();  // the new background's view is the next frame's
-  shift_ = {0, 0};
+  shift_ = mean_shift_ = {0, 0};
+}
+
+void MotionExtractor::follow(const cv::Point2d& reduced_shift, double rate) {
+  // The view learns this frame at the background's rate, registered to the *mean* camera position: shifted by its
+  // measured shift minus the running mean of the measured shifts. Registered to the view itself instead, a
+  // registration error of a few hundredths of a pixel, always the same way, would move the view a pixel or more
+  // over minutes (the background model moving with it, until the shift passes stabilise_max_shift and the model
+  // restarts: on a 13-minute recording gestures were then missed). The mean of the measured shifts carries that
+  // same error, so it cancels, and the view stays where the camera is on average. The raw frames' mean would not
+  // drift either, but it is blurred by the jitter, and registration on it is worse (91 % instead of 97 % of
+  // segmentations within 0.3 s on the perception benchmark).
+  if (rate <= 0) return;
+  mean_shift_ = (1.0 - rate) * mean_shift_ + rate * reduced_shift;
+  const cv::Point2d d = reduced_shift - mean_shift_;
+  cv::warpAffine(small_, aligned_small_, cv::Matx23d(1, 0, -d.x, 0, 1, -d.y), small_.size(), cv::INTER_LINEAR,
+                 cv::BORDER_REPLICATE);
+  cv::accumulateWeighted(aligned_small_, reference_, rate);
 }
 
 const cv::Mat& MotionExtractor::stabilise(const cv::Mat& input, double rate) {
@@ -42,7 +59,7 @@ const cv::Mat& MotionExtractor::stabilise(const cv::Mat& input, double rate) {
   small_.convertTo(small_, CV_32F);
   if (reference_.empty() || reference_.size() != small_.size()) {
     reference_ = small_.clone();
-    shift_ = {0, 0};
+    shift_ = mean_shift_ = {0, 0};
     return input;
   }
   still_.create(reduced, CV_8UC1);
@@ -51,6 +68,12 @@ const cv::Mat& MotionExtractor::stabilise(const cv::Mat& input, double rate) {
     cv::resize(foreground_, moved_small_, reduced, 0, 0, cv::INTER_AREA);
     cv::dilate(moved_small_, moved_small_, cv::Mat(), cv::Point(-1, -1), 2);
     still_.setTo(0, moved_small_);
+  }
+  if (subject_.area() > 0) {  // the subject's body sways and breathes with its arms: not the room
+    const double f = 1.0 / up;
+    still_(cv::Rect(static_cast<int>(subject_.x * f), static_cast<int>(subject_.y * f),
+                    static_cast<int>(std::ceil(subject_.width * f)), static_cast<int>(std::ceil(subject_.height * f))) &
+           cv::Rect(0, 0, still_.cols, still_.rows)).setTo(0);
   }
   cv::Mat warp = cv::Mat::eye(2, 3, CV_32F);  // jitter is independent from frame to frame: start from none
   shift_ = {0, 0};
@@ -67,15 +90,12 @@ const cv::Mat& MotionExtractor::stabilise(const cv::Mat& input, double rate) {
   shift_ = up * reduced_shift;
   const cv::Matx23d to_reference(1, 0, -shift_.x, 0, 1, -shift_.y);
   cv::warpAffine(input, aligned_, to_reference, input.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  if (rate > 0) {  // the view follows the background, at its rate (lighting, a robot that moved for good)
-    cv::warpAffine(small_, aligned_small_, cv::Matx23d(1, 0, -reduced_shift.x, 0, 1, -reduced_shift.y),
-                   small_.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    cv::accumulateWeighted(aligned_small_, reference_, rate);
-  }
+  follow(reduced_shift, rate);
   return aligned_;
 }
 
-const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool frozen) {
+const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool frozen, const cv::Rect& subject) {
+  subject_ = subject;
   if (frames_ == 0) start_stamp_ = stamp;
   if (open_kernel_.empty()) {
     auto kernel = [&](double fraction) {
@@ -101,8 +121,9 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool f
   if (!warming_up_ && !frozen && cv::countNonZero(raw_) > options_.camera_motion_fraction * static_cast<double>(raw_.total())) {
     reset();
     start_stamp_ = stamp;
-    if (stabilising) stabilise(image, 0.0);  // the new background's view: this frame, as it is
-    mog_->apply(image.channels() == input.channels() ? image : input, raw_, 1.0);
+    if (stabilising) stabilise(image, 0.0);  // the new background's view: this frame, as it is (not shifted)
+    if (!options_.colour && image.channels() == 3) cv::cvtColor(image, grey_, cv::COLOR_BGR2GRAY);
+    mog_->apply((!options_.colour && image.channels() == 3) ? grey_ : image, raw_, 1.0);
     frames_ = 1;
     warming_up_ = true;
     ++camera_motions_;

@@ -187,7 +187,14 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
   t = Clock::now();
 
   const bool own_motion = ownMotionAt(stamp);
-  const cv::Mat& fg = motion_.apply(options_.motion.colour ? img : grey_, stamp, own_motion);
+  cv::Rect body;  // head and torso grown by a head height: registration to the background's view leaves it out
+  if (r.subject.found) {
+    const double h = r.subject.head.height;
+    const cv::Rect2d b = (r.subject.head | r.subject.torso);
+    body = cv::Rect(static_cast<int>(b.x - h), static_cast<int>(b.y - h), static_cast<int>(b.width + 2 * h),
+                    static_cast<int>(b.height + 2 * h)) & cv::Rect(0, 0, img.cols, img.rows);
+  }
+  const cv::Mat& fg = motion_.apply(options_.motion.colour ? img : grey_, stamp, own_motion, body);
   const cv::Rect region = motionRegion(r.subject, fg.size());
   if (region.area() > 0) {
     // At least 5 px: jitter flicker is 1-3 px wide at any distance.

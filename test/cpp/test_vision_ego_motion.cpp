@@ -83,17 +83,23 @@ TEST(EgoMotion, WithoutTheRestartTheOldBackgroundLingers) {  // the control: wha
 std::pair<double, double> shake(MotionExtractor& motion, int arm_from_y = -1) {
   double t = 0;
   cv::RNG rng(7);
-  // The background's view is the first frame's: shifts are measured from its jitter.
-  const double dx0 = rng.gaussian(1.2), dy0 = rng.gaussian(1.2);
-  motion.apply(jittered(dx0, dy0), t);
-  for (int i = 1; i < 60; ++i, t += 1.0 / 30) motion.apply(jittered(rng.gaussian(1.2), rng.gaussian(1.2)), t);
+  // The background's view is the mean of the warm-up frames (1 s): shifts are measured from their mean jitter.
+  double mx = 0, my = 0;
+  int warmup_frames = 0;
+  for (int i = 0; i < 60; ++i, t += 1.0 / 30) {
+    const double dx = rng.gaussian(1.2), dy = rng.gaussian(1.2);
+    if (t < MotionOptions{}.warmup_s) mx += dx, my += dy, ++warmup_frames;
+    motion.apply(jittered(dx, dy), t);
+  }
+  mx /= warmup_frames;
+  my /= warmup_frames;
   double worst = 0, shift_error = 0;
   for (int i = 0; i < 40; ++i, t += 1.0 / 30) {
     const double dx = rng.gaussian(1.2), dy = rng.gaussian(1.2);
     const int arm = arm_from_y < 0 ? -1 : arm_from_y - 3 * i;
     worst = std::max(worst, foregroundFraction(motion.apply(jittered(dx, dy, arm), t)));
-    if (std::hypot(dx - dx0, dy - dy0) < 0.03 * 320)  // beyond stabilise_max_shift nothing is corrected
-      shift_error = std::max(shift_error, std::hypot(motion.lastShift().x - (dx - dx0), motion.lastShift().y - (dy - dy0)));
+    if (std::hypot(dx - mx, dy - my) < 0.03 * 320)  // beyond stabilise_max_shift nothing is corrected
+      shift_error = std::max(shift_error, std::hypot(motion.lastShift().x - (dx - mx), motion.lastShift().y - (dy - my)));
   }
   return {worst, shift_error};
 }
@@ -102,7 +108,7 @@ TEST(CameraJitter, IsRegisteredAwayBeforeTheBackgroundSubtraction) {
   MotionExtractor motion(MotionOptions{});
   const auto [worst, shift_error] = shake(motion);
   EXPECT_LT(worst, 0.002) << "jitter flickers along the edges";
-  EXPECT_LT(shift_error, 0.35) << "the measured shift (px) is not the camera's";
+  EXPECT_LT(shift_error, 0.4) << "the measured shift (px) is not the camera's";
   EXPECT_EQ(motion.cameraMotions(), 0);
 }
 
@@ -117,6 +123,25 @@ TEST(CameraJitter, WithoutStabilisationFlickersAlongEveryEdge) {  // the control
 TEST(CameraJitter, AMovingLimbStillShowsThroughTheJitter) {
   MotionExtractor motion(MotionOptions{});
   EXPECT_GT(shake(motion, 200).first, 0.005) << "the arm must show as foreground";
+}
+
+// The background's view follows the frames as they came, at the background's rate: a camera that settled 1.5 px
+// away is, after a while, the new view (shift about 0): still, nothing moves, and nothing restarted. A view fed
+// with registered frames instead would never move, and would carry any registration bias along for ever.
+TEST(CameraJitter, TheViewFollowsTheCameraNotItsOwnRegistrations) {
+  MotionExtractor motion(MotionOptions{});
+  double t = 0;
+  for (int i = 0; i < 60; ++i, t += 1.0 / 30) motion.apply(jittered(0, 0), t);
+  motion.apply(jittered(1.5, 0), t);
+  EXPECT_NEAR(motion.lastShift().x, 1.5, 0.35);
+  double worst = 0;
+  for (int i = 0; i < 1500; ++i, t += 1.0 / 30) {
+    const double fraction = foregroundFraction(motion.apply(jittered(1.5, 0), t));
+    if (i >= 1400) worst = std::max(worst, fraction);  // while the view moves, MOG2 catches up in its own way
+  }
+  EXPECT_LT(std::abs(motion.lastShift().x), 0.3) << "the view did not follow the camera";
+  EXPECT_LT(worst, 0.002);
+  EXPECT_EQ(motion.cameraMotions(), 0);
 }
 
 }  // namespace

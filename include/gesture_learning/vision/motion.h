@@ -17,7 +17,8 @@ class MotionExtractor {
   // cleaned foreground mask (CV_8UC1, 0 or 255). During warm-up the model learns fast (mean of the frames so far);
   // afterwards at 1/history per frame, so a pose held for about 0.1*history frames fades into the background.
   // `frozen`: the background model does not learn from this frame and is not restarted (the observer itself moves).
-  const cv::Mat& apply(const cv::Mat& image, double stamp, bool frozen = false);
+  // `subject`: where the observed body is (pixels; empty = unknown), left out of the registration to the view.
+  const cv::Mat& apply(const cv::Mat& image, double stamp, bool frozen = false, const cv::Rect& subject = {});
   const cv::Mat& foreground() const { return foreground_; }
   bool warmingUp() const { return warming_up_; }
   // How often the background started over because the camera itself moved (ego-motion).
@@ -34,8 +35,11 @@ class MotionExtractor {
   cv::Ptr<cv::BackgroundSubtractorMOG2> mog_;
   // Registers `input` to reference_ (the background's view); returns the frame MOG2 should see.
   const cv::Mat& stabilise(const cv::Mat& input, double rate);
+  void follow(const cv::Point2d& reduced_shift, double rate);  // the view learns this frame
   cv::Mat grey_, raw_, foreground_, open_kernel_, close_kernel_, background_, background_grey_;
   cv::Mat small_, reference_, aligned_, aligned_small_, still_, moved_small_;
+  cv::Point2d mean_shift_{0, 0};
+  cv::Rect subject_;  // running mean of the measured shifts (reduced pixels)
   cv::Point2d shift_{0, 0};
   bool background_valid_ = false, warming_up_ = true;
   double start_stamp_ = 0;
