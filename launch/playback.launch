@@ -1,7 +1,9 @@
 <!-- Perception and recognition on a recorded bag (record_gestures.launch), in one nodelet manager, on the bag's
      clock; playback_monitor prints each classification next to the ground truth and the accuracy at the end.
      roslaunch gesture_learning playback.launch bag:=/tmp/two.bag detectors:=D.yaml classifier:=C.yaml class_names:="[hit, hug]"
-     For reaction bags (perform:=reactions): robot:=demonstrator performer:=learner. -->
+     For reaction bags (perform:=reactions): robot:=demonstrator performer:=learner.
+     An experiment's bag (experiment.launch record:=true) also holds the robot's classifications made during the run:
+     they are played on <robot>/recorded_gesture and the monitor says how many the playback reproduces. -->
 <launch>
   <arg name="bag"/>
   <arg name="robot" default="learner"/>            <!-- the observer: its camera was recorded -->
@@ -28,6 +30,9 @@
       <arg name="detector_file" value="$(arg detector_file)"/>
       <arg name="detector_type" value="$(arg detector_type)"/>
       <arg name="segmenter_mode" value="$(arg segmenter_mode)"/>
+      <!-- as in the experiment: the observer's own primitives (in the bag's /primitive_events) freeze its
+           background model; a gesture bag has none, its observer stands still -->
+      <arg name="own_robot" value="$(arg robot)"/>
     </include>
     <param name="perception/segmenter/oracle_robot" value="$(arg performer)"/>
   </group>
@@ -39,9 +44,12 @@
     <arg name="class_names" value="$(arg class_names)"/>
     <arg name="marker_frame" value="$(arg performer)/base_footprint"/>
   </include>
-  <!-- Only the camera and the ground truth: the bag's own /clock would fight rosbag play's. -->
+  <!-- Only the camera, the ground truth and the recorded classifications (experiment bags): the bag's own /clock
+       would fight rosbag play's, and its classifications must not look like the playback's own. -->
   <node pkg="rosbag" type="play" name="player" output="log"
-        args="--clock -d $(arg delay) -r $(arg rate) $(arg bag) --topics /$(arg robot)/camera/image_raw /primitive_events"/>
+        args="--clock -d $(arg delay) -r $(arg rate) $(arg bag) --topics /$(arg robot)/camera/image_raw /primitive_events /$(arg robot)/gesture">
+    <remap from="/$(arg robot)/gesture" to="/$(arg robot)/recorded_gesture"/>
+  </node>
   <node pkg="gesture_learning" type="playback_monitor" name="playback_monitor" ns="$(arg robot)" output="screen"
         required="true">
     <param name="performer" value="$(arg performer)"/>

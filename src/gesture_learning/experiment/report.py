@@ -25,6 +25,7 @@ class Interaction:
     reaction_start: float = float('nan')   # simulated s: start of the learner's reaction
     wall_time: float = float('nan')        # wall s since the run started, at the end of the interaction
     sim_time: float = float('nan')         # simulated s since the run started, at the end of the interaction
+    reaction_confidence: float = float('nan')  # the demonstrator's recogniser's probability for reaction_perceived
 
     @property
     def reaction_latency_ms(self) -> float:

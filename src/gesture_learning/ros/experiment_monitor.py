@@ -144,7 +144,8 @@ class ExperimentMonitor:
             reaction=reaction.primitive if reaction else None, reaction_perceived=msg.reaction_seen or None,
             light='green' if msg.right else 'red', table_best=best_per_gesture(self.table),
             gesture_end=end.to_sec(), reaction_start=reaction.header.stamp.to_sec() if reaction else float('nan'),
-            wall_time=time.time() - self.wall0, sim_time=now - (self.sim0 if self.sim0 is not None else now))
+            wall_time=time.time() - self.wall0, sim_time=now - (self.sim0 if self.sim0 is not None else now),
+            reaction_confidence=msg.reaction_confidence)
         self.records.append(record)
         self.recognitions = [r for r in self.recognitions if r.segment.end > end]
         self.reactions = [e for e in self.reactions if e.header.stamp > (reaction.header.stamp if reaction else end)]

@@ -1,5 +1,7 @@
 """playback_monitor: prints each GestureClassification next to the ground truth (/primitive_events) and the
-accuracy at the end (when the clock has stood still for ~idle_s wall seconds, i.e. the bag is over, or at shutdown)."""
+accuracy at the end (when the clock has stood still for ~idle_s wall seconds, i.e. the bag is over, or at shutdown).
+A bag of an experiment (experiment.launch record:=true) also holds the classifications made during the run; played
+back on `recorded_gesture`, they are compared with the playback's: how many of them it reproduces."""
 import time
 
 import rospy
@@ -28,6 +30,9 @@ def run():
         print(f'segment {g.segment.id:3d} [{s:8.2f}, {e:8.2f}] s  {what}  truth {truth or "(none: spurious)":<12s} '
               f'{"ok" if ok else "WRONG" if truth else ""}  {g.processing_ms:.2f} ms', flush=True)
 
+    def on_recorded(g):
+        board.add_recorded(g.segment.start.to_sec(), g.segment.end.to_sec(), g.label, g.valid)
+
     def report():
         if state['done']:
             return
@@ -36,9 +41,14 @@ def run():
         print(f"playback: {s['segments']} classified segments, {s['matched']} on a performed gesture "
               f"({s['spurious']} spurious); accuracy {s['correct']}/{s['matched']} = {100 * s['accuracy']:.1f} %; "
               f"{s['missed']} of {s['executions']} performed gestures never classified", flush=True)
+        if s['recorded']:
+            print(f"playback: reproduced {s['reproduced']} of {s['recorded']} classifications recorded during the "
+                  f"experiment ({s['recorded_missing']} without a played-back segment)", flush=True)
 
     rospy.Subscriber('/primitive_events', PrimitiveEvent, on_event, queue_size=100)
     rospy.Subscriber(rospy.get_param('~gesture_topic', 'gesture'), GestureClassification, on_gesture, queue_size=100)
+    rospy.Subscriber(rospy.get_param('~recorded_topic', 'recorded_gesture'), GestureClassification, on_recorded,
+                     queue_size=100)
     rospy.on_shutdown(report)
     while not rospy.is_shutdown():
         time.sleep(0.2)
