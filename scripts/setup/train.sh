@@ -6,8 +6,8 @@
 #   4. evaluation (stratified 5-fold over seeds, with baselines)        -> models/<set>/evaluation.json
 # TRAIN_SETS (default "two two_reactions five five_reactions four ten"), TRAIN_SEED (1), GL_WORKERS (2),
 # TRAIN_EVAL_SEEDS (1), TRAIN_FORCE (1: record the datasets again; 0: keep existing ones), TRAIN_MULTI_SEED_SETS
-# ("two_reactions": recorded under several randomisations), TRAIN_MULTI_SEEDS ("101 ... 108") and
-# TRAIN_MULTI_SEED_TRIALS (10 per reaction and seed) tune it.
+# ("two_reactions": recorded under several randomisations), TRAIN_MULTI_SEEDS ("101 102 103 104") and
+# TRAIN_MULTI_SEED_TRIALS (5 per seed) tune it.
 set -eo pipefail
 source "$(dirname "$0")/env.sh"
 set -u
@@ -22,11 +22,10 @@ step "1/4 NAO subject detector from simulator renders"
 rosrun gesture_learning train_nao_detector --out "$GL_ROOT/models/nao_detector.yaml" 2>&1 | grep -v "loop detected"
 
 # The demonstrator's reaction model for the demo sees ten lighting/colour randomisations in the experiments
-# (seeds 1-10): it is trained on eight others, 10 trials per reaction each (4 x 5 gave 0.90 in 5-fold, 8 x 10 0.93),
-# instead of 20 trials under one.
+# (seeds 1-10): it is trained on four others, a few trials per reaction each, instead of 20 trials under one.
 multi_seed_sets=${TRAIN_MULTI_SEED_SETS:-"two_reactions"}
-multi_seeds=${TRAIN_MULTI_SEEDS:-"101 102 103 104 105 106 107 108"}
-multi_seed_trials=${TRAIN_MULTI_SEED_TRIALS:-10}
+multi_seeds=${TRAIN_MULTI_SEEDS:-"101 102 103 104"}
+multi_seed_trials=${TRAIN_MULTI_SEED_TRIALS:-5}
 spec_of() { echo "$1" | sed 's/_reactions$/:reactions/'; }  # two_reactions -> two:reactions
 is_multi_seed() { [[ " $multi_seed_sets " == *" $1 "* ]]; }
 datasets() {  # make_datasets.sh for one set with its seeds and trials; VAR=value arguments after the set

@@ -38,6 +38,13 @@ cv::Mat jittered(double dx, double dy, int arm_y = -1) {
   return out;
 }
 
+// Stabilisation is experimental and off by default (config/perception.yaml); these tests switch it on.
+MotionOptions stabilised() {
+  MotionOptions o;
+  o.stabilise_max_shift = 0.03;
+  return o;
+}
+
 double foregroundFraction(const cv::Mat& mask) { return cv::countNonZero(mask) / static_cast<double>(mask.total()); }
 
 TEST(EgoMotion, ACameraShiftRestartsTheBackgroundInsteadOfLastingForeground) {
@@ -105,7 +112,7 @@ std::pair<double, double> shake(MotionExtractor& motion, int arm_from_y = -1) {
 }
 
 TEST(CameraJitter, IsRegisteredAwayBeforeTheBackgroundSubtraction) {
-  MotionExtractor motion(MotionOptions{});
+  MotionExtractor motion(stabilised());
   const auto [worst, shift_error] = shake(motion);
   EXPECT_LT(worst, 0.002) << "jitter flickers along the edges";
   EXPECT_LT(shift_error, 0.4) << "the measured shift (px) is not the camera's";
@@ -113,15 +120,13 @@ TEST(CameraJitter, IsRegisteredAwayBeforeTheBackgroundSubtraction) {
 }
 
 TEST(CameraJitter, WithoutStabilisationFlickersAlongEveryEdge) {  // the control: what the registration removes
-  MotionOptions options;
-  options.stabilise_max_shift = 0;
-  MotionExtractor motion(options);
+  MotionExtractor motion(MotionOptions{});  // the default: off
   EXPECT_GT(shake(motion).first, 0.01);
   EXPECT_EQ(motion.lastShift(), cv::Point2d(0, 0));
 }
 
 TEST(CameraJitter, AMovingLimbStillShowsThroughTheJitter) {
-  MotionExtractor motion(MotionOptions{});
+  MotionExtractor motion(stabilised());
   EXPECT_GT(shake(motion, 200).first, 0.005) << "the arm must show as foreground";
 }
 
@@ -129,7 +134,7 @@ TEST(CameraJitter, AMovingLimbStillShowsThroughTheJitter) {
 // away is, after a while, the new view (shift about 0): still, nothing moves, and nothing restarted. A view fed
 // with registered frames instead would never move, and would carry any registration bias along for ever.
 TEST(CameraJitter, TheViewFollowsTheCameraNotItsOwnRegistrations) {
-  MotionExtractor motion(MotionOptions{});
+  MotionExtractor motion(stabilised());
   double t = 0;
   for (int i = 0; i < 60; ++i, t += 1.0 / 30) motion.apply(jittered(0, 0), t);
   motion.apply(jittered(1.5, 0), t);

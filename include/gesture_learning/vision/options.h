@@ -49,7 +49,7 @@ struct MotionOptions {
   // Camera jitter: each frame is registered to the background's view (a shift, by phase correlation) before the
   // background subtraction; a shift beyond this fraction of the image width is not jitter and is not corrected
   // (0 = off).
-  double stabilise_max_shift = 0.03;
+  double stabilise_max_shift = 0.0;  // experimental, off by default (docs/PERCEPTION.md)
   double stabilise_scale = 0.25;  // the registration works on the grey frame reduced to this fraction
   // The robot whose camera this is ("" = unknown). While it executes a primitive of its own (its PrimitiveEvents:
   // what it knows of its own motor commands, not ground truth about the other robot), the background model is

@@ -10,8 +10,8 @@ import rospy
 from actionlib_msgs.msg import GoalStatus
 
 from gesture_learning.experiment.demonstrator import Demonstrator, ExperimentConfigError, read_states
-from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight, GestureClassification,
-                                  Interaction, PrimitiveEvent)
+from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeatureGraph, FeedbackLight,
+                                  GestureClassification, Interaction, PrimitiveEvent)
 from gesture_learning.srv import SetLeds, SetLedsRequest
 
 
@@ -33,6 +33,10 @@ class DemonstratorBridge:
         self.pause = float(exp.get('pause_between', 1.0))
         self.learner_robot = str(p.get('learner_robot', 'learner'))
         self.ready_topic = str(p.get('learner_ready_topic', '/learner/confidence_table'))
+        # Both robots' perception must be up too: until a nodelet registers as a consumer of the camera images the
+        # simulator does not wait for it (lockstep), and simulated time runs away: on a loaded machine four
+        # gestures were shown, and their reactions timed out, in one wall second before anyone looked.
+        self.perception_topics = list(p.get('perception_ready_topics', [f'/{self.learner_robot}/features', 'features']))
         self.cv = threading.Condition()
         self.classifications = []   # the demonstrator's own recognitions of the learner's reactions
         self.learner_events = []    # ground truth, used only by the oracle / noisy modes
@@ -88,6 +92,9 @@ class DemonstratorBridge:
         if ready:
             rospy.loginfo(f'demonstrator: waiting for the learner ({ready})')
             rospy.wait_for_message(ready, ConfidenceTable)
+        for topic in self.perception_topics:
+            rospy.loginfo(f'demonstrator: waiting for perception ({rospy.resolve_name(topic)})')
+            rospy.wait_for_message(topic, FeatureGraph)
         for index in range(1, self.interactions + 1):
             if rospy.is_shutdown():
                 return
