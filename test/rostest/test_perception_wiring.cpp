@@ -32,8 +32,9 @@ TEST(PerceptionWiring, ZeroCopyAndOneGraphPerFrame) {
   ros::Subscriber b = nh.subscribe("features", 100, onGraph);
   ros::Subscriber c = nh.subscribe("feedback_light", 100, onLight);
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(40.0);
+  // Wait for all three: each subscription connects on its own, so one may start a few frames after another.
   while (ros::ok() && ros::WallTime::now() < deadline &&
-         (g_stats.received < static_cast<unsigned>(frames) || g_graphs < frames / 2)) {
+         (g_stats.received < static_cast<unsigned>(frames) || g_graphs < frames / 2 || g_lights < frames / 2)) {
     ros::WallDuration(0.02).sleep();
     ros::spinOnce();
   }
