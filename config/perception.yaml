@@ -41,6 +41,7 @@ motion:
   own_robot: ""              # the robot whose camera this is; its own primitives freeze the background ("" = unknown; the launch files set it). Default ""
   stabilise_max_shift: 0.0  # fraction of image width; frames are registered to the background's view (camera jitter) up to this shift, 0 = off (experimental: docs/PERCEPTION.md). Default 0.0
   stabilise_scale: 0.25     # fraction of image size the registration works at (sub-pixel, about 0.5 ms at 0.25). Default 0.25
+  stabilise_body_margin: 1.0  # head heights around the observed head and torso that registration leaves out (the body sways). Default 1.0
   camera_motion_fraction: 0.35  # fraction of the whole image; more foreground than this = the camera moved: the background starts over. Default 0.35
 
 limbs:

@@ -109,11 +109,14 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool f
   const double rate = frozen && !warming_up_ ? 0.0
                      : warming_up_          ? 1.0 / static_cast<double>(frames_ + 1)
                                             : 1.0 / static_cast<double>(std::max(1, options_.history));
+  // What MOG2 models: the frame itself, or its grey version when options_.colour is off (channel order irrelevant).
+  auto model_input = [&](const cv::Mat& frame) -> const cv::Mat& {
+    if (options_.colour || frame.channels() != 3) return frame;
+    cv::cvtColor(frame, grey_, cv::COLOR_BGR2GRAY);
+    return grey_;
+  };
   const bool stabilising = options_.stabilise_max_shift > 0;
-  const cv::Mat& view = stabilising ? stabilise(image, rate) : image;
-  if (!options_.colour && view.channels() == 3) cv::cvtColor(view, grey_, cv::COLOR_BGR2GRAY);  // order irrelevant
-  const cv::Mat& input = (!options_.colour && view.channels() == 3) ? grey_ : view;
-  mog_->apply(input, raw_, rate);
+  mog_->apply(model_input(stabilising ? stabilise(image, rate) : image), raw_, rate);
   ++frames_;
   // Ego-motion: when most of the image changed at once, the camera moved, not the subject. The old background
   // no longer lies under the pixels; start over from this frame (a new warm-up, during which nothing counts as
@@ -122,8 +125,7 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool f
     reset();
     start_stamp_ = stamp;
     if (stabilising) stabilise(image, 0.0);  // the new background's view: this frame, as it is (not shifted)
-    if (!options_.colour && image.channels() == 3) cv::cvtColor(image, grey_, cv::COLOR_BGR2GRAY);
-    mog_->apply((!options_.colour && image.channels() == 3) ? grey_ : image, raw_, 1.0);
+    mog_->apply(model_input(image), raw_, 1.0);
     frames_ = 1;
     warming_up_ = true;
     ++camera_motions_;

@@ -25,6 +25,7 @@ void validate(const PerceptionOptions& o) {
           "must be in [0, 0.5) of the image width (0 = off)");
   require(o.motion.stabilise_scale > 0 && o.motion.stabilise_scale <= 1, "motion/stabilise_scale",
           "must be in (0, 1] of the image size");
+  require(o.motion.stabilise_body_margin >= 0, "motion/stabilise_body_margin", "must be >= 0 head heights");
   require(o.motion.camera_motion_fraction > 0 && o.motion.camera_motion_fraction <= 1,
           "motion/camera_motion_fraction", "must be in (0, 1] (1 = never restart the background)");
   require(o.segmenter.stop_threshold <= o.segmenter.start_threshold, "segmenter/stop_threshold",

@@ -115,6 +115,15 @@ cv::Rect motionRegion(const SubjectDetection& s, const cv::Size& size) {
                   static_cast<int>(r.height)) & all;
 }
 
+// Head and torso grown by `margin` head heights, clipped to the image (empty when no subject is known).
+cv::Rect bodyRegion(const SubjectDetection& s, const cv::Size& size, double margin) {
+  if (!s.found) return {};
+  const double m = margin * s.head.height;
+  const cv::Rect2d b = s.head | s.torso;
+  return cv::Rect(static_cast<int>(b.x - m), static_cast<int>(b.y - m), static_cast<int>(b.width + 2 * m),
+                  static_cast<int>(b.height + 2 * m)) & cv::Rect(0, 0, size.width, size.height);
+}
+
 Perception::Perception(PerceptionOptions options, std::unique_ptr<SubjectDetector> detector)
     : options_(std::move(options)),
       detector_(detector ? std::move(detector) : makeSubjectDetector(options_.detector)),
@@ -187,13 +196,10 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
   t = Clock::now();
 
   const bool own_motion = ownMotionAt(stamp);
-  cv::Rect body;  // head and torso grown by a head height: registration to the background's view leaves it out
-  if (r.subject.found) {
-    const double h = r.subject.head.height;
-    const cv::Rect2d b = (r.subject.head | r.subject.torso);
-    body = cv::Rect(static_cast<int>(b.x - h), static_cast<int>(b.y - h), static_cast<int>(b.width + 2 * h),
-                    static_cast<int>(b.height + 2 * h)) & cv::Rect(0, 0, img.cols, img.rows);
-  }
+  // Registration to the background's view (stabilisation, when on) leaves the observed body out.
+  const cv::Rect body = options_.motion.stabilise_max_shift > 0
+                            ? bodyRegion(r.subject, img.size(), options_.motion.stabilise_body_margin)
+                            : cv::Rect();
   const cv::Mat& fg = motion_.apply(options_.motion.colour ? img : grey_, stamp, own_motion, body);
   const cv::Rect region = motionRegion(r.subject, fg.size());
   if (region.area() > 0) {

@@ -51,6 +51,7 @@ struct MotionOptions {
   // (0 = off).
   double stabilise_max_shift = 0.0;  // experimental, off by default (docs/PERCEPTION.md)
   double stabilise_scale = 0.25;  // the registration works on the grey frame reduced to this fraction
+  double stabilise_body_margin = 1.0;  // head heights around the observed head and torso left out of registration
   // The robot whose camera this is ("" = unknown). While it executes a primitive of its own (its PrimitiveEvents:
   // what it knows of its own motor commands, not ground truth about the other robot), the background model is
   // frozen: its own arms crossing its view, or its camera moving with it, must not be learnt into the background,
@@ -149,6 +150,7 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("motion/camera_motion_fraction", m.camera_motion_fraction);
   f("motion/stabilise_max_shift", m.stabilise_max_shift);
   f("motion/stabilise_scale", m.stabilise_scale);
+  f("motion/stabilise_body_margin", m.stabilise_body_margin);
   f("motion/own_robot", m.own_robot);
   auto& l = o.limbs;
   f("limbs/min_area", l.min_area);
