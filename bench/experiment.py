@@ -61,7 +61,8 @@ def main():
         learnt = s['first_stable_full_mapping']
         runs.append(s)
         print(f'[experiment] {a.set} seed {seed}: learnt from {learnt or "never"}, greens {s["green_rate"]:.2f}, '
-              f'recognition {s["recognition_accuracy"]:.2f}, RTF {s["real_time_factor"]:.2f}, '
+              f'recognition {s["recognition_accuracy"]:.2f}, reactions read right '
+              f'{s.get("reaction_perception_accuracy") or 0:.2f}, RTF {s["real_time_factor"]:.2f}, '
               f'latency {s["reaction_latency_ms_median"]:.0f} ms, {s["wall_s"]:.0f} s wall'
               + (f', problems: {"; ".join(s["problems"])}' if s['problems'] else ''), flush=True)
     ok = sum(1 for s in runs if s['first_stable_full_mapping'] and s['first_stable_full_mapping'] <= a.within)
@@ -70,8 +71,10 @@ def main():
         return statistics.median(values) if values else float('nan')
     rtf, latency = median_of('real_time_factor'), median_of('reaction_latency_ms_median')
     recognition = median_of('recognition_accuracy')
+    reading = median_of('reaction_perception_accuracy')
     print(f'[experiment] {a.set}: learnt within {a.within} in {ok}/{len(runs)} seeds; median RTF {rtf:.2f}; '
-          f'median reaction latency {latency:.0f} ms; median in-loop recognition {recognition:.2f}')
+          f'median reaction latency {latency:.0f} ms; median in-loop recognition {recognition:.2f}; '
+          f'median reactions read right by the demonstrator {reading:.2f}')
     targets = {'two': '>= 9 of 10 seeds within 10 interactions', 'five': '>= 8 of 10 seeds within 40 interactions'}
     # the whole-loop speed and latency are headline figures of the two-gesture experiment; other sets get their own
     prefix = 'experiment.' if a.set == 'two' else f'experiment.{a.set}.'
@@ -88,6 +91,10 @@ def main():
         f'experiment.{a.set}.in_loop_recognition_accuracy': metric(
             recognition, 'fraction of gestures recognised right (median over runs)', 'offline kfold accuracy of the model',
             per_run=[s['recognition_accuracy'] for s in runs]),
+        f'experiment.{a.set}.reaction_perception_accuracy': metric(
+            reading, "fraction of reactions the demonstrator read right (median over runs)",
+            'its misreadings are wrong lights, the learner\'s only teacher',
+            per_run=[s.get('reaction_perception_accuracy') for s in runs]),
     })
     return 0
 

@@ -8,6 +8,8 @@ experiment:
   gesture_timeout: 15.0            # s (simulated): give up on a primitive or a reaction after this long
   reaction_perception: vision      # vision | oracle | noisy:P (P = probability the reaction is seen right)
   pause_between: 1.0               # s (simulated): idle time between interactions (lets segmentation close)
+  start_settle: 2.0                # s (simulated) from both perceptions' first feature graph to the first gesture:
+                                   #   longer than perception's background warm-up (motion/warmup_s). Default 2.0
 
 # Experiment monitor: what counts as trouble (reported live and in the report's Problems section).
 silence_s: 2.0                     # s (simulated) without feature graphs from a robot = its perception is silent. Default 2.0

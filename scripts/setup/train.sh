@@ -6,7 +6,7 @@
 #   4. evaluation (stratified 5-fold over seeds, with baselines)        -> models/<set>/evaluation.json
 # TRAIN_SETS (default "two two_reactions five five_reactions four ten"), TRAIN_SEED (1), GL_WORKERS (2),
 # TRAIN_EVAL_SEEDS (1), TRAIN_FORCE (1: record the datasets again; 0: keep existing ones), TRAIN_MULTI_SEED_SETS
-# ("two_reactions": recorded under several randomisations), TRAIN_MULTI_SEEDS ("101 102 103 104") and
+# ("two two_reactions": recorded under several randomisations), TRAIN_MULTI_SEEDS ("101 ... 112") and
 # TRAIN_MULTI_SEED_TRIALS (5 per seed) tune it.
 set -eo pipefail
 source "$(dirname "$0")/env.sh"
@@ -21,10 +21,11 @@ step() { echo "[train] $(date +%T) (+$(( $(date +%s) - t0 )) s) $*"; }
 step "1/4 NAO subject detector from simulator renders"
 rosrun gesture_learning train_nao_detector --out "$GL_ROOT/models/nao_detector.yaml" 2>&1 | grep -v "loop detected"
 
-# The demonstrator's reaction model for the demo sees ten lighting/colour randomisations in the experiments
-# (seeds 1-10): it is trained on four others, a few trials per reaction each, instead of 20 trials under one.
-multi_seed_sets=${TRAIN_MULTI_SEED_SETS:-"two_reactions"}
-multi_seeds=${TRAIN_MULTI_SEEDS:-"101 102 103 104"}
+# Both recognisers of the two-gesture experiment see ten lighting/colour randomisations there (seeds 1-10): they
+# are trained on twelve others, a few trials per class each, instead of 20 trials under one. Trained on four, the
+# demonstrator misread one reaction in most interactions under two of the ten (seeds 2 and 7).
+multi_seed_sets=${TRAIN_MULTI_SEED_SETS:-"two two_reactions"}
+multi_seeds=${TRAIN_MULTI_SEEDS:-"101 102 103 104 105 106 107 108 109 110 111 112"}
 multi_seed_trials=${TRAIN_MULTI_SEED_TRIALS:-5}
 spec_of() { echo "$1" | sed 's/_reactions$/:reactions/'; }  # two_reactions -> two:reactions
 is_multi_seed() { [[ " $multi_seed_sets " == *" $1 "* ]]; }

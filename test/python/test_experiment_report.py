@@ -7,8 +7,9 @@ from gesture_learning.experiment.report import Interaction, first_stable_full_ma
 EXPECTED = {'hit': ('evade', 'block'), 'hug': ('hug_back',)}
 
 
-def make(index, shown, recognised, reaction, light, best, gesture_end=10.0, reaction_start=10.05):
-    return Interaction(index, 'angry' if shown == 'hit' else 'happy', shown, recognised, 0.9, reaction, reaction,
+def make(index, shown, recognised, reaction, light, best, gesture_end=10.0, reaction_start=10.05, seen_as=None):
+    return Interaction(index, 'angry' if shown == 'hit' else 'happy', shown, recognised, 0.9, reaction,
+                       seen_as or reaction,
                        light, best, gesture_end=gesture_end, reaction_start=reaction_start, wall_time=index * 2.0,
                        sim_time=index * 10.0)
 
@@ -18,7 +19,7 @@ RUN = [
     make(2, 'hug', 'hug', 'evade', 'red', {'hit': 'evade', 'hug': 'hug_back'}),
     make(3, 'hit', 'hug', 'hug_back', 'green', {'hit': 'evade', 'hug': 'evade'}),   # misrecognised: row breaks
     make(4, 'hug', 'hug', 'hug_back', 'green', {'hit': 'evade', 'hug': 'hug_back'}),
-    make(5, 'hit', 'hit', 'evade', 'green', {'hit': 'evade', 'hug': 'hug_back'}),
+    make(5, 'hit', 'hit', 'evade', 'green', {'hit': 'evade', 'hug': 'hug_back'}, seen_as='block'),
 ]
 
 
@@ -32,6 +33,7 @@ def test_summary_figures():
     assert s['interactions'] == 5
     assert s['green_rate'] == 3 / 5
     assert s['recognition_accuracy'] == 4 / 5
+    assert s['reaction_perception_accuracy'] == 4 / 5   # evade taken for block: right light, wrong reading
     assert s['rows_correct_final'] == 1.0
     assert abs(s['reaction_latency_ms_median'] - 50.0) < 1e-6
     assert s['real_time_factor'] == 5.0

@@ -61,6 +61,7 @@ def summarise(interactions: List[Interaction], expected: Dict[str, Sequence[str]
     n = len(interactions)
     greens = sum(1 for it in interactions if it.light == 'green')
     recog = [it for it in interactions if it.gesture_recognised is not None]
+    reacted = [it for it in interactions if it.reaction is not None]
     latencies = [it.reaction_latency_ms for it in interactions if np.isfinite(it.reaction_latency_ms)]
     last = interactions[-1] if interactions else None
     rtf = (last.sim_time / last.wall_time) if last and last.wall_time > 0 and np.isfinite(last.sim_time) else None
@@ -70,6 +71,9 @@ def summarise(interactions: List[Interaction], expected: Dict[str, Sequence[str]
         'recognition_accuracy': (sum(1 for it in interactions if it.gesture_recognised == it.gesture_shown) / n
                                  if n else 0.0),
         'recognised_fraction': len(recog) / n if n else 0.0,
+        # the demonstrator's reading of the reactions: its errors are wrong lights, the learner's only teacher
+        'reaction_perception_accuracy': (sum(1 for it in reacted if it.reaction_perceived == it.reaction) /
+                                         len(reacted) if reacted else None),
         'rows_correct_final': mapping_correct(last.table_best, expected) / len(expected) if last else 0.0,
         'first_stable_full_mapping': first_stable_full_mapping(interactions, expected),
         'reaction_latency_ms_median': float(np.median(latencies)) if latencies else None,
@@ -158,7 +162,8 @@ def write_report(folder: str, interactions: List[Interaction], expected: Dict[st
         f"seed **{parameters.get('seed')}**, {s['interactions']} interactions",
         f"- mapping learnt (and kept to the end) from interaction: **{s['first_stable_full_mapping'] or 'never'}**",
         f"- rows right at the end: {s['rows_correct_final']:.2f}; green lights: {s['green_rate']:.2f}; "
-        f"learner's recognition accuracy: {s['recognition_accuracy']:.2f}",
+        f"learner's recognition accuracy: {s['recognition_accuracy']:.2f}; demonstrator's reading of the reactions: "
+        f"{'n/a' if s['reaction_perception_accuracy'] is None else format(s['reaction_perception_accuracy'], '.2f')}",
         f"- reaction latency (end of gesture → start of reaction, simulated): {latency} median",
         f"- real-time factor: {rtf}",
         f"- problems during the run: {len(problems) or 'none'}" + (' (see Problems below)' if problems else ''),

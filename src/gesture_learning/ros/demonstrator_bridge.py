@@ -31,6 +31,7 @@ class DemonstratorBridge:
         self.feedback_duration = float(exp.get('feedback_duration', 2.0))
         self.timeout = float(exp.get('gesture_timeout', 15.0))
         self.pause = float(exp.get('pause_between', 1.0))
+        self.start_settle = float(exp.get('start_settle', 2.0))
         self.learner_robot = str(p.get('learner_robot', 'learner'))
         self.ready_topic = str(p.get('learner_ready_topic', '/learner/confidence_table'))
         # Both robots' perception must be up too: until a nodelet registers as a consumer of the camera images the
@@ -95,6 +96,10 @@ class DemonstratorBridge:
         for topic in self.perception_topics:
             rospy.loginfo(f'demonstrator: waiting for perception ({rospy.resolve_name(topic)})')
             rospy.wait_for_message(topic, FeatureGraph)
+        # A perception stage that has just come up is still learning its background (motion/warmup_s): a gesture
+        # shown then is partly learnt as background. Five of ten runs misrecognised their first gesture.
+        rospy.loginfo(f'demonstrator: perception is up; {self.start_settle:.1f} s for it to learn the background')
+        rospy.sleep(self.start_settle)
         for index in range(1, self.interactions + 1):
             if rospy.is_shutdown():
                 return
