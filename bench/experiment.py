@@ -39,8 +39,8 @@ def run(gesture_set, seed, interactions, folder):
     except (OSError, ValueError, KeyError) as e:
         print(f'[experiment] {name}: no report ({e}); counted as not learnt', flush=True)
         summary = {'first_stable_full_mapping': None, 'green_rate': 0.0, 'recognition_accuracy': 0.0,
-                   'real_time_factor': float('nan'), 'reaction_latency_ms_median': float('nan'),
-                   'problems': [f'no report: {e}']}
+                   'reaction_perception_accuracy': None, 'real_time_factor': float('nan'),
+                   'reaction_latency_ms_median': float('nan'), 'problems': [f'no report: {e}']}
     summary['wall_s'] = time.time() - t0
     return summary
 
@@ -60,9 +60,10 @@ def main():
         s = run(a.set, seed, a.interactions, folder)
         learnt = s['first_stable_full_mapping']
         runs.append(s)
+        read_right = s['reaction_perception_accuracy']  # None: no reaction was shown
         print(f'[experiment] {a.set} seed {seed}: learnt from {learnt or "never"}, greens {s["green_rate"]:.2f}, '
               f'recognition {s["recognition_accuracy"]:.2f}, reactions read right '
-              f'{s.get("reaction_perception_accuracy") or 0:.2f}, RTF {s["real_time_factor"]:.2f}, '
+              f'{"n/a" if read_right is None else format(read_right, ".2f")}, RTF {s["real_time_factor"]:.2f}, '
               f'latency {s["reaction_latency_ms_median"]:.0f} ms, {s["wall_s"]:.0f} s wall'
               + (f', problems: {"; ".join(s["problems"])}' if s['problems'] else ''), flush=True)
     ok = sum(1 for s in runs if s['first_stable_full_mapping'] and s['first_stable_full_mapping'] <= a.within)
@@ -94,7 +95,7 @@ def main():
         f'experiment.{a.set}.reaction_perception_accuracy': metric(
             reading, "fraction of reactions the demonstrator read right (median over runs)",
             'its misreadings are wrong lights, the learner\'s only teacher',
-            per_run=[s.get('reaction_perception_accuracy') for s in runs]),
+            per_run=[s['reaction_perception_accuracy'] for s in runs]),
     })
     return 0
 
