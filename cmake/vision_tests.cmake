@@ -9,3 +9,4 @@ add_dependencies(test_perception_wiring ${${PROJECT_NAME}_EXPORTED_TARGETS} gest
 target_link_libraries(test_perception_wiring ${catkin_LIBRARIES})
 gl_add_gtest(test_vision_ego_motion test/cpp/test_vision_ego_motion.cpp gesture_learning_vision)
 add_rostest(test/rostest/sim_perception.test DEPENDENCIES test_perception_wiring)
+add_rostest(test/rostest/sim_lockstep.test DEPENDENCIES test_perception_wiring)  # the simulator never outruns perception

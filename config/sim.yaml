@@ -35,6 +35,8 @@ rest_posture:
   RShoulderRoll: 0.127
   RElbowYaw: 1.355
   RElbowRoll: 0.757
-wait_for_consumers: true      # [-] nodelet only: lockstep; after each frame, wait until the in-process image consumers
-                              #     (perception nodelets) are done with it, so load slows the simulation, never drops frames
+wait_for_consumers: true      # [-] nodelet only: lockstep; a frame is published only once the in-process image consumers
+                              #     (perception nodelets) are done with the last one, so load slows the simulation, never drops frames
+pipelined: true               # [-] nodelet only, with wait_for_consumers: render frame k+1 while the consumers process
+                              #     frame k (one frame of latency, as a real camera has); false: strictly one after the other
 consumer_timeout: 1.0         # [s wall] longest wait for one consumer and frame before the simulator moves on (and warns)

@@ -1,5 +1,6 @@
 // Simulator: the two-NAO world (src/sim) as a nodelet. Steps the core in its own thread at a fixed rate, paced by
-// ~real_time_factor (0 = as fast as possible), and publishes, per robot <r> in {demonstrator, learner}:
+// ~real_time_factor (0 = as fast as possible; in lockstep with the in-process image consumers, ~wait_for_consumers
+// and ~pipelined), and publishes, per robot <r> in {demonstrator, learner}:
 //   /<r>/camera/image_raw, /<r>/camera/camera_info (30 Hz sim time; images are fresh shared_ptrs, registered in
 //   ImageProvenance and never touched after publish, so consumers in the same manager get them without a copy),
 //   /<r>/joint_states, /<r>/leds (LedState), tf (frames "<r>/<link>"), /<r>/robot_description (parameter);
@@ -28,6 +29,7 @@
 
 #include <boost/bind/bind.hpp>
 #include <boost/make_shared.hpp>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -71,7 +73,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
     ros::Publisher image, info, joints, leds;
     std::string image_topic;
     std::uint32_t seq = 0;
-    std::uint32_t published_seq = 0;  // seq of the image published in the current frame (0: none)
+    std::uint32_t published_seq = 0;  // seq of the last image published, until its consumers are done (0: none)
+    sensor_msgs::ImagePtr rendered;      // the next frame's image, rendered but not yet published
+    sensor_msgs::CameraInfoPtr rendered_info;
     std::unique_ptr<ActionServer> server;
     ros::ServiceServer set_leds;
     std::optional<GoalHandle> goal;     // the running goal, if any
@@ -110,6 +114,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     pnh.param("real_time_factor", real_time_factor_, 1.0);
     pnh.param("render_unsubscribed", render_unsubscribed_, false);
     pnh.param("wait_for_consumers", wait_for_consumers_, true);
+    pnh.param("pipelined", pipelined_, true);
     pnh.param("consumer_timeout", consumer_timeout_, 1.0);
     std::string urdf_file = sim::packagePath("urdf/nao.urdf"), primitives_file = sim::packagePath("config/primitives.yaml");
     pnh.param("urdf_file", urdf_file, urdf_file);
@@ -254,18 +259,16 @@ class SimulatorNodelet : public nodelet::Nodelet {
           io.goal.reset();
         }
         frame = world_->cameraDue();
-        if (frame) publishFrame(now);
+        if (frame) renderFrame(now);
       }
-      // Lockstep: the world moves on only once every in-process consumer of the frames just published (the
-      // perception nodelets) is done with them, so a loaded machine slows the simulation instead of dropping
-      // frames. Bounded by consumer_timeout: a stuck consumer is reported, not waited for forever.
-      if (frame && wait_for_consumers_) {
-        for (const RobotIo& io : robots_) {
-          if (io.published_seq == 0) continue;
-          if (!common::ImageProvenance::instance().waitProcessed(io.image_topic, io.published_seq, consumer_timeout_))
-            NODELET_WARN_THROTTLE(5.0, "Simulator: a consumer of %s took over %.1f s for frame %u; moving on",
-                                  io.image_topic.c_str(), consumer_timeout_, io.published_seq);
-        }
+      // Lockstep: a frame is published only once every in-process consumer of the previous one (the perception
+      // nodelets) is done with it, so a loaded machine slows the simulation instead of dropping frames. Pipelined,
+      // the world steps and renders frame k+1 while the consumers work on frame k (a camera's one frame of
+      // latency), which keeps both cores busy; unpipelined, the world also waits for frame k before it moves on.
+      if (frame) {
+        if (wait_for_consumers_) waitForConsumers();
+        publishImages();
+        if (wait_for_consumers_ && !pipelined_) waitForConsumers();
       }
       rosgraph_msgs::Clock clock;
       clock.clock = ros::Time(now);
@@ -282,34 +285,61 @@ class SimulatorNodelet : public nodelet::Nodelet {
     }
   }
 
-  // Called with the mutex held, once per camera frame.
-  void publishFrame(double now) {
+  // Waits (bounded by consumer_timeout: a stuck consumer is reported, not waited for forever) until the images
+  // published last are processed. Not under the mutex: goals and LED requests go on meanwhile.
+  void waitForConsumers() {
+    for (RobotIo& io : robots_) {
+      if (io.published_seq == 0) continue;
+      if (!common::ImageProvenance::instance().waitProcessed(io.image_topic, io.published_seq, consumer_timeout_))
+        NODELET_WARN_THROTTLE(5.0, "Simulator: a consumer of %s took over %.1f s for frame %u; moving on",
+                              io.image_topic.c_str(), consumer_timeout_, io.published_seq);
+      io.published_seq = 0;
+    }
+  }
+
+  // Publishes the images renderFrame made; only the loop thread touches them.
+  void publishImages() {
+    for (RobotIo& io : robots_) {
+      if (!io.rendered) continue;
+      common::ImageProvenance::instance().registerPublished(io.image_topic, io.rendered->header.seq, io.rendered.get(),
+                                                            io.rendered->data.data());
+      io.image.publish(io.rendered);   // never touched again
+      io.published_seq = io.rendered->header.seq;
+      io.info.publish(io.rendered_info);
+      io.rendered.reset();
+      io.rendered_info.reset();
+    }
+  }
+
+  // Called with the mutex held, once per camera frame: renders both cameras (published by publishImages) and
+  // publishes the robots' state of the same instant.
+  void renderFrame(double now) {
     const ros::Time stamp(now);
     ++frames_;
     const auto& links = model_->links();
     std::vector<geometry_msgs::TransformStamped> tfs;
     visualization_msgs::MarkerArray markers;
+    std::array<std::uint8_t*, 2> pixels{nullptr, nullptr};
     for (int r = 0; r < 2; ++r) {
       RobotIo& io = robots_[static_cast<std::size_t>(r)];
-      io.published_seq = 0;
-      if (render_unsubscribed_ || io.image.getNumSubscribers() > 0 || io.info.getNumSubscribers() > 0) {
-        const sim::PinholeCamera cam = world_->camera(r);
-        auto image = boost::make_shared<sensor_msgs::Image>();
-        image->header.stamp = stamp;
-        image->header.frame_id = io.name + "/CameraTop_optical_frame";
-        image->header.seq = ++io.seq;
-        image->width = static_cast<std::uint32_t>(cam.width);
-        image->height = static_cast<std::uint32_t>(cam.height);
-        image->encoding = sensor_msgs::image_encodings::RGB8;
-        image->step = static_cast<std::uint32_t>(cam.width * 3);
-        image->data.resize(static_cast<std::size_t>(image->step) * cam.height);
-        world_->renderCamera(r, image->data.data());   // straight into the message: no copy
-        common::ImageProvenance::instance().registerPublished(io.image_topic, image->header.seq, image.get(),
-                                                              image->data.data());
-        io.image.publish(image);   // never touched again
-        io.published_seq = image->header.seq;
-        io.info.publish(toCameraInfo(cam, image->header));
-      }
+      if (!render_unsubscribed_ && io.image.getNumSubscribers() == 0 && io.info.getNumSubscribers() == 0) continue;
+      const sim::PinholeCamera cam = world_->camera(r);
+      auto image = boost::make_shared<sensor_msgs::Image>();
+      image->header.stamp = stamp;
+      image->header.frame_id = io.name + "/CameraTop_optical_frame";
+      image->header.seq = ++io.seq;
+      image->width = static_cast<std::uint32_t>(cam.width);
+      image->height = static_cast<std::uint32_t>(cam.height);
+      image->encoding = sensor_msgs::image_encodings::RGB8;
+      image->step = static_cast<std::uint32_t>(cam.width * 3);
+      image->data.resize(static_cast<std::size_t>(image->step) * cam.height);
+      pixels[static_cast<std::size_t>(r)] = image->data.data();
+      io.rendered_info = toCameraInfo(cam, image->header);
+      io.rendered = image;
+    }
+    world_->renderCameras(pixels);   // straight into the messages (no copy), both cameras at once
+    for (int r = 0; r < 2; ++r) {
+      RobotIo& io = robots_[static_cast<std::size_t>(r)];
       // joint states and tf (frames "<robot>/<link>", parents before children)
       auto js = boost::make_shared<sensor_msgs::JointState>();
       js->header.stamp = stamp;
@@ -367,6 +397,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
   double real_time_factor_ = 1.0;
   bool render_unsubscribed_ = false;
   bool wait_for_consumers_ = true;  // lockstep with in-process image consumers (ImageProvenance)
+  bool pipelined_ = true;           // render frame k+1 while the consumers process frame k
   double consumer_timeout_ = 1.0;   // wall s a consumer may take for one frame before the world moves on
   std::uint64_t frames_ = 0;
   ros::Publisher clock_pub_, events_pub_, markers_pub_;

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace gesture_learning::sim {
 
@@ -447,8 +449,18 @@ PinholeCamera World::camera(int robot) const {
   return cam;
 }
 
-void World::renderCamera(int robot, std::uint8_t* rgb, std::uint16_t* tags) {
-  shapes_.clear();
+void World::updateShadows() {
+  room_.blobs.clear();
+  const int torso = model_.linkIndex("torso");
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const Eigen::Vector3d t = robots_[i].poses[static_cast<std::size_t>(torso)].translation();
+    room_.blobs.emplace_back(static_cast<float>(t.x()), static_cast<float>(t.y()), 0.17f);
+  }
+}
+
+void World::prepareView(int robot, View& view) {
+  std::vector<RenderShape>& shapes = view.shapes;
+  shapes.clear();
   for (const auto& b : bodies_) {
     const VisualShape& v = model_.visuals()[static_cast<std::size_t>(b->visual)];
     if (b->robot == robot && v.part == BodyPart::Head) continue;   // the camera sits inside its own head
@@ -482,16 +494,12 @@ void World::renderCamera(int robot, std::uint8_t* rgb, std::uint16_t* tags) {
       s.emissive = 0.8f * ledRgb(led);
     }
     s.tag = tagOf(b->robot, v.part);
-    shapes_.push_back(s);
+    shapes.push_back(s);
   }
-  room_.blobs.clear();
-  const int torso = model_.linkIndex("torso");
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
-    const Eigen::Vector3d t = robots_[i].poses[static_cast<std::size_t>(torso)].translation();
-    room_.blobs.emplace_back(static_cast<float>(t.x()), static_cast<float>(t.y()), 0.17f);
-  }
-  PinholeCamera cam = camera(robot);
-  Lighting light = light_;
+  PinholeCamera& cam = view.camera;
+  cam = camera(robot);
+  Lighting& light = view.light;
+  light = light_;
   ++frames_;
   if (config_.randomise) {
     std::mt19937 rng(jitter_state_ ^ static_cast<std::uint32_t>(steps_ * 2654435761ull) ^ static_cast<std::uint32_t>(robot * 97));
@@ -505,12 +513,49 @@ void World::renderCamera(int robot, std::uint8_t* rgb, std::uint16_t* tags) {
     cam.pose = cam.pose * jitter;
     light.noise_seed = rng();
   }
+}
+
+void World::renderView(int robot, const View& view, std::uint8_t* rgb, std::uint16_t* tags) {
   RenderTarget target;
-  target.width = cam.width;
-  target.height = cam.height;
+  target.width = view.camera.width;
+  target.height = view.camera.height;
   target.rgb = rgb;
   target.tags = tags;
-  renderers_[robot].render(shapes_, room_, cam, light, target);
+  renderers_[robot].render(view.shapes, room_, view.camera, view.light, target);
+}
+
+void World::renderCamera(int robot, std::uint8_t* rgb, std::uint16_t* tags) {
+  updateShadows();
+  prepareView(robot, views_[robot]);
+  renderView(robot, views_[robot], rgb, tags);
+}
+
+void World::renderCameras(const std::array<std::uint8_t*, 2>& rgb, const std::array<std::uint16_t*, 2>& tags) {
+  updateShadows();
+  for (int r = 0; r < 2; ++r)
+    if (rgb[r]) prepareView(r, views_[r]);   // here, not in the threads: it counts frames and draws the jitter
+  if (!rgb[0] || !rgb[1]) {
+    for (int r = 0; r < 2; ++r)
+      if (rgb[r]) renderView(r, views_[r], rgb[r], tags[r]);
+    return;
+  }
+  // The two renderers share only const data (room, views): the demonstrator's camera on a second thread.
+  std::exception_ptr demonstrator_error;
+  std::thread demonstrator([&] {
+    try {
+      renderView(0, views_[0], rgb[0], tags[0]);
+    } catch (...) {
+      demonstrator_error = std::current_exception();
+    }
+  });
+  try {
+    renderView(1, views_[1], rgb[1], tags[1]);
+  } catch (...) {
+    demonstrator.join();
+    throw;
+  }
+  demonstrator.join();
+  if (demonstrator_error) std::rethrow_exception(demonstrator_error);
 }
 
 ImageBox World::box(const std::uint16_t* tags, int width, int height, int observed, BodyPart part) {

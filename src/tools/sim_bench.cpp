@@ -1,7 +1,8 @@
 // sim_bench: measures the simulator core for bench/sim.py (no ROS).
 //   sim_bench render [--frames N]        median ms per 320x240 frame, one camera, one core (learner watching hit)
-//   sim_bench rtf [--seconds S]          real-time factor: two robots, both cameras at 30 Hz, physics at the
-//                                        configured rate, primitives running back to back (headless)
+//   sim_bench rtf [--seconds S]          real-time factor: two robots, both cameras at 30 Hz (rendered at once, one
+//                                        core each, as the nodelet does), physics at the configured rate, primitives
+//                                        running back to back (headless)
 // Prints one line "key value" per measurement. Exits non-zero on error.
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/sim/world.h"
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
     const RobotModel model = RobotModel::fromFile(packagePath("urdf/nao.urdf"));
     const PrimitiveLibrary lib = PrimitiveLibrary::fromFile(packagePath("config/primitives.yaml"));
     World world(cfg, model, lib);
-    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(cfg.image_width) * cfg.image_height * 3);
+    std::vector<std::uint8_t> rgb(static_cast<std::size_t>(cfg.image_width) * cfg.image_height * 3), rgb2(rgb.size());
     const std::vector<std::string> gestures = lib.names("gesture"), reactions = lib.names("reaction");
     if (mode == "render") {
       world.startPrimitive(0, "hit", 1, false);
@@ -62,8 +63,7 @@ int main(int argc, char** argv) {
         world.step();
         world.takeEvents();
         if (world.cameraDue()) {
-          world.renderCamera(0, rgb.data());
-          world.renderCamera(1, rgb.data());
+          world.renderCameras({rgb.data(), rgb2.data()});   // as the nodelet does: one core per camera
           rendered += 2;
         }
       }

@@ -352,3 +352,30 @@ TEST(Rendering, CachedBackgroundGivesTheSameBytes) {
   EXPECT_FALSE(first == cached) << "the scene did change";
   EXPECT_TRUE(cached == fresh);
 }
+
+// The simulator nodelet renders both cameras at once, one per core: the images must be the very bytes (and tags)
+// that one camera after the other gives, jitter and noise included, and a missing camera is skipped.
+TEST(Rendering, BothCamerasAtOnceGiveTheSameBytesAsOneAfterTheOther) {
+  SimConfig c = config();
+  c.randomise = true;
+  c.seed = 7;
+  World a(c, model(), library()), b(c, model(), library());
+  for (World* w : {&a, &b}) {
+    w->startPrimitive(0, "hit", 2, true);
+    w->startPrimitive(1, "hug_back", 3, true);
+    for (int i = 0; i < 60; ++i) w->step();
+  }
+  const std::size_t n = 320 * 240;
+  std::vector<std::uint8_t> one0(3 * n), one1(3 * n), both0(3 * n), both1(3 * n), only1(3 * n);
+  std::vector<std::uint16_t> tags0(n), tags1(n), both_tags0(n), both_tags1(n);
+  a.renderCamera(0, one0.data(), tags0.data());
+  a.renderCamera(1, one1.data(), tags1.data());
+  b.renderCameras({both0.data(), both1.data()}, {both_tags0.data(), both_tags1.data()});
+  EXPECT_FALSE(one0 == one1) << "the two robots see different scenes";
+  EXPECT_TRUE(one0 == both0) << "demonstrator's camera";
+  EXPECT_TRUE(one1 == both1) << "learner's camera";
+  EXPECT_TRUE(tags0 == both_tags0);
+  EXPECT_TRUE(tags1 == both_tags1);
+  b.renderCameras({nullptr, only1.data()});
+  EXPECT_TRUE(only1 == both1) << "the learner's camera alone, same instant";
+}

@@ -1,11 +1,14 @@
 // Checks a running Perception nodelet: images arrive zero-copy (CopyStats), and every frame yields a feature
 // graph and a feedback light stamped like the image. ~frames (int): how many frames to observe;
-// ~min_subject_fraction (double): fraction of feature graphs that must have found the subject (0 for test patterns).
+// ~min_subject_fraction (double): fraction of feature graphs that must have found the subject (0 for test patterns);
+// ~max_graph_gap (double, s, 0 = unchecked): largest stamp step between consecutive feature graphs, i.e. no frame
+// lost between producer and perception.
 #include "gesture_learning/CopyStats.h"
 #include "gesture_learning/FeatureGraph.h"
 #include "gesture_learning/FeedbackLight.h"
 
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <ros/ros.h>
 
 namespace {
@@ -13,11 +16,14 @@ namespace {
 gesture_learning::CopyStats g_stats;
 int g_graphs = 0, g_lights = 0, g_subjects = 0;
 ros::Time g_last_graph_stamp;
+double g_largest_graph_gap = 0.0;
 
 void onStats(const gesture_learning::CopyStatsConstPtr& s) { g_stats = *s; }
 void onGraph(const gesture_learning::FeatureGraphConstPtr& g) {
   ++g_graphs;
   g_subjects += g->subject_found;
+  if (!g_last_graph_stamp.isZero())
+    g_largest_graph_gap = std::max(g_largest_graph_gap, (g->header.stamp - g_last_graph_stamp).toSec());
   g_last_graph_stamp = g->header.stamp;
 }
 void onLight(const gesture_learning::FeedbackLightConstPtr&) { ++g_lights; }
@@ -25,9 +31,10 @@ void onLight(const gesture_learning::FeedbackLightConstPtr&) { ++g_lights; }
 TEST(PerceptionWiring, ZeroCopyAndOneGraphPerFrame) {
   ros::NodeHandle nh, pnh("~");
   int frames = 60;
-  double min_subject_fraction = 0.0;
+  double min_subject_fraction = 0.0, max_graph_gap = 0.0;
   pnh.param("frames", frames, 60);
   pnh.param("min_subject_fraction", min_subject_fraction, 0.0);
+  pnh.param("max_graph_gap", max_graph_gap, 0.0);
   ros::Subscriber a = nh.subscribe("copy_stats", 100, onStats);
   ros::Subscriber b = nh.subscribe("features", 100, onGraph);
   ros::Subscriber c = nh.subscribe("feedback_light", 100, onLight);
@@ -46,6 +53,8 @@ TEST(PerceptionWiring, ZeroCopyAndOneGraphPerFrame) {
   EXPECT_GE(g_lights, frames / 2);
   EXPECT_FALSE(g_last_graph_stamp.isZero());
   EXPECT_GE(g_subjects, min_subject_fraction * g_graphs) << "the subject was found in too few frames";
+  if (max_graph_gap > 0)
+    EXPECT_LE(g_largest_graph_gap, max_graph_gap) << "frames were lost between the producer and perception";
 }
 
 }  // namespace

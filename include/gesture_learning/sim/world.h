@@ -9,6 +9,7 @@
 #include "gesture_learning/sim/renderer.h"
 #include "gesture_learning/sim/robot_model.h"
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -99,6 +100,10 @@ class World {
 
   // Renders robot's top camera into rgb (width*height*3); tags (optional) get the shape tag per pixel.
   void renderCamera(int robot, std::uint8_t* rgb, std::uint16_t* tags = nullptr);
+  // Both cameras at once (rgb[r] null: robot r's camera is skipped), each on its own core: the same images as
+  // renderCamera(0, ...) and renderCamera(1, ...) at this instant. Per frame of the simulator nodelet, so the
+  // perception nodelets wait for one render rather than two.
+  void renderCameras(const std::array<std::uint8_t*, 2>& rgb, const std::array<std::uint16_t*, 2>& tags = {});
   PinholeCamera camera(int robot) const;        // intrinsics + current optical-frame pose (no jitter)
   // Box of `part` of robot `observed` in a tag image (from renderCamera).
   static ImageBox box(const std::uint16_t* tags, int width, int height, int observed, BodyPart part);
@@ -146,6 +151,15 @@ class World {
   };
   struct Body;                                     // one Bullet collision object + its material
 
+  // What one camera sees at this instant: the shapes (without its own head), the jittered camera, the lighting.
+  struct View {
+    std::vector<RenderShape> shapes;
+    PinholeCamera camera;
+    Lighting light;
+  };
+  void updateShadows();                             // the robots' blob shadows in room_
+  void prepareView(int robot, View& view);
+  void renderView(int robot, const View& view, std::uint8_t* rgb, std::uint16_t* tags);
   void updatePoses(Robot& r);
   void control(Robot& r, int index);
   void finish(Robot& r, bool success, const std::string& message);
@@ -165,7 +179,7 @@ class World {
   Room room_;
   Lighting light_;
   Renderer renderers_[2];   // one per camera: each caches its own background
-  std::vector<RenderShape> shapes_;
+  View views_[2];
   std::uint32_t jitter_state_ = 0;
 
   struct Bullet;
