@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace gesture_learning::sim {
@@ -525,21 +526,27 @@ void World::renderView(int robot, const View& view, std::uint8_t* rgb, std::uint
 }
 
 void World::renderCamera(int robot, std::uint8_t* rgb, std::uint16_t* tags) {
-  updateShadows();
-  prepareView(robot, views_[robot]);
-  renderView(robot, views_[robot], rgb, tags);
+  if (robot != 0 && robot != 1)
+    throw std::invalid_argument("renderCamera: no robot " + std::to_string(robot) + " (0 demonstrator, 1 learner)");
+  if (!rgb) throw std::invalid_argument("renderCamera: no rgb buffer");
+  std::array<std::uint8_t*, 2> rgbs{nullptr, nullptr};
+  std::array<std::uint16_t*, 2> tag_buffers{nullptr, nullptr};
+  rgbs[static_cast<std::size_t>(robot)] = rgb;
+  tag_buffers[static_cast<std::size_t>(robot)] = tags;
+  renderCameras(rgbs, tag_buffers);
 }
 
 void World::renderCameras(const std::array<std::uint8_t*, 2>& rgb, const std::array<std::uint16_t*, 2>& tags) {
   updateShadows();
   for (int r = 0; r < 2; ++r)
-    if (rgb[r]) prepareView(r, views_[r]);   // here, not in the threads: it counts frames and draws the jitter
+    if (rgb[r]) prepareView(r, views_[r]);   // here, not in a thread: it counts frames and draws the jitter
   if (!rgb[0] || !rgb[1]) {
     for (int r = 0; r < 2; ++r)
       if (rgb[r]) renderView(r, views_[r], rgb[r], tags[r]);
     return;
   }
-  // The two renderers share only const data (room, views): the demonstrator's camera on a second thread.
+  // The two renderers share only const data (room, views): the demonstrator's camera on a second thread. A thread
+  // per frame costs tens of microseconds against milliseconds of rendering, so no pool is kept.
   std::exception_ptr demonstrator_error;
   std::thread demonstrator([&] {
     try {

@@ -179,7 +179,7 @@ class World {
   Room room_;
   Lighting light_;
   Renderer renderers_[2];   // one per camera: each caches its own background
-  View views_[2];
+  View views_[2];            // per camera, reused every frame (their shape vectors keep their capacity)
   std::uint32_t jitter_state_ = 0;
 
   struct Bullet;
