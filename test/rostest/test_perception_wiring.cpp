@@ -53,8 +53,9 @@ TEST(PerceptionWiring, ZeroCopyAndOneGraphPerFrame) {
   EXPECT_GE(g_lights, frames / 2);
   EXPECT_FALSE(g_last_graph_stamp.isZero());
   EXPECT_GE(g_subjects, min_subject_fraction * g_graphs) << "the subject was found in too few frames";
-  if (max_graph_gap > 0)
+  if (max_graph_gap > 0) {
     EXPECT_LE(g_largest_graph_gap, max_graph_gap) << "frames were lost between the producer and perception";
+  }
 }
 
 }  // namespace
