@@ -48,3 +48,9 @@ classifier:               # multi-layer perceptron over the detector outputs: Op
   alpha: 1.0              # SIGMOID_SYM slope; default 1.0
   beta: 1.0               # SIGMOID_SYM amplitude; default 1.0
   validation_folds: 3     # RPROP iterations chosen by stratified CV inside the training data (0 = max_iterations); default 3
+
+pose_summary:             # where the arms are, beside the detector outputs (gesture_learning.pose_summary): the affinity
+                          # matrix keeps how a pose changes, not where the body is (mirror gestures, block / hug back)
+  time_bins: 3            # equal stretches of the segment, one mean position per vertex each; 0 = detectors only
+                          # (the thesis' classifier inputs; also for matrix-only datasets such as digits); bins; default 3
+  vertices: [left_elbow, right_elbow, left_hand, right_hand]  # body vertices summarised (x, y in head heights each); default these four

@@ -1,4 +1,5 @@
-"""The classifier over detector outputs: a multi-layer perceptron trained with RPROP by OpenCV's cv::ml::ANN_MLP
+"""The classifier over detector outputs (and the pose summary, gesture_learning.pose_summary): a multi-layer
+perceptron trained with RPROP by OpenCV's cv::ml::ANN_MLP
 (well kept, and the C++ side could even load OpenCV's own save), written to classifier.yaml as
 docs/MODEL_FORMATS.md specifies; class probabilities by a softmax whose temperature is fitted on training data.
 
@@ -12,7 +13,7 @@ import numpy as np
 import yaml
 from scipy.optimize import minimize_scalar
 
-from gesture_learning import model_files
+from gesture_learning import model_files, pose_summary
 
 CLASSIFIER_FORMAT = 'gesture_learning/classifier'
 
@@ -120,8 +121,11 @@ def _run(F, y, k, settings, seed, iterations, watch_sets):
 
 
 def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Dict, seed: int,
-          watch: Optional[Tuple[np.ndarray, np.ndarray]] = None) -> Tuple[Dict, Dict]:
-    """Trains the MLP on detector outputs F (n, D) with labels y (0..K-1); returns (model dict, curve).
+          watch: Optional[Tuple[np.ndarray, np.ndarray]] = None,
+          pose_summary_settings: Optional[Dict] = None) -> Tuple[Dict, Dict]:
+    """Trains the MLP on inputs F (n, D [+ P]) with labels y (0..K-1); returns (model dict, curve). F is
+    pose_summary.classifier_inputs(detector outputs, summaries); `pose_summary_settings` (time_bins > 0) is written
+    into the model so that inference computes the same summary.
 
     The number of RPROP iterations is chosen by stratified cross-validation *inside the training data*
     (`validation_folds`; 0 = always max_iterations), then the model is trained on all training data for that many
@@ -156,8 +160,19 @@ def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Di
     model = _model_dict(mlp, class_names, float(settings['alpha']), float(settings['beta']), seed, 1.0)
     train.last_mlp = mlp                  # for tests comparing the YAML contract with OpenCV itself
     model['trained_with']['iterations'] = chosen
+    if pose_summary_settings and pose_summary.size(pose_summary_settings):
+        ps = pose_summary.check_settings(pose_summary_settings)
+        if pose_summary.size(ps) >= F.shape[1]:
+            raise ValueError(f"classifier: {F.shape[1]} inputs leave no room for the detectors beside a pose summary "
+                             f"of {pose_summary.size(ps)} values")
+        model['pose_summary'] = ps
     model['probabilities']['temperature'] = _fit_temperature(scaled_outputs(model, F), y)
     return model, curve
+
+
+def pose_summary_of(model: Dict) -> Dict:
+    """The model's pose-summary settings; time_bins 0 (detectors only) for models without one."""
+    return model.get('pose_summary') or {'time_bins': 0, 'vertices': []}
 
 
 def to_yaml(model: Dict) -> str:
@@ -174,6 +189,11 @@ def read(path: str) -> Dict:
     for field in ('class_names', 'inputs', 'input_scale', 'layers', 'output_scale', 'probabilities'):
         if field not in m:
             raise ValueError(f"{path}: field '{field}' is missing")
+    if 'pose_summary' in m:
+        try:
+            m['pose_summary'] = pose_summary.check_settings(m['pose_summary'])
+        except pose_summary.PoseSummaryError as e:
+            raise ValueError(f'{path}: field {e}') from None
     if len(m['layers'][-1]['bias']) != len(m['class_names']):
         raise ValueError(f"{path}: the last layer has {len(m['layers'][-1]['bias'])} outputs but 'class_names' "
                          f"names {len(m['class_names'])}")

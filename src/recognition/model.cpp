@@ -1,5 +1,7 @@
 #include "gesture_learning/recognition/model.h"
 
+#include "gesture_learning/recognition/sequences.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -170,6 +172,24 @@ Classifier loadClassifier(const std::string& path) {
   const long inputs = r.integer(r.require(root, "inputs", "inputs"), "inputs");
   if (inputs < 1) r.fail("inputs", "must be positive");
   c.inputs = static_cast<int>(inputs);
+  if (const YAML::Node ps = root["pose_summary"]) {
+    const long bins = r.integer(r.require(ps, "time_bins", "pose_summary.time_bins"), "pose_summary.time_bins");
+    if (bins < 0) r.fail("pose_summary.time_bins", "must be >= 0");
+    c.pose_summary.time_bins = static_cast<int>(bins);
+    const YAML::Node vs = r.require(ps, "vertices", "pose_summary.vertices");
+    if (!vs.IsSequence()) r.fail("pose_summary.vertices", "expected a list of vertex names");
+    for (std::size_t i = 0; i < vs.size(); ++i) {
+      const std::string field = "pose_summary.vertices[" + std::to_string(i) + "]";
+      common::VertexKind kind;
+      if (!bodyVertexKind(r.text(vs[i], field), &kind))
+        r.fail(field, "'" + vs[i].Scalar() + "' is not a body vertex (head .. right_hand)");
+      c.pose_summary.vertices.push_back(kind);
+    }
+    if (bins > 0 && c.pose_summary.vertices.empty()) r.fail("pose_summary.vertices", "empty, but time_bins > 0");
+    if (c.pose_summary.size() >= inputs)
+      r.fail("pose_summary", "its " + std::to_string(c.pose_summary.size()) +
+                                 " values leave no input for the detectors (inputs " + std::to_string(inputs) + ")");
+  }
   r.pairs(r.require(root, "input_scale", "input_scale"), "input_scale", inputs, c.input_a, c.input_b);
 
   const YAML::Node layers = r.require(root, "layers", "layers");
@@ -236,7 +256,8 @@ Eigen::VectorXd DetectorBank::evaluate(const cv::Mat& x) const {
 Eigen::VectorXd Classifier::outputs(const Eigen::VectorXd& x) const {
   if (x.size() != inputs) {
     std::ostringstream s;
-    s << source << ": the classifier takes " << inputs << " inputs (one per detector), got " << x.size();
+    s << source << ": the classifier takes " << inputs << " inputs (one per detector, then "
+      << pose_summary.size() << " of the pose summary), got " << x.size();
     throw InputError(s.str());
   }
   requireFinite(x, "classifier input");
@@ -261,10 +282,11 @@ Eigen::VectorXd Classifier::probabilities(const Eigen::VectorXd& x) const {
 
 void checkModel(const DetectorBank& bank, const Classifier& c, const std::vector<std::string>& expected_names,
                 int expected_size) {
-  if (c.inputs != bank.size()) {
+  if (c.inputs != bank.size() + c.pose_summary.size()) {
     std::ostringstream s;
-    s << c.source << ": field 'inputs': the classifier takes " << c.inputs << " inputs but " << bank.source
-      << " holds " << bank.size() << " detectors: they were not trained together";
+    s << c.source << ": field 'inputs': the classifier takes " << c.inputs << " inputs (" << c.pose_summary.size()
+      << " of them the pose summary) but " << bank.source << " holds " << bank.size()
+      << " detectors: they were not trained together";
     throw ModelError(s.str());
   }
   if (expected_size > 0 && expected_size != bank.substrate_size) {
@@ -296,15 +318,25 @@ Classification Recogniser::classify(const common::FeatureGraphSequence& sequence
                      "min_frames = " + std::to_string(min_frames_) +
                      ": its affinity matrix has no temporal pattern to classify");
   }
-  return classifyMatrix(affinityMatrix(sequence, params_));
+  const cv::Mat affinity = affinityMatrix(sequence, params_);
+  return classifyMatrix(affinity, classifier_.pose_summary.size() ? encodeSequence(sequence) : cv::Mat());
 }
 
-Classification Recogniser::classifyMatrix(const cv::Mat& affinity) const {
+Classification Recogniser::classifyMatrix(const cv::Mat& affinity, const cv::Mat& encoded) const {
   Classification out;
   out.affinity = affinity;
   out.preprocessed = preprocess(affinity, bank_.substrate_size, bank_.preprocessing);
   out.detector_outputs = bank_.evaluate(out.preprocessed);
-  const Eigen::VectorXd p = classifier_.probabilities(out.detector_outputs);
+  Eigen::VectorXd x = out.detector_outputs;
+  if (classifier_.pose_summary.size()) {
+    if (encoded.empty())
+      throw InputError(classifier_.source + ": the model takes a pose summary, which needs the segment's sequence, "
+                                            "not only its affinity matrix");
+    out.pose_summary = poseSummary(encoded, classifier_.pose_summary);
+    x.conservativeResize(x.size() + out.pose_summary.size());
+    x.tail(out.pose_summary.size()) = out.pose_summary;
+  }
+  const Eigen::VectorXd p = classifier_.probabilities(x);
   out.class_names = classifier_.class_names;
   out.probabilities.assign(p.data(), p.data() + p.size());
   Eigen::Index best = 0;

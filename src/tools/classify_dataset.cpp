@@ -1,9 +1,11 @@
 // classify_dataset: runs the C++ recogniser (preprocessing from detectors.yaml, detector bank, classifier) over every
-// affinity matrix of a dataset folder and prints CSV: file,label,predicted,<p_class...>; then the accuracy on stderr.
+// affinity matrix of a dataset folder (and its sequences/<stem>.yaml when the model takes a pose summary) and
+// prints CSV: file,label,predicted,<p_class...>; then the accuracy on stderr.
 // The Python evaluation can compare its own inference with this output for the same model files.
 //   rosrun gesture_learning classify_dataset <dataset_dir> <detectors.yaml> <classifier.yaml> [--split test]
 #include "gesture_learning/common/dataset.h"
 #include "gesture_learning/recognition/model.h"
+#include "gesture_learning/recognition/sequences.h"
 
 #include <cstdio>
 #include <exception>
@@ -28,6 +30,7 @@ int main(int argc, char** argv) {
   try {
     const auto ds = gesture_learning::common::readDataset(argv[1]);
     const rec::Recogniser r(rec::AffinityParams{}, rec::loadDetectorBank(argv[2]), rec::loadClassifier(argv[3]));
+    const bool needs_sequences = r.classifier().pose_summary.size() > 0;
     std::printf("file,label,predicted");
     for (const auto& n : r.classifier().class_names) std::printf(",p_%s", n.c_str());
     std::printf("\n");
@@ -36,7 +39,12 @@ int main(int argc, char** argv) {
       if (!split.empty() && ds.entries[i].split != split) continue;
       rec::Classification c;
       try {
-        c = r.classifyMatrix(ds.matrices[i]);
+        cv::Mat encoded;
+        if (needs_sequences) {
+          const std::string& file = ds.entries[i].file;
+          encoded = rec::readSequenceFile(ds.folder + "/sequences/" + file.substr(0, file.rfind('.')) + ".yaml");
+        }
+        c = r.classifyMatrix(ds.matrices[i], encoded);
       } catch (const rec::InputError& e) {
         throw rec::InputError(ds.folder + "/" + ds.entries[i].file + ": " + e.what());
       }

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
-from gesture_learning import classifier, datasets, preprocessing
+from gesture_learning import classifier, datasets, pose_summary, preprocessing
 from gesture_learning.evolution import bank, cppn, evaluate, state
 from gesture_learning.evolution.evolve import EvolutionInterrupted, make_neat_config, private_random
 from gesture_learning.evolution.novelty import NoveltyArchive, fisher_separation, novelty_scores
@@ -30,7 +30,8 @@ def small_ini(tmp_path, pop=16):
 def small_settings(tmp_path, **over):
     o = {'substrate': {'size': 6}, 'neat_config': small_ini(tmp_path),
          'bank': {'detectors': 3, 'generations': 6, 'checkpoint_every': 2, 'descriptor_examples': 20},
-         'classifier': {'max_iterations': 40, 'validation_folds': 0}}
+         'classifier': {'max_iterations': 40, 'validation_folds': 0},
+         'pose_summary': {'time_bins': 0}}    # toy datasets are matrices only, without sequences/
     for k, v in over.items():
         o.setdefault(k, {}).update(v)
     return bank.load_settings(CONFIG, o)
@@ -334,6 +335,50 @@ def _write_toy_dataset(folder, classes=2, n=6, sizes=None):
                            [f'g{c}' for c in y], mats)
 
 
+def _write_sequences(folder, left_hand_x, rng):
+    """sequences/<stem>.yaml for every entry of labels.csv: noise, with the left hand present at left_hand_x(label)."""
+    import cv2
+    ds = datasets.read_dataset(str(folder))
+    (folder / 'sequences').mkdir(exist_ok=True)
+    for f, label in zip(ds.files, ds.labels):
+        seq = (rng.random((6 + rng.integers(4), 34)) * 0.2).astype(np.float32)
+        seq[:, 18] = 1.0                                         # left_hand_present
+        seq[:, 19] += left_hand_x(label)                         # left_hand_x
+        fs = cv2.FileStorage(str(folder / 'sequences' / f), cv2.FILE_STORAGE_WRITE)
+        fs.write('format', 'gesture_learning/sequence')
+        fs.write('version', 1)
+        fs.write('label', label)
+        fs.write('mat', seq)
+        fs.release()
+
+
+def test_the_pose_summary_separates_what_the_matrices_cannot(tmp_path):
+    """Two classes with matrices from one distribution (a mirror pair's look-alike affinity matrices), told apart only
+    by where the left hand is: chance without the pose summary, right with it."""
+    rng = np.random.default_rng(3)
+    folder = tmp_path / 'mirror'
+    mats = [rng.random((6, 6)) for _ in range(16)]
+    datasets.write_dataset(str(folder), [f'{i:03d}.yaml' for i in range(16)], ['left', 'right'] * 8, mats)
+    _write_sequences(folder, lambda label: -1.0 if label == 'left' else 1.0, rng)
+    without = evaluate.evaluate(str(folder), 'kfold:4', 1, small_settings(tmp_path), progress=False)
+    with_summary = evaluate.evaluate(str(folder), 'kfold:4', 1,
+                                     small_settings(tmp_path, pose_summary={'time_bins': 2}), progress=False)
+    assert without['accuracy_mean'] <= 0.75
+    assert with_summary['accuracy_mean'] == 1.0
+    assert with_summary['baselines']['linear_pose_summary']['mean'] == 1.0
+    assert with_summary['classifier_layers'][0] == 3 + 2 * 4 * 2      # detectors + bins x vertices x (x, y)
+    assert 'linear_pose_summary' not in without['baselines']
+
+
+def test_the_pose_summary_without_sequences_is_a_clear_error(tmp_path):
+    _write_toy_dataset(tmp_path / 'd', n=4)
+    with pytest.raises(evaluate.EvaluationError, match=r'no sequences/.*time_bins is 3.*time_bins=0'):
+        evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, small_settings(tmp_path, pose_summary={'time_bins': 3}),
+                          progress=False)
+    with pytest.raises(bank.SettingsError, match=r"pose_summary.vertices: 'left_foot'"):
+        small_settings(tmp_path, pose_summary={'vertices': ['left_foot']})
+
+
 def test_evaluate_kfold_reports_accuracy_baselines_confusion(tmp_path):
     _write_toy_dataset(tmp_path / 'd', n=6)
     s = small_settings(tmp_path, bank={'detectors': 3, 'generations': 3})
@@ -471,12 +516,14 @@ def test_cpp_recogniser_reads_the_model_files_and_agrees(tmp_path):
     if not os.access(tool, os.X_OK):
         pytest.skip('classify_dataset not built')
     _write_toy_dataset(tmp_path / 'd', classes=3, n=5)
+    _write_sequences(tmp_path / 'd', lambda label: float(label[1:]) - 1.0, np.random.default_rng(5))
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
                                                         os.environ.get('PYTHONPATH', '')]))
     out = tmp_path / 'models'
     subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'evolve_detectors'), '--data', str(tmp_path / 'd'),
                     '--out', str(out), '--quiet', '--config', CONFIG, '--set', 'bank.detectors=3',
                     '--set', 'bank.generations=3', '--set', 'classifier.max_iterations=30',
+                    '--set', 'pose_summary.time_bins=2',
                     '--set', f'neat_config={small_ini(tmp_path)}'], check=True, env=env, capture_output=True)
     p = subprocess.run([tool, str(tmp_path / 'd'), str(out / 'detectors.yaml'), str(out / 'classifier.yaml')],
                        capture_output=True, text=True, check=True)
@@ -485,4 +532,7 @@ def test_cpp_recogniser_reads_the_model_files_and_agrees(tmp_path):
     ds = datasets.read_dataset(str(tmp_path / 'd'))
     b = bank.read_bank(str(out / 'detectors.yaml'))
     m = classifier.read(str(out / 'classifier.yaml'))
-    np.testing.assert_allclose(cpp, classifier.predict_proba(m, bank.bank_outputs(b, ds.matrices)), atol=1e-6)
+    assert m['pose_summary']['time_bins'] == 2 and m['inputs'] == 3 + 2 * 4 * 2
+    P = evaluate.load_pose_summaries(str(tmp_path / 'd'), ds.files, {'pose_summary': m['pose_summary']})
+    F = pose_summary.classifier_inputs(bank.bank_outputs(b, ds.matrices), P)
+    np.testing.assert_allclose(cpp, classifier.predict_proba(m, F), atol=1e-6)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "gesture_learning/recognition/affinity.h"
+#include "gesture_learning/recognition/pose_summary.h"
 
 #include <Eigen/Dense>
 #include <opencv2/core.hpp>
@@ -34,7 +35,7 @@ struct DetectorBank {
   Eigen::VectorXd evaluate(const cv::Mat& preprocessed) const;
 };
 
-// classifier.yaml: an OpenCV ANN_MLP-equivalent perceptron.
+// classifier.yaml: an OpenCV ANN_MLP-equivalent perceptron over the detector outputs, then the pose summary.
 struct Layer {
   enum class Activation { SigmoidSym, Identity } activation = Activation::SigmoidSym;
   double alpha = 1.0, beta = 1.0;
@@ -45,16 +46,17 @@ struct Layer {
 struct Classifier {
   std::string source;
   std::vector<std::string> class_names;
-  int inputs = 0;
+  int inputs = 0;                      // detectors + pose_summary.size()
+  PoseSummary pose_summary;            // optional field `pose_summary`; absent = time_bins 0
   Eigen::VectorXd input_a, input_b;    // x' = a .* x + b
   std::vector<Layer> layers;
   Eigen::VectorXd output_a, output_b;  // o = a .* f(u) + b
   double temperature = 1.0;            // softmax p = exp(t o) / sum exp(t o)
 
-  // Raw scaled outputs o (what ANN_MLP::predict returns).
-  Eigen::VectorXd outputs(const Eigen::VectorXd& detector_outputs) const;
+  // Raw scaled outputs o (what ANN_MLP::predict returns) for x = [detector outputs, pose summary].
+  Eigen::VectorXd outputs(const Eigen::VectorXd& x) const;
   // Class probabilities (softmax of t * o, computed stably). Throws InputError on a wrong input size or NaN.
-  Eigen::VectorXd probabilities(const Eigen::VectorXd& detector_outputs) const;
+  Eigen::VectorXd probabilities(const Eigen::VectorXd& x) const;
 };
 
 // Readers: every field of the format is checked (format, version, sizes, finiteness, names); ModelError otherwise.
@@ -70,6 +72,7 @@ struct Classification {
   cv::Mat affinity;      // N x N
   cv::Mat preprocessed;  // S x S
   Eigen::VectorXd detector_outputs;
+  Eigen::VectorXd pose_summary;  // empty when the model has none
 };
 
 // Checks that a bank and a classifier belong together. expected_class_names / expected_substrate_size come from
@@ -83,7 +86,9 @@ class Recogniser {
  public:
   Recogniser(AffinityParams params, DetectorBank bank, Classifier classifier, int min_frames = 2);
   Classification classify(const common::FeatureGraphSequence& sequence) const;
-  Classification classifyMatrix(const cv::Mat& affinity) const;  // from an N x N affinity matrix
+  // From an N x N affinity matrix and, when the model has a pose summary, the encoded sequence (encodeSequence);
+  // InputError when the model needs the sequence and `encoded` is empty.
+  Classification classifyMatrix(const cv::Mat& affinity, const cv::Mat& encoded = cv::Mat()) const;
   const DetectorBank& bank() const { return bank_; }
   const Classifier& classifier() const { return classifier_; }
   const AffinityParams& params() const { return params_; }

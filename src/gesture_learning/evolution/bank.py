@@ -11,7 +11,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 import yaml
 
-from .. import model_files, preprocessing
+from .. import model_files, pose_summary, preprocessing
 from . import cppn
 from .evolve import detector_seed, evolve_detector, make_neat_config
 
@@ -30,6 +30,7 @@ DEFAULTS = {
     'objective': {'targets': 'mixed', 'sample_fraction': 1.0},
     'classifier': {'hidden_layers': [32], 'max_iterations': 300, 'epsilon': 1e-6, 'rprop_dw0': 0.1,
                    'curve_every': 10, 'alpha': 1.0, 'beta': 1.0, 'validation_folds': 3},
+    'pose_summary': {'time_bins': 3, 'vertices': ['left_elbow', 'right_elbow', 'left_hand', 'right_hand']},
 }
 TARGETS = ('mixed', 'one_vs_rest', 'random_halves')
 
@@ -100,6 +101,10 @@ def validate(s: Dict, source: str) -> None:
     try:
         preprocessing.check_settings(s['preprocessing'])
     except preprocessing.PreprocessingError as e:
+        raise SettingsError(f'{source}: {e}') from None
+    try:
+        s['pose_summary'] = pose_summary.check_settings(s['pose_summary'])
+    except pose_summary.PoseSummaryError as e:
         raise SettingsError(f'{source}: {e}') from None
     make_neat_config(s['neat_ini'], s['neat_config'])
 

@@ -17,7 +17,7 @@ from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 from tqdm import tqdm
 
-from .. import classifier, datasets, preprocessing
+from .. import classifier, datasets, pose_summary, preprocessing
 from . import bank as bank_mod
 from . import cppn
 
@@ -106,6 +106,24 @@ def _dtw_baseline(files: List[str]):
     return accuracy
 
 
+def load_pose_summaries(folder: str, files: List[str], settings: Dict) -> Optional[np.ndarray]:
+    """(n, P) pose summaries of the sequences of `files` (sequences/<stem>.yaml for <stem>.yaml, in that order), or
+    None when settings['pose_summary'] has time_bins 0. Raises EvaluationError naming a missing or bad file."""
+    ps = settings['pose_summary']
+    if not pose_summary.size(ps):
+        return None
+    from .. import baselines
+    if not os.path.isdir(os.path.join(folder, 'sequences')):
+        raise EvaluationError(f"{folder}: no sequences/ folder, but pose_summary.time_bins is {ps['time_bins']}: the "
+                              f"pose summary needs the feature-graph sequences (for a matrix-only dataset such as "
+                              f"digits, use --set pose_summary.time_bins=0)")
+    paths = [os.path.join(folder, 'sequences', os.path.splitext(os.path.basename(f))[0] + '.yaml') for f in files]
+    try:
+        return pose_summary.summarise_all([baselines.read_sequence(p)[0] for p in paths], ps, paths)
+    except (datasets.DatasetError, pose_summary.PoseSummaryError) as e:
+        raise EvaluationError(str(e)) from None
+
+
 def _summary(per_seed: List[float]) -> Dict:
     a = np.asarray(per_seed, dtype=np.float64)
     return {'mean': float(a.mean()), 'std': float(a.std()), 'per_seed': [float(v) for v in a]}
@@ -128,9 +146,10 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
                                          [os.path.join(folder, f) for f in ds.files])
     except preprocessing.PreprocessingError as e:
         raise EvaluationError(f'{folder}: {e}') from None
+    P = load_pose_summaries(folder, ds.files, settings)
     K = len(names)
     cm = np.zeros((K, K), dtype=np.int64)
-    acc, knn, lin, dtw_acc, distinct, objectives = [], [], [], [], [], []
+    acc, knn, lin, lin_pose, dtw_acc, distinct, objectives = [], [], [], [], [], [], []
     dtw = _dtw_baseline(ds.files)
     dtw_note = None if dtw else 'gesture_learning.baselines (DTW-1NN) not available'
     first = None
@@ -138,7 +157,7 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
         seed = first_seed + si
         fl = folds(kind, arg, y, ds.splits, seed, source)
         correct = total = 0
-        k_ok = l_ok = 0
+        k_ok = l_ok = lp_ok = 0
         d_ok, d_n = 0.0, 0
         fold_bar = tqdm(fl, desc=f'seed {seed}: {len(fl)} folds ({protocol})', unit='fold', leave=False,
                         disable=not progress or len(fl) == 1)
@@ -148,9 +167,11 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
                                       progress=progress and len(fl) == 1)
             W = np.array([r['weights'] for r in bk['detectors']])
             b = np.array([r['bias'] for r in bk['detectors']])
-            F_tr, F_te = cppn.detector_outputs(W, b, X[tr]), cppn.detector_outputs(W, b, X[te])
+            F_tr = pose_summary.classifier_inputs(cppn.detector_outputs(W, b, X[tr]), None if P is None else P[tr])
+            F_te = pose_summary.classifier_inputs(cppn.detector_outputs(W, b, X[te]), None if P is None else P[te])
             watch = (F_te, y[te]) if first is None else None
-            model, curve = classifier.train(F_tr, y[tr], names, settings['classifier'], run_seed, watch=watch)
+            model, curve = classifier.train(F_tr, y[tr], names, settings['classifier'], run_seed, watch=watch,
+                                            pose_summary_settings=settings['pose_summary'])
             pred = classifier.predict_proba(model, F_te).argmax(1)
             for t, p in zip(y[te], pred):
                 cm[t, p] += 1
@@ -163,6 +184,9 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
             k_ok += int((KNeighborsClassifier(1).fit(X[tr], y[tr]).predict(X[te]) == y[te]).sum())
             linear = make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000))
             l_ok += int((linear.fit(X[tr], y[tr]).predict(X[te]) == y[te]).sum())
+            if P is not None:    # what the pose summary alone carries, to see what the detectors add
+                linear = make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000))
+                lp_ok += int((linear.fit(P[tr], y[tr]).predict(P[te]) == y[te]).sum())
             if dtw and dtw_note is None:
                 try:
                     d_ok += float(dtw(folder, [int(i) for i in tr], [int(i) for i in te])) * len(te)
@@ -172,6 +196,7 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
         acc.append(correct / total)
         knn.append(k_ok / total)
         lin.append(l_ok / total)
+        lin_pose.append(lp_ok / total)
         if d_n:
             dtw_acc.append(d_ok / d_n)
         if progress:
@@ -179,6 +204,8 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
                   flush=True)
     per_class = {names[i]: float(cm[i, i] / cm[i].sum()) if cm[i].sum() else None for i in range(K)}
     baselines = {'knn1': _summary(knn), 'linear': _summary(lin)}
+    if P is not None:
+        baselines['linear_pose_summary'] = _summary(lin_pose)
     baselines['dtw_1nn'] = _summary(dtw_acc) if dtw_acc and dtw_note is None else {'skipped': dtw_note}
     result = {
         'dataset': os.path.abspath(folder), 'protocol': protocol, 'seeds': n_seeds, 'first_seed': first_seed,
@@ -192,8 +219,9 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
         'detector_objective_mean': float(np.mean(objectives)),
         'objective_mix': float(settings['novelty']['objective_mix']),
         'substrate_size': S, 'generations': int(settings['bank']['generations']),
-        'classifier_layers': [int(settings['bank']['detectors'])] + list(settings['classifier']['hidden_layers'])
-        + [K],
+        'pose_summary': settings['pose_summary'],
+        'classifier_layers': [int(settings['bank']['detectors']) + pose_summary.size(settings['pose_summary'])]
+        + list(settings['classifier']['hidden_layers']) + [K],
         'workers': workers, 'scheduler': None if scheduler is None else str(scheduler),
         'wall_time_s': round(time.time() - t0, 1),
     }
