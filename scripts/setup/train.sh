@@ -3,7 +3,7 @@
 #   1. the NAO subject detector (HOG + SVM) from simulator renders      -> models/nao_detector.yaml
 #   2. gesture and reaction datasets: record in the simulator, extract  -> results/datasets/<set>_seed<N>/
 #   3. detectors (HyperNEAT + novelty search) and classifier (Rprop)    -> models/<set>/{detectors,classifier}.yaml
-#   4. evaluation (stratified 5-fold over seeds, with baselines)        -> models/<set>/evaluation.json
+#   4. evaluation (stratified 5-fold over seeds, with baselines)        -> models/<set>/evaluation{.json,_figures/}
 # TRAIN_SETS (default "two two_reactions five five_reactions four ten"), TRAIN_SEED (1), GL_WORKERS (2),
 # TRAIN_EVAL_SEEDS (1), TRAIN_FORCE (1: record the datasets again; 0: keep existing ones), TRAIN_MULTI_SEED_SETS
 # ("two two_reactions": recorded under several randomisations), TRAIN_MULTI_SEEDS ("101 ... 112") and
@@ -44,8 +44,9 @@ for set in $sets; do
   rosrun gesture_learning evolve_detectors --data "$data" --out "$out" --seed "$seed" --workers "$workers" \
     2>&1 | grep -v "loop detected"
   step "4/4 $set: evaluating (kfold:5, $eval_seeds seeds, baselines)"
+  # Its own figures folder: the fold banks' pictures must not replace those of the shipped bank in $out/figures.
   rosrun gesture_learning evaluate_dataset --data "$data" --protocol kfold:5 --seeds "$eval_seeds" \
-    --workers "$workers" --json "$out/evaluation.json" 2>&1 | grep -v "loop detected"
+    --workers "$workers" --json "$out/evaluation.json" --figures "$out/evaluation_figures" 2>&1 | grep -v "loop detected"
   rm -rf "$out/checkpoints"
 done
 step "done: models in $GL_ROOT/models"
