@@ -54,3 +54,5 @@ pose_summary:             # where the arms are, beside the detector outputs (ges
   time_bins: 3            # equal stretches of the segment, one mean position per vertex each; 0 = detectors only
                           # (the thesis' classifier inputs; also for matrix-only datasets such as digits); bins; default 3
   vertices: [left_elbow, right_elbow, left_hand, right_hand]  # body vertices summarised (x, y in head heights each); default these four
+  spread: true            # also each coordinate's standard deviation per bin (how far the vertex moves there: a quick
+                          # raise that holds vs a slower, higher one; a wave); head heights; default true

@@ -4,7 +4,10 @@ Why: the affinity matrix says how every frame resembles every other, so it keeps
 not where the body is. Mirror images (point left / point right) and gestures that raise, hold and lower the arms
 to different places (block / hug back) give nearly the same matrix. The pose summary adds that "where": for each
 of `time_bins` equal stretches of the segment, the mean position of each listed vertex (subject frame, head
-heights). With `time_bins: 0` the classifier sees the detectors only, as in the thesis.
+heights), and with `spread: true` also its standard deviation there: how far the vertex travels inside the
+stretch, which tells a raise that arrives quickly and holds (stop sign) from a slower one to a higher place (raise
+right), and a wave from a hand held still. With `time_bins: 0` the classifier sees the detectors only, as in the
+thesis.
 
 Computed from the encoded sequence (one row per frame, docs/RECOGNITION.md "Sequence files"), exactly as the C++
 recogniser does (src/recognition/pose_summary.cpp); docs/MODEL_FORMATS.md (`classifier.yaml: pose_summary`) is the
@@ -41,13 +44,16 @@ def check_settings(settings: Dict, where: str = 'pose_summary') -> Dict:
         raise PoseSummaryError(f'{where}.vertices: a vertex is listed twice: {vertices}')
     if bins > 0 and not vertices:
         raise PoseSummaryError(f'{where}.vertices: time_bins is {bins} but no vertex is listed')
-    return {'time_bins': bins, 'vertices': list(vertices)}
+    spread = settings.get('spread', False)  # absent in models written before it existed: means only
+    if not isinstance(spread, bool):
+        raise PoseSummaryError(f'{where}.spread: must be true or false, got {spread!r}')
+    return {'time_bins': bins, 'vertices': list(vertices), 'spread': spread}
 
 
 def size(settings: Dict) -> int:
-    """Number of values: time_bins x vertices x 2 (0 when disabled)."""
+    """Number of values: time_bins x vertices x 2, twice that with spread (0 when disabled)."""
     s = check_settings(settings)
-    return s['time_bins'] * len(s['vertices']) * 2
+    return s['time_bins'] * len(s['vertices']) * 2 * (2 if s['spread'] else 1)
 
 
 def bin_bounds(n_frames: int, time_bins: int) -> List[tuple]:
@@ -61,23 +67,27 @@ def bin_bounds(n_frames: int, time_bins: int) -> List[tuple]:
 
 
 def summarise(encoded: np.ndarray, settings: Dict, name: str = 'sequence') -> np.ndarray:
-    """One encoded sequence (N x 34) -> the pose summary, bin-major: [bin 0: v0 x, v0 y, v1 x, ...], float64.
-    A vertex absent from every frame of a bin contributes (0, 0), the torso centre at the gesture's start."""
+    """One encoded sequence (N x 34) -> the pose summary, float64: the means bin-major [bin 0: v0 x, v0 y, v1 x, ...],
+    then, with spread, the population standard deviations in the same order. A vertex absent from every frame of a
+    bin contributes (0, 0) to both, the torso centre at the gesture's start and no movement."""
     s = check_settings(settings)
     m = np.asarray(encoded, dtype=np.float32)
     if m.ndim != 2 or m.shape[0] == 0 or m.shape[1] < 3 * len(BODY_VERTICES):
         raise PoseSummaryError(f'{name}: expected a non-empty encoded sequence (frames x 34), got shape {m.shape}')
-    out = []
+    means, spreads = [], []
     for lo, hi in bin_bounds(m.shape[0], s['time_bins']):
         rows = m[lo:hi].astype(np.float64)
         for v in s['vertices']:
             k = BODY_VERTICES.index(v)
             present = rows[:, 3 * k] > PRESENT_THRESHOLD
             if present.any():
-                out += [float(rows[present, 3 * k + 1].mean()), float(rows[present, 3 * k + 2].mean())]
+                xy = rows[present][:, [3 * k + 1, 3 * k + 2]]
+                means += [float(xy[:, 0].mean()), float(xy[:, 1].mean())]
+                spreads += [float(xy[:, 0].std()), float(xy[:, 1].std())]
             else:
-                out += [0.0, 0.0]
-    return np.asarray(out, dtype=np.float64)
+                means += [0.0, 0.0]
+                spreads += [0.0, 0.0]
+    return np.asarray(means + (spreads if s['spread'] else []), dtype=np.float64)
 
 
 def summarise_all(sequences: Sequence[np.ndarray], settings: Dict, names: Sequence[str] = None) -> np.ndarray:

@@ -49,6 +49,12 @@ struct Reader {
     return n.Scalar();
   }
 
+  bool flag(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar() || (n.Scalar() != "true" && n.Scalar() != "false"))
+      fail(field, "expected true or false");
+    return n.Scalar() == "true";
+  }
+
   Eigen::VectorXd vector(const YAML::Node& n, const std::string& field, long expected = -1) const {
     if (!n.IsSequence()) fail(field, "expected a list of numbers");
     if (expected >= 0 && static_cast<long>(n.size()) != expected) {
@@ -186,6 +192,8 @@ Classifier loadClassifier(const std::string& path) {
       c.pose_summary.vertices.push_back(kind);
     }
     if (bins > 0 && c.pose_summary.vertices.empty()) r.fail("pose_summary.vertices", "empty, but time_bins > 0");
+    // Absent in models written before it existed: means only.
+    if (const YAML::Node spread = ps["spread"]) c.pose_summary.spread = r.flag(spread, "pose_summary.spread");
     if (c.pose_summary.size() >= inputs)
       r.fail("pose_summary", "its " + std::to_string(c.pose_summary.size()) +
                                  " values leave no input for the detectors (inputs " + std::to_string(inputs) + ")");

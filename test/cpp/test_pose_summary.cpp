@@ -79,6 +79,18 @@ TEST(PoseSummary, MeansOfPresentFramesPerBin) {
   for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(s[i], want[i]) << i;
 }
 
+TEST(PoseSummary, SpreadsFollowTheMeansInTheSameOrder) {
+  cv::Mat m = emptyRows(4);
+  setVertex(m, 0, kLeftHand, 1.f, 2.f);
+  setVertex(m, 1, kLeftHand, 3.f, 4.f);   // bin 0: x in {1, 3}, y in {2, 4}: population std 1 and 1
+  setVertex(m, 3, kLeftHand, -1.f, 0.5f); // bin 1: one frame: std 0
+  const rec::PoseSummary spec{2, {VertexKind::LeftHand, VertexKind::RightHand}, true};
+  const Eigen::VectorXd s = rec::poseSummary(m, spec);
+  ASSERT_EQ(s.size(), 16);
+  const double want[16] = {2, 3, 0, 0, -1, 0.5, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < 16; ++i) EXPECT_DOUBLE_EQ(s[i], want[i]) << i;
+}
+
 TEST(PoseSummary, ShortSegmentsRepeatFramesRatherThanLeaveABinEmpty) {
   cv::Mat m = emptyRows(2);
   setVertex(m, 0, kLeftHand, 1.f, 0.f);
@@ -160,6 +172,14 @@ TEST_F(PoseSummaryModel, BadFieldsAndMismatchedInputsAreNamed) {
   // Two bins make four summary values: with one detector the classifier would need 5 inputs, not 3.
   const std::string two = std::string(t).replace(t.find(bins), bins.size(), "time_bins: 2");
   expectError(two, "pose_summary", true);
+  const std::string summary = "pose_summary: {time_bins: 1, vertices: [left_hand]}";
+  const std::string spread = std::string(t).replace(t.find(summary), summary.size(),
+                                                    "pose_summary: {time_bins: 1, vertices: [left_hand], spread: yes}");
+  expectError(spread, "pose_summary.spread", true);
+  // With spread the one-bin summary has 4 values: the 3 inputs leave no room for the detector.
+  const std::string with_spread = std::string(t).replace(
+      t.find(summary), summary.size(), "pose_summary: {time_bins: 1, vertices: [left_hand], spread: true}");
+  expectError(with_spread, "pose_summary", true);
   const std::string line = "pose_summary: {time_bins: 1, vertices: [left_hand]}\n";
   const std::string no_summary = std::string(t).replace(t.find(line), line.size(), "");
   expectError(no_summary, "inputs", false);

@@ -362,7 +362,8 @@ def test_the_pose_summary_separates_what_the_matrices_cannot(tmp_path):
     _write_sequences(folder, lambda label: -1.0 if label == 'left' else 1.0, rng)
     without = evaluate.evaluate(str(folder), 'kfold:4', 1, small_settings(tmp_path), progress=False)
     with_summary = evaluate.evaluate(str(folder), 'kfold:4', 1,
-                                     small_settings(tmp_path, pose_summary={'time_bins': 2}), progress=False)
+                                     small_settings(tmp_path, pose_summary={'time_bins': 2, 'spread': False}),
+                                     progress=False)
     assert without['accuracy_mean'] <= 0.75
     assert with_summary['accuracy_mean'] == 1.0
     assert with_summary['baselines']['linear_pose_summary']['mean'] == 1.0
@@ -511,7 +512,7 @@ def test_evaluate_reads_opencv3_era_files(tmp_path):
 
 def test_cpp_recogniser_reads_the_model_files_and_agrees(tmp_path):
     """The C++ reader (recognition part's classify_dataset) gives the same probabilities as the Python contract."""
-    ws = os.environ.get('GL_WS', os.path.join(ROOT, 'build', 'ws'))
+    ws = os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws'))
     tool = os.path.join(ws, 'devel', 'lib', 'gesture_learning', 'classify_dataset')
     if not os.access(tool, os.X_OK):
         pytest.skip('classify_dataset not built')
@@ -532,7 +533,8 @@ def test_cpp_recogniser_reads_the_model_files_and_agrees(tmp_path):
     ds = datasets.read_dataset(str(tmp_path / 'd'))
     b = bank.read_bank(str(out / 'detectors.yaml'))
     m = classifier.read(str(out / 'classifier.yaml'))
-    assert m['pose_summary']['time_bins'] == 2 and m['inputs'] == 3 + 2 * 4 * 2
+    # 3 detectors + 2 bins x 4 vertices x (x, y) x (mean, spread)
+    assert m['pose_summary']['time_bins'] == 2 and m['pose_summary']['spread'] and m['inputs'] == 3 + 2 * 4 * 2 * 2
     P = evaluate.load_pose_summaries(str(tmp_path / 'd'), ds.files, {'pose_summary': m['pose_summary']})
     F = pose_summary.classifier_inputs(bank.bank_outputs(b, ds.matrices), P)
     np.testing.assert_allclose(cpp, classifier.predict_proba(m, F), atol=1e-6)

@@ -25,6 +25,18 @@ def test_means_of_present_frames_per_bin():
     np.testing.assert_array_equal(s, [2, 3, 0, 0, -1, 0.5, 0, 0])   # right hand never present: (0, 0)
 
 
+def test_spreads_follow_the_means_in_the_same_order():
+    m = rows(4)
+    put(m, 0, LEFT_HAND, 1, 2)
+    put(m, 1, LEFT_HAND, 3, 4)        # bin 0: x in {1, 3}, y in {2, 4}: population std 1 and 1
+    put(m, 3, LEFT_HAND, -1, 0.5)     # bin 1: one frame: std 0
+    settings = {'time_bins': 2, 'vertices': ['left_hand', 'right_hand'], 'spread': True}
+    assert ps.size(settings) == 16
+    np.testing.assert_array_equal(ps.summarise(m, settings), [2, 3, 0, 0, -1, 0.5, 0, 0] + [1, 1, 0, 0, 0, 0, 0, 0])
+    # Models written before `spread` existed have no such field: means only.
+    assert ps.check_settings({'time_bins': 2, 'vertices': ['left_hand']})['spread'] is False
+
+
 def test_short_segments_repeat_frames_rather_than_leave_a_bin_empty():
     assert ps.bin_bounds(2, 3) == [(0, 1), (0, 1), (1, 2)]
     assert ps.bin_bounds(7, 3) == [(0, 2), (2, 4), (4, 7)]
@@ -49,6 +61,7 @@ def test_disabled_summary_adds_nothing():
     ({'time_bins': 2, 'vertices': []}, r'no vertex is listed'),
     ({'time_bins': 2, 'vertices': ['detail']}, r"'detail' is not one of"),
     ({'time_bins': 2, 'vertices': ['left_hand', 'left_hand']}, r'listed twice'),
+    ({'time_bins': 1, 'vertices': ['head'], 'spread': 'yes'}, r'spread: must be true or false'),
     ('three', r'expected a mapping'),
 ])
 def test_bad_settings_name_the_field(settings, message):

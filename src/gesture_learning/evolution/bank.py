@@ -30,7 +30,8 @@ DEFAULTS = {
     'objective': {'targets': 'mixed', 'sample_fraction': 1.0},
     'classifier': {'hidden_layers': [32], 'max_iterations': 300, 'epsilon': 1e-6, 'rprop_dw0': 0.1,
                    'curve_every': 10, 'alpha': 1.0, 'beta': 1.0, 'validation_folds': 3},
-    'pose_summary': {'time_bins': 3, 'vertices': ['left_elbow', 'right_elbow', 'left_hand', 'right_hand']},
+    'pose_summary': {'time_bins': 3, 'vertices': ['left_elbow', 'right_elbow', 'left_hand', 'right_hand'],
+                     'spread': True},
 }
 TARGETS = ('mixed', 'one_vs_rest', 'random_halves')
 
