@@ -172,7 +172,7 @@ def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Di
 
 def pose_summary_of(model: Dict) -> Dict:
     """The model's pose-summary settings; time_bins 0 (detectors only) for models without one."""
-    return model.get('pose_summary') or {'time_bins': 0, 'vertices': [], 'spread': False}
+    return model.get('pose_summary') or pose_summary.check_settings({})
 
 
 def to_yaml(model: Dict) -> str:
