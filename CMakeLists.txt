@@ -62,7 +62,8 @@ set(GL_PYTHON_SCRIPTS
   scripts/playback_monitor
   scripts/train_nao_detector
   test/rostest/test_closed_loop.py
-  test/rostest/test_experiment_faults.py)
+  test/rostest/test_experiment_faults.py
+  test/rostest/test_experiment_stuck.py)
 include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

@@ -10,7 +10,13 @@ experiment:
   pause_between: 1.0               # s (simulated): idle time between interactions (lets segmentation close)
   start_settle: 2.0                # s (simulated) from both perceptions' first feature graph to the first gesture:
                                    #   longer than perception's background warm-up (motion/warmup_s). Default 2.0
+  startup_retry_s: 5.0             # s (wall): at start-up, subscribe again to a topic that sent nothing for this long
+                                   #   (a connection can close as it opens; rospy does not reopen it). Default 5
+  startup_timeout_s: 120.0         # s (wall): the demonstrator gives up (FATAL, exit 1) if the learner's table or a
+                                   #   perception's feature graphs have not come by then. Default 120
 
 # Experiment monitor: what counts as trouble (reported live and in the report's Problems section).
 silence_s: 2.0                     # s (simulated) without feature graphs from a robot = its perception is silent. Default 2.0
+interaction_timeout_s: 120.0       # s (simulated) without an interaction (before the first: since both perceptions
+                                   #   came up) = the demonstrator is stuck or dead; the run ends. Default 120
 stall_wall_s: 30.0                 # s (wall) without feature graphs from any robot = the simulator's manager died; the run ends. Default 30

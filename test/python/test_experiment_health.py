@@ -55,3 +55,23 @@ def test_a_stall_ends_the_run_and_says_why():
     p = h.stalled(42.0, 31.0)
     assert 'died' in p.what and '42.00' in p.what
     assert h.summary()['aborted'] is True
+
+
+def test_an_overdue_interaction_ends_the_run_once():
+    h = RunHealth(['learner', 'demonstrator'])
+    assert h.interaction_overdue(500.0, None, 120.0) is None      # perception not up yet: nothing to wait for
+    assert h.interaction_overdue(150.0, 40.0, 120.0) is None      # 110 s: an interaction may take that long
+    p = h.interaction_overdue(161.0, 40.0, 120.0)
+    assert p and 'no interaction for 121 s' in p.what and 'demonstrator' in p.what
+    assert h.summary()['aborted'] is True
+    assert h.interaction_overdue(300.0, 40.0, 120.0) is None      # reported once
+
+
+def test_a_run_shut_down_early_says_so_unless_a_problem_said_why():
+    h = RunHealth(['learner'])
+    assert h.ended_early(10.0, 20, 20) is None
+    p = h.ended_early(10.0, 3, 20)
+    assert p and '3 of 20' in p.what and h.summary()['aborted'] is True
+    stalled = RunHealth(['learner'])
+    stalled.stalled(5.0, 31.0)
+    assert stalled.ended_early(5.0, 3, 20) is None                # the stall already said why

@@ -1,7 +1,8 @@
 """What went wrong during a run, in words a researcher can act on (ROS-free; the monitor feeds it).
 
-Four kinds of trouble are told apart:
+Five kinds of trouble are told apart:
 - a robot's perception falls silent (its nodelet died, or its camera stopped) while simulated time goes on;
+- the demonstrator falls silent: no interaction for longer than any interaction takes (it is stuck or dead);
 - a recogniser answers with invalid classifications (a broken or mismatched model file names itself there);
 - the learner restarted: its table came back (resumed from its state file) or came back smaller (lost);
 - everything stalls: simulated time stopped because the simulator's manager died (watched on the wall clock).
@@ -73,6 +74,26 @@ class RunHealth:
         if updates == previous:
             return self._report(t, f'learner restarted; it resumed its table ({updates} updates)')
         return self._report(t, f'learner restarted and lost its table: {previous} updates before, {updates} now')
+
+    def interaction_overdue(self, t: float, since: Optional[float], limit_s: float) -> Optional[Problem]:
+        """Simulated time is `t`, the last interaction (or, before the first, the first perception output of all
+        robots) was at `since`: longer than `limit_s` without one means the demonstrator is stuck or dead, and
+        waiting on would only burn the benchmark's time. The run is over."""
+        if since is None or t - since <= limit_s or self.aborted:
+            return None
+        self.aborted = True
+        return self._report(t, f'no interaction for {t - since:.0f} s (simulated) since {since:.2f} s, longer than '
+                               f'interaction_timeout_s ({limit_s:.0f} s): the demonstrator is stuck or dead (its '
+                               f'last log line says what it waits for); the run ends here')
+
+    def ended_early(self, t: float, done: int, planned: int) -> Optional[Problem]:
+        """The run ended after `done` of `planned` interactions. If no problem ended it, say so: a report with
+        fewer interactions and 'problems: none' would read as a finished run."""
+        if self.aborted or done >= planned:
+            return None
+        self.aborted = True
+        return self._report(t, f'the run ended after {done} of {planned} interactions: it was shut down from '
+                               f'outside (Ctrl-C, or a required node ended: see the roslaunch output for a FATAL line)')
 
     def stalled(self, t: float, wall_s: float) -> Problem:
         """Nothing came from any robot's perception for `wall_s` seconds of wall time: simulated time itself

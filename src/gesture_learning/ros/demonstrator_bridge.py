@@ -10,6 +10,7 @@ import rospy
 from actionlib_msgs.msg import GoalStatus
 
 from gesture_learning.experiment.demonstrator import Demonstrator, ExperimentConfigError, read_states
+from gesture_learning.experiment.startup import StartupTimeout, wait_for_first
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeatureGraph, FeedbackLight,
                                   GestureClassification, Interaction, PrimitiveEvent)
 from gesture_learning.srv import SetLeds, SetLedsRequest
@@ -32,6 +33,8 @@ class DemonstratorBridge:
         self.timeout = float(exp.get('gesture_timeout', 15.0))
         self.pause = float(exp.get('pause_between', 1.0))
         self.start_settle = float(exp.get('start_settle', 2.0))
+        self.startup_retry = float(exp.get('startup_retry_s', 5.0))
+        self.startup_timeout = float(exp.get('startup_timeout_s', 120.0))
         self.learner_robot = str(p.get('learner_robot', 'learner'))
         self.ready_topic = str(p.get('learner_ready_topic', '/learner/confidence_table'))
         # Both robots' perception must be up too: until a nodelet registers as a consumer of the camera images the
@@ -89,13 +92,21 @@ class DemonstratorBridge:
         self.set_leds.wait_for_service()
         # Start the run only once the learner is up (it latches its table at start); otherwise the first
         # gestures are shown to nobody while its node is still starting.
-        ready = self.ready_topic
-        if ready:
-            rospy.loginfo(f'demonstrator: waiting for the learner ({ready})')
-            rospy.wait_for_message(ready, ConfidenceTable)
-        for topic in self.perception_topics:
-            rospy.loginfo(f'demonstrator: waiting for perception ({rospy.resolve_name(topic)})')
-            rospy.wait_for_message(topic, FeatureGraph)
+        waits = ([('the learner', self.ready_topic, ConfidenceTable)] if self.ready_topic else []) + \
+            [('perception', topic, FeatureGraph) for topic in self.perception_topics]
+        for who, topic, msg_type in waits:
+            name = rospy.resolve_name(topic)
+            rospy.loginfo(f'demonstrator: waiting for {who} ({name})')
+            try:
+                first = wait_for_first(
+                    lambda callback: rospy.Subscriber(name, msg_type, callback, queue_size=1).unregister,
+                    f'{who} ({name})', self.startup_retry, self.startup_timeout,
+                    warn=lambda text: rospy.logwarn(f'demonstrator: {text}'), is_shutdown=rospy.is_shutdown)
+            except StartupTimeout as e:
+                rospy.logfatal(f'demonstrator: {e}; giving up')
+                raise SystemExit(1)
+            if first is None:  # shut down while waiting
+                return
         # A perception stage that has just come up is still learning its background (motion/warmup_s): a gesture
         # shown then is partly learnt as background. Five of ten runs misrecognised their first gesture.
         rospy.loginfo(f'demonstrator: perception is up; {self.start_settle:.1f} s for it to learn the background')

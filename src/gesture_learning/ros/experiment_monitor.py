@@ -54,6 +54,8 @@ class ExperimentMonitor:
         self.health = RunHealth([self.learner_robot, self.demonstrator_robot], float(p.get('silence_s', 2.0)))
         self.stall_wall_s = float(p.get('stall_wall_s', 30.0))
         self.last_output_wall = None    # wall time of the last feature graph of any robot
+        self.interaction_timeout = float(p.get('interaction_timeout_s', 120.0))
+        self.last_interaction_sim = None  # sim time of the last interaction; before the first, all perceptions up
         threading.Thread(target=self.watch_wall_clock, daemon=True).start()
         for robot in (self.learner_robot, self.demonstrator_robot):
             rospy.Subscriber(f'/{robot}/features', FeatureGraph, self.on_features, callback_args=robot, queue_size=5)
@@ -86,6 +88,8 @@ class ExperimentMonitor:
         with self.lock:
             self.last_output_wall = time.time()
             self.problem(self.health.perception_alive(robot, msg.header.stamp.to_sec()))
+            if self.last_interaction_sim is None and all(t is not None for t in self.health.last_seen.values()):
+                self.last_interaction_sim = msg.header.stamp.to_sec()
 
     def on_recognition(self, msg):
         with self.lock:
@@ -116,6 +120,7 @@ class ExperimentMonitor:
             if self.pending:
                 self.finalise()
             self.pending = (msg, rospy.Time.now())
+            self.last_interaction_sim = rospy.Time.now().to_sec()
 
     def on_timer(self, _):
         with self.lock:
@@ -126,6 +131,12 @@ class ExperimentMonitor:
                 self.finalise()
             if len(self.records) >= self.interactions and not self.done.is_set():
                 self.done.set()
+            elif not self.done.is_set():
+                overdue = self.health.interaction_overdue(rospy.Time.now().to_sec(), self.last_interaction_sim,
+                                                          self.interaction_timeout)
+                if overdue:
+                    self.problem(overdue)
+                    self.done.set()
 
     def finalise(self):
         msg, _ = self.pending
@@ -166,6 +177,8 @@ class ExperimentMonitor:
             if self.pending:
                 self.finalise()
             records = list(self.records)
+            if len(records) < self.interactions:
+                self.problem(self.health.ended_early(rospy.Time.now().to_sec(), len(records), self.interactions))
             health = self.health.summary()
         path = write_report(self.folder, records, self.expected, self.parameters, health)
         s = summarise(records, self.expected)
