@@ -48,6 +48,10 @@ classifier:               # multi-layer perceptron over the detector outputs: Op
   alpha: 1.0              # SIGMOID_SYM slope; default 1.0
   beta: 1.0               # SIGMOID_SYM amplitude; default 1.0
   validation_folds: 3     # RPROP iterations chosen by stratified CV inside the training data (0 = max_iterations); default 3
+  noise_copies: 0         # input noise, ANN_MLP's only weight penalty: train on this many jittered copies of every
+                          # example as well (0 = off); copies; default 0 (docs/EVOLUTION.md: it lifts a network
+                          # without hidden layer from 0.84 to 0.97 on ten gestures, not the [32] default)
+  noise_std: 0.3          # the jitter's standard deviation, in units of each input's std over the training data; default 0.3
 
 pose_summary:             # where the arms are, beside the detector outputs (gesture_learning.pose_summary): the affinity
                           # matrix keeps how a pose changes, not where the body is (mirror gestures, block / hug back)

@@ -95,14 +95,31 @@ def _create(n_in: int, hidden: List[int], k: int, settings: Dict, seed: int):
     return mlp
 
 
+def with_input_noise(F: np.ndarray, y: np.ndarray, copies: int, relative_std: float, seed: int):
+    """F and y with `copies` jittered copies of every example appended: Gaussian noise of `relative_std` times each
+    input's standard deviation over F. Training with input noise is a weight penalty in disguise (Bishop 1995,
+    "Training with noise is equivalent to Tikhonov regularization"): ANN_MLP has no weight decay, and with ~100
+    inputs and 16 examples per class an unpenalised MLP fits the training set by inputs that do not generalise.
+    The jitter changes training only; the model file and inference stay as they are."""
+    if copies <= 0 or relative_std <= 0:
+        return F, y
+    rng = np.random.default_rng(int(seed))
+    scale = (F.std(axis=0) * float(relative_std)).astype(np.float32)
+    jittered = [F + rng.standard_normal(F.shape).astype(np.float32) * scale for _ in range(int(copies))]
+    return np.concatenate([F] + jittered), np.concatenate([y] * (int(copies) + 1))
+
+
 def _run(F, y, k, settings, seed, iterations, watch_sets):
-    """RPROP in chunks of `curve_every` iterations (ANN_MLP UPDATE_WEIGHTS); after each chunk the accuracy on
-    every (F, y) of watch_sets is recorded. Returns (mlp, iterations list, accuracies per watch set, errors)."""
+    """RPROP in chunks of `curve_every` iterations (ANN_MLP UPDATE_WEIGHTS) on F, y with the input noise of
+    `settings`; after each chunk the accuracy on every (F, y) of watch_sets is recorded. Returns (mlp, iterations
+    list, accuracies per watch set, errors on the noiseless training data)."""
     hidden = [int(h) for h in settings['hidden_layers']]
     mlp = _create(F.shape[1], hidden, k, settings, seed)
     chunk = max(1, min(int(settings['curve_every']), iterations))
     T = _targets(y, k)
-    data = cv2.ml.TrainData_create(F, cv2.ml.ROW_SAMPLE, T)
+    F_noisy, y_noisy = with_input_noise(F, y, int(settings.get('noise_copies', 0)),
+                                        float(settings.get('noise_std', 0.0)), seed)
+    data = cv2.ml.TrainData_create(F_noisy, cv2.ml.ROW_SAMPLE, _targets(y_noisy, k))
     its, accs, errs = [], [[] for _ in watch_sets], []
     done, flags = 0, 0
     while done < iterations:
@@ -160,6 +177,9 @@ def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Di
     model = _model_dict(mlp, class_names, float(settings['alpha']), float(settings['beta']), seed, 1.0)
     train.last_mlp = mlp                  # for tests comparing the YAML contract with OpenCV itself
     model['trained_with']['iterations'] = chosen
+    if int(settings.get('noise_copies', 0)) > 0 and float(settings.get('noise_std', 0.0)) > 0:
+        model['trained_with']['input_noise'] = {'copies': int(settings['noise_copies']),
+                                                'std': float(settings['noise_std'])}
     if pose_summary_settings and pose_summary.size(pose_summary_settings):
         ps = pose_summary.check_settings(pose_summary_settings)
         if pose_summary.size(ps) >= F.shape[1]:

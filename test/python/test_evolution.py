@@ -302,6 +302,34 @@ def test_rprop_reduces_error_on_a_separable_toy_set():
     np.testing.assert_allclose(classifier.scaled_outputs(model, X), out, atol=1e-5)
 
 
+def test_input_noise_appends_seeded_jittered_copies_scaled_per_input():
+    rng = np.random.default_rng(3)
+    F = np.column_stack([rng.normal(0, 1, 200), rng.normal(5, 10, 200), np.full(200, 2.0)]).astype(np.float32)
+    y = rng.integers(0, 2, 200)
+    Fn, yn = classifier.with_input_noise(F, y, 3, 0.2, seed=7)
+    assert Fn.shape == (800, 3) and yn.tolist() == y.tolist() * 4
+    np.testing.assert_array_equal(Fn[:200], F)                  # the examples themselves come first, untouched
+    jitter = Fn[200:] - np.tile(F, (3, 1))
+    np.testing.assert_allclose(jitter.std(0)[:2] / F.std(0)[:2], 0.2, rtol=0.1)   # relative to each input's spread
+    assert not jitter[:, 2].any()                               # a constant input stays constant
+    np.testing.assert_array_equal(classifier.with_input_noise(F, y, 3, 0.2, seed=7)[0], Fn)
+    assert not np.array_equal(classifier.with_input_noise(F, y, 3, 0.2, seed=8)[0], Fn)
+    assert classifier.with_input_noise(F, y, 0, 0.2, seed=7)[0] is F
+
+
+def test_input_noise_shrinks_the_weights_like_a_penalty():
+    """Few examples, many useless inputs: without noise RPROP grows large weights on them; noise keeps them small."""
+    rng = np.random.default_rng(0)
+    X = rng.normal(size=(40, 30))
+    y = (X[:, 0] > 0).astype(int)
+    s = dict(bank.load_settings(CONFIG)['classifier'], max_iterations=200, validation_folds=0, hidden_layers=[8])
+    norms = []
+    for copies, std in ((0, 0.0), (10, 0.5)):
+        model, _ = classifier.train(X, y, ['neg', 'pos'], dict(s, noise_copies=copies, noise_std=std), seed=1)
+        norms.append(float(np.square(model['layers'][0]['weights']).sum()))
+    assert norms[1] < 0.5 * norms[0]
+
+
 def test_classifier_yaml_round_trip_and_refusals(tmp_path):
     X = np.random.default_rng(1).normal(size=(30, 3))
     y = (X[:, 0] > 0).astype(int)
@@ -439,6 +467,12 @@ def test_bad_input_gives_clear_errors(tmp_path):
 def test_settings_refuse_unknown_fields(tmp_path):
     with pytest.raises(bank.SettingsError, match="unknown field 'bank.generationz'"):
         bank.load_settings(CONFIG, {'bank': {'generationz': 3}})
+
+
+@pytest.mark.parametrize('field,value', [('noise_copies', -1), ('noise_copies', 2.5), ('noise_std', -0.1)])
+def test_settings_refuse_bad_input_noise(field, value):
+    with pytest.raises(bank.SettingsError, match=f'classifier.{field}'):
+        bank.load_settings(CONFIG, {'classifier': {field: value}})
 
 
 @pytest.mark.parametrize('size', [16, 32])

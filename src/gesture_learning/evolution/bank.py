@@ -29,7 +29,8 @@ DEFAULTS = {
                 'raise_factor': 1.2, 'archive_max_size': 300, 'objective_mix': 0.8},
     'objective': {'targets': 'mixed', 'sample_fraction': 1.0},
     'classifier': {'hidden_layers': [32], 'max_iterations': 300, 'epsilon': 1e-6, 'rprop_dw0': 0.1,
-                   'curve_every': 10, 'alpha': 1.0, 'beta': 1.0, 'validation_folds': 3},
+                   'curve_every': 10, 'alpha': 1.0, 'beta': 1.0, 'validation_folds': 3, 'noise_copies': 0,
+                   'noise_std': 0.3},
     'pose_summary': {'time_bins': 3, 'vertices': ['left_elbow', 'right_elbow', 'left_hand', 'right_hand'],
                      'spread': True},
 }
@@ -99,6 +100,10 @@ def validate(s: Dict, source: str) -> None:
     need(isinstance(cl['hidden_layers'], list) and all(isinstance(h, int) and h > 0 for h in cl['hidden_layers']),
          'classifier.hidden_layers', 'must be a list of positive integers (may be empty)')
     need(int(cl['max_iterations']) >= 1, 'classifier.max_iterations', 'must be >= 1')
+    need(isinstance(cl['noise_copies'], int) and cl['noise_copies'] >= 0, 'classifier.noise_copies',
+         'must be an integer >= 0 (0 = no input noise)')
+    need(isinstance(cl['noise_std'], (int, float)) and cl['noise_std'] >= 0, 'classifier.noise_std',
+         'must be a number >= 0 (input standard deviations)')
     try:
         preprocessing.check_settings(s['preprocessing'])
     except preprocessing.PreprocessingError as e:
