@@ -109,6 +109,12 @@ def with_input_noise(F: np.ndarray, y: np.ndarray, copies: int, relative_std: fl
     return np.concatenate([F] + jittered), np.concatenate([y] * (int(copies) + 1))
 
 
+def _input_noise(settings: Dict) -> Tuple[int, float]:
+    """(copies, relative std) of the classifier settings' input noise; (0, 0.0) when it is off or not given."""
+    copies, std = int(settings.get('noise_copies', 0)), float(settings.get('noise_std', 0.0))
+    return (copies, std) if copies > 0 and std > 0 else (0, 0.0)
+
+
 def _run(F, y, k, settings, seed, iterations, watch_sets):
     """RPROP in chunks of `curve_every` iterations (ANN_MLP UPDATE_WEIGHTS) on F, y with the input noise of
     `settings`; after each chunk the accuracy on every (F, y) of watch_sets is recorded. Returns (mlp, iterations
@@ -117,8 +123,7 @@ def _run(F, y, k, settings, seed, iterations, watch_sets):
     mlp = _create(F.shape[1], hidden, k, settings, seed)
     chunk = max(1, min(int(settings['curve_every']), iterations))
     T = _targets(y, k)
-    F_noisy, y_noisy = with_input_noise(F, y, int(settings.get('noise_copies', 0)),
-                                        float(settings.get('noise_std', 0.0)), seed)
+    F_noisy, y_noisy = with_input_noise(F, y, *_input_noise(settings), seed)
     data = cv2.ml.TrainData_create(F_noisy, cv2.ml.ROW_SAMPLE, _targets(y_noisy, k))
     its, accs, errs = [], [[] for _ in watch_sets], []
     done, flags = 0, 0
@@ -177,9 +182,9 @@ def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Di
     model = _model_dict(mlp, class_names, float(settings['alpha']), float(settings['beta']), seed, 1.0)
     train.last_mlp = mlp                  # for tests comparing the YAML contract with OpenCV itself
     model['trained_with']['iterations'] = chosen
-    if int(settings.get('noise_copies', 0)) > 0 and float(settings.get('noise_std', 0.0)) > 0:
-        model['trained_with']['input_noise'] = {'copies': int(settings['noise_copies']),
-                                                'std': float(settings['noise_std'])}
+    copies, std = _input_noise(settings)
+    if copies:
+        model['trained_with']['input_noise'] = {'copies': copies, 'std': std}
     if pose_summary_settings and pose_summary.size(pose_summary_settings):
         ps = pose_summary.check_settings(pose_summary_settings)
         if pose_summary.size(ps) >= F.shape[1]:

@@ -58,7 +58,7 @@ Eigen::VectorXd poseSummary(const cv::Mat& encoded, const PoseSummary& spec) {
                      std::to_string(kSequenceColumns) + " floats)");
   const int n = encoded.rows;
   Eigen::VectorXd out(spec.size());
-  const int spreads = spec.time_bins * static_cast<int>(spec.vertices.size()) * 2;  // where the spreads start
+  const int spreads = spec.meansSize();
   int at = 0;
   for (int b = 0; b < spec.time_bins; ++b) {
     const int lo = b * n / spec.time_bins;

@@ -58,13 +58,29 @@ def test_a_stall_ends_the_run_and_says_why():
 
 
 def test_an_overdue_interaction_ends_the_run_once():
-    h = RunHealth(['learner', 'demonstrator'])
-    assert h.interaction_overdue(500.0, None, 120.0) is None      # perception not up yet: nothing to wait for
-    assert h.interaction_overdue(150.0, 40.0, 120.0) is None      # 110 s: an interaction may take that long
-    p = h.interaction_overdue(161.0, 40.0, 120.0)
+    h = RunHealth(['learner', 'demonstrator'], interaction_timeout_s=120.0)
+    h.perception_alive('learner', 10.0)
+    assert h.interaction_overdue(500.0) is None                   # perception not up yet: nothing to wait for
+    h.perception_alive('demonstrator', 20.0)                      # both up: the wait for the first starts
+    h.interaction(40.0)
+    assert h.interaction_overdue(150.0) is None                   # 110 s: an interaction may take that long
+    p = h.interaction_overdue(161.0)
     assert p and 'no interaction for 121 s' in p.what and 'demonstrator' in p.what
     assert h.summary()['aborted'] is True
-    assert h.interaction_overdue(300.0, 40.0, 120.0) is None      # reported once
+    assert h.interaction_overdue(300.0) is None                   # reported once
+
+
+def test_the_wait_for_the_first_interaction_starts_when_every_perception_is_up():
+    h = RunHealth(['learner', 'demonstrator'], interaction_timeout_s=120.0)
+    h.perception_alive('learner', 10.0)
+    h.perception_alive('demonstrator', 20.0)
+    assert h.interaction_overdue(140.0) is None
+    assert h.interaction_overdue(141.0) is not None
+
+
+def test_bad_interaction_timeout_is_refused():
+    with pytest.raises(ValueError, match='interaction_timeout_s'):
+        RunHealth(['learner'], interaction_timeout_s=0)
 
 
 def test_a_run_shut_down_early_says_so_unless_a_problem_said_why():

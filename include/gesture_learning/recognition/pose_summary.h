@@ -23,7 +23,8 @@ struct PoseSummary {
   std::vector<common::VertexKind> vertices;   // body kinds only (not Detail)
   bool spread = false;                        // also the standard deviations (absent in older models: false)
 
-  int size() const { return time_bins * static_cast<int>(vertices.size()) * 2 * (spread ? 2 : 1); }
+  int meansSize() const { return time_bins * static_cast<int>(vertices.size()) * 2; }  // where the spreads start
+  int size() const { return meansSize() * (spread ? 2 : 1); }
 };
 
 // The body vertex kind called `name` (as vertexKindName), or false when there is none (Detail is not a body kind).

@@ -21,10 +21,15 @@ class Problem:
 
 
 class RunHealth:
-    def __init__(self, robots, silence_s: float = 2.0):
+    def __init__(self, robots, silence_s: float = 2.0, interaction_timeout_s: float = 120.0):
         if silence_s <= 0:
             raise ValueError('run health: silence_s must be > 0 s')
+        if interaction_timeout_s <= 0:
+            raise ValueError('run health: interaction_timeout_s must be > 0 s')
         self.silence_s = float(silence_s)
+        self.interaction_timeout_s = float(interaction_timeout_s)
+        # Simulated time of the last interaction; before the first, of the moment every robot's perception was up.
+        self.quiet_since: Optional[float] = None
         self.last_seen: Dict[str, Optional[float]] = {r: None for r in robots}
         self.silent: Dict[str, bool] = {r: False for r in robots}
         self.invalid_errors: Dict[str, Dict[str, int]] = {}
@@ -40,6 +45,8 @@ class RunHealth:
     def perception_alive(self, robot: str, t: float) -> Optional[Problem]:
         """A perception output (feature graph) of `robot` stamped `t`."""
         self.last_seen[robot] = t
+        if self.quiet_since is None and all(seen is not None for seen in self.last_seen.values()):
+            self.quiet_since = t
         if self.silent.get(robot):
             self.silent[robot] = False
             return self._report(t, f'perception of {robot} is back')
@@ -75,10 +82,15 @@ class RunHealth:
             return self._report(t, f'learner restarted; it resumed its table ({updates} updates)')
         return self._report(t, f'learner restarted and lost its table: {previous} updates before, {updates} now')
 
-    def interaction_overdue(self, t: float, since: Optional[float], limit_s: float) -> Optional[Problem]:
-        """Simulated time is `t`, the last interaction (or, before the first, the first perception output of all
-        robots) was at `since`: longer than `limit_s` without one means the demonstrator is stuck or dead, and
-        waiting on would only burn the benchmark's time. The run is over."""
+    def interaction(self, t: float) -> None:
+        """The demonstrator published an interaction at simulated time `t`."""
+        self.quiet_since = t
+
+    def interaction_overdue(self, t: float) -> Optional[Problem]:
+        """Simulated time is `t`: longer than interaction_timeout_s without an interaction (before the first,
+        since every robot's perception came up) means the demonstrator is stuck or dead, and waiting on would only
+        burn the benchmark's time. The run is over."""
+        since, limit_s = self.quiet_since, self.interaction_timeout_s
         if since is None or t - since <= limit_s or self.aborted:
             return None
         self.aborted = True

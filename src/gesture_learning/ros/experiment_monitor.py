@@ -51,11 +51,10 @@ class ExperimentMonitor:
         self.wall0 = time.time()
         self.sim0 = None
         self.done = threading.Event()
-        self.health = RunHealth([self.learner_robot, self.demonstrator_robot], float(p.get('silence_s', 2.0)))
+        self.health = RunHealth([self.learner_robot, self.demonstrator_robot], float(p.get('silence_s', 2.0)),
+                                float(p.get('interaction_timeout_s', 120.0)))
         self.stall_wall_s = float(p.get('stall_wall_s', 30.0))
         self.last_output_wall = None    # wall time of the last feature graph of any robot
-        self.interaction_timeout = float(p.get('interaction_timeout_s', 120.0))
-        self.last_interaction_sim = None  # sim time of the last interaction; before the first, all perceptions up
         threading.Thread(target=self.watch_wall_clock, daemon=True).start()
         for robot in (self.learner_robot, self.demonstrator_robot):
             rospy.Subscriber(f'/{robot}/features', FeatureGraph, self.on_features, callback_args=robot, queue_size=5)
@@ -88,8 +87,6 @@ class ExperimentMonitor:
         with self.lock:
             self.last_output_wall = time.time()
             self.problem(self.health.perception_alive(robot, msg.header.stamp.to_sec()))
-            if self.last_interaction_sim is None and all(t is not None for t in self.health.last_seen.values()):
-                self.last_interaction_sim = msg.header.stamp.to_sec()
 
     def on_recognition(self, msg):
         with self.lock:
@@ -120,7 +117,7 @@ class ExperimentMonitor:
             if self.pending:
                 self.finalise()
             self.pending = (msg, rospy.Time.now())
-            self.last_interaction_sim = rospy.Time.now().to_sec()
+            self.health.interaction(rospy.Time.now().to_sec())
 
     def on_timer(self, _):
         with self.lock:
@@ -132,8 +129,7 @@ class ExperimentMonitor:
             if len(self.records) >= self.interactions and not self.done.is_set():
                 self.done.set()
             elif not self.done.is_set():
-                overdue = self.health.interaction_overdue(rospy.Time.now().to_sec(), self.last_interaction_sim,
-                                                          self.interaction_timeout)
+                overdue = self.health.interaction_overdue(rospy.Time.now().to_sec())
                 if overdue:
                     self.problem(overdue)
                     self.done.set()
