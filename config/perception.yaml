@@ -42,6 +42,8 @@ motion:
   stabilise_max_shift: 0.0  # fraction of image width; frames are registered to the background's view (camera jitter) up to this shift, 0 = off (experimental: docs/PERCEPTION.md). Default 0.0
   stabilise_scale: 0.25     # fraction of image size the registration works at (sub-pixel, about 0.5 ms at 0.25). Default 0.25
   stabilise_body_margin: 1.0  # head heights around the observed head and torso that registration leaves out (the body sways). Default 1.0
+  jitter_shift: 0.003       # fraction of image width (>= 1 px; 1 px at 320); a foreground pixel of the motion energy that the background up to this far away explains (every channel inside its range there) is camera jitter, not motion; segmentation only, 0 = off. Default 0.003
+  jitter_tolerance: 0       # levels (0..255); that range widened by this much (a real camera's blur or noise). Default 0
   camera_motion_fraction: 0.35  # fraction of the whole image; more foreground than this = the camera moved: the background starts over. Default 0.35
 
 limbs:
@@ -61,9 +63,9 @@ limbs:
 segmenter:
   mode: motion              # motion | oracle (simulator PrimitiveEvents on `primitive_events`, ablation only). Default motion
   oracle_robot: ""          # oracle: robot whose primitives count, "" = any. Default ""
-  # Chosen on 33 simulator sequences (11 gestures x 3 distances, seeds 901-933, not the benchmark's seeds):
-  # start and end within 0.3 s in 97 %; the mean over the window with a 0.5 s pause gave 67 % (flicker after the
-  # gesture at 1.5 m kept it open). docs/PERCEPTION.md, Segmentation.
+  # Chosen on 33 simulator sequences (11 gestures x 3 distances, seeds 901-933, not the benchmark's seeds); with
+  # motion/jitter_shift on, start and end within 0.3 s in 97 % of them (2026-12-17); the mean over the window with a
+  # 0.5 s pause gave 67 % (flicker after the gesture at 1.5 m kept it open). docs/PERCEPTION.md, Segmentation.
   start_threshold: 0.02     # motion energy (moving fraction of the subject region) that starts a gesture. Default 0.02
   stop_threshold: 0.010     # motion energy below which the subject is still (hysteresis, <= start). Default 0.010
   energy_window_s: 0.3      # s; motion energy is summarised over this window (a trembling or jittered view flickers). Default 0.3

@@ -140,17 +140,44 @@ const cv::Mat& MotionExtractor::apply(const cv::Mat& image, double stamp, bool f
   return foreground_;
 }
 
+void MotionExtractor::refreshBackground() {
+  if (background_valid_ && frames_ - background_frame_ < std::max(1, options_.background_refresh)) return;
+  background_frame_ = frames_;
+  mog_->getBackgroundImage(background_);
+  if (background_.channels() == 3)
+    cv::cvtColor(background_, background_grey_, cv::COLOR_BGR2GRAY);  // channel order irrelevant for edges
+  else
+    background_grey_ = background_;
+  background_valid_ = true;
+}
+
 const cv::Mat& MotionExtractor::backgroundGrey() {
-  if (!background_valid_ || frames_ - background_frame_ >= std::max(1, options_.background_refresh)) {
-    background_frame_ = frames_;
-    mog_->getBackgroundImage(background_);
-    if (background_.channels() == 3)
-      cv::cvtColor(background_, background_grey_, cv::COLOR_BGR2GRAY);  // channel order irrelevant for edges
-    else
-      background_grey_ = background_;
-    background_valid_ = true;
-  }
+  refreshBackground();
   return background_grey_;
+}
+
+void MotionExtractor::dropJitter(const cv::Mat& image, const cv::Rect& region, cv::Mat& mask) {
+  const int shift = options_.jitter_shift > 0
+                        ? std::max(1, static_cast<int>(std::lround(options_.jitter_shift * image.cols)))
+                        : 0;
+  if (shift == 0 || warming_up_ || options_.stabilise_max_shift > 0 || cv::countNonZero(mask) == 0) return;
+  const long refreshed = background_frame_;
+  refreshBackground();
+  if (background_.size() != image.size() || background_.type() != image.type()) return;
+  if (refreshed != background_frame_ || jitter_low_.size() != background_.size() || jitter_shift_px_ != shift) {
+    // Per pixel, the range of the background within `shift` px, widened by the tolerance: computed once per
+    // background read-out, so a frame costs two comparisons.
+    const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * shift + 1, 2 * shift + 1));
+    const cv::Scalar tolerance = cv::Scalar::all(options_.jitter_tolerance);
+    cv::erode(background_, jitter_low_, square, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+    cv::subtract(jitter_low_, tolerance, jitter_low_);
+    cv::dilate(background_, jitter_high_, square, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+    cv::add(jitter_high_, tolerance, jitter_high_);
+    jitter_shift_px_ = shift;
+  }
+  // Jitter: every channel lies inside the range (a sub-pixel shift blends neighbouring background values).
+  cv::inRange(image(region), jitter_low_(region), jitter_high_(region), jitter_mask_);
+  mask.setTo(0, jitter_mask_);
 }
 
 }  // namespace gesture_learning::vision

@@ -26,6 +26,10 @@ void validate(const PerceptionOptions& o) {
   require(o.motion.stabilise_scale > 0 && o.motion.stabilise_scale <= 1, "motion/stabilise_scale",
           "must be in (0, 1] of the image size");
   require(o.motion.stabilise_body_margin >= 0, "motion/stabilise_body_margin", "must be >= 0 head heights");
+  require(o.motion.jitter_shift >= 0 && o.motion.jitter_shift < 0.05, "motion/jitter_shift",
+          "must be in [0, 0.05) of the image width (0 = off)");
+  require(o.motion.jitter_tolerance >= 0 && o.motion.jitter_tolerance <= 255, "motion/jitter_tolerance",
+          "must be 0..255 levels");
   require(o.motion.camera_motion_fraction > 0 && o.motion.camera_motion_fraction <= 1,
           "motion/camera_motion_fraction", "must be in (0, 1] (1 = never restart the background)");
   require(o.segmenter.stop_threshold <= o.segmenter.start_threshold, "segmenter/stop_threshold",

@@ -202,18 +202,20 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
                             : cv::Rect();
   const cv::Mat& fg = motion_.apply(options_.motion.colour ? img : grey_, stamp, own_motion, body);
   const cv::Rect region = motionRegion(r.subject, fg.size());
+  bool region_moved = false;  // anything moved in the subject region before the jitter test (the limbs' cue)
   if (region.area() > 0) {
     // At least 5 px: jitter flicker is 1-3 px wide at any distance.
     const int k = r.subject.found && options_.motion.energy_opening > 0
                       ? std::max(5, static_cast<int>(options_.motion.energy_opening * r.subject.head.height) | 1)
                       : 1;
-    if (k >= 3) {
+    if (k >= 3)
       cv::morphologyEx(fg(region), energy_mask_, cv::MORPH_OPEN,
                        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
-      r.motion_energy = cv::countNonZero(energy_mask_) / static_cast<double>(region.area());
-    } else {
-      r.motion_energy = cv::countNonZero(fg(region)) / static_cast<double>(region.area());
-    }
+    else
+      fg(region).copyTo(energy_mask_);
+    region_moved = cv::countNonZero(energy_mask_) > 0;
+    motion_.dropJitter(options_.motion.colour ? img : grey_, region, energy_mask_);
+    r.motion_energy = cv::countNonZero(energy_mask_) / static_cast<double>(region.area());
   }
   r.times.motion = msSince(t);
   t = Clock::now();
@@ -236,7 +238,7 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
     r.in_gesture = motion_segmenter_.inGesture();
   }
 
-  const bool any_motion = r.motion_energy > 0;
+  const bool any_motion = region_moved;
   r.limbs = limbs_.extract(fg, r.subject, grey_, any_motion && !motion_.warmingUp() ? &motion_.backgroundGrey() : nullptr);
   r.times.limbs = msSince(t);
   t = Clock::now();

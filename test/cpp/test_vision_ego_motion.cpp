@@ -149,4 +149,53 @@ TEST(CameraJitter, TheViewFollowsTheCameraNotItsOwnRegistrations) {
   EXPECT_EQ(motion.cameraMotions(), 0);
 }
 
+// The same view seen by a point-sampling camera (the simulator's ray caster) shaken by a whole pixel or none.
+cv::Mat pointSampled(int dx, int dy, int arm_y = -1) {
+  cv::Mat out;
+  cv::warpAffine(view(40, arm_y), out, cv::Matx23d(1, 0, dx, 0, 1, dy), cv::Size(320, 240), cv::INTER_NEAREST,
+                 cv::BORDER_REPLICATE);
+  return out;
+}
+
+// The displacement-tolerant test of the motion energy (MotionExtractor::dropJitter, on by default): a camera that
+// starts to shake by up to a pixel flickers along every edge of the foreground; what the background up to a pixel
+// away explains is dropped, and a limb that moves is kept. Returns the largest foreground fraction over 40 shaken
+// frames after a warm-up, before and after the test.
+std::pair<double, double> shakeByAPixel(MotionExtractor& motion, int arm_from_y = -1) {
+  double t = 0;
+  cv::RNG rng(11);
+  // Still while the background warms up, then shaken: MOG2 has no mode yet for the view a pixel away.
+  for (int i = 0; i < 60; ++i, t += 1.0 / 30) motion.apply(pointSampled(0, 0), t);
+  double before = 0, after = 0;
+  const cv::Rect whole(0, 0, 320, 240);
+  for (int i = 0; i < 40; ++i, t += 1.0 / 30) {
+    const cv::Mat frame = pointSampled(rng.uniform(-1, 2), rng.uniform(-1, 2), arm_from_y < 0 ? -1 : arm_from_y - 3 * i);
+    cv::Mat mask = motion.apply(frame, t).clone();
+    before = std::max(before, foregroundFraction(mask));
+    motion.dropJitter(frame, whole, mask);
+    after = std::max(after, foregroundFraction(mask));
+  }
+  return {before, after};
+}
+
+TEST(CameraJitter, WhatMatchesTheBackgroundAPixelAwayIsNotMotion) {
+  MotionExtractor motion(MotionOptions{});
+  const auto [before, after] = shakeByAPixel(motion);
+  EXPECT_GT(before, 0.005) << "the control: the shaken view flickers along its edges";
+  EXPECT_LT(after, 0.1 * before) << "the flicker is still counted as motion";
+}
+
+TEST(CameraJitter, AMovingLimbSurvivesTheDisplacementTest) {
+  MotionExtractor motion(MotionOptions{});
+  EXPECT_GT(shakeByAPixel(motion, 200).second, 0.008) << "the arm (1.1 % of the view) must stay foreground";
+}
+
+TEST(CameraJitter, TheDisplacementTestCanBeSwitchedOff) {
+  MotionOptions off;
+  off.jitter_shift = 0;
+  MotionExtractor motion(off);
+  const auto [before, after] = shakeByAPixel(motion);
+  EXPECT_EQ(after, before);
+}
+
 }  // namespace

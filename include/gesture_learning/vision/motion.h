@@ -28,6 +28,14 @@ class MotionExtractor {
   // Grey background image of the model (refreshed on first use after background_refresh frames: the model
   // changes at 1/history per frame, and reading it out costs as much as a model update).
   const cv::Mat& backgroundGrey();
+  // Clears the pixels of `mask` (CV_8UC1, the size of `region`, a part of the last foreground) where `image` (the
+  // frame MOG2 modelled last) lies, in every channel, within the range of the background up to options.jitter_shift
+  // away (plus the tolerance), i.e. what the background displaced by up to that much can explain: a camera that shakes
+  // by a pixel flickers along every edge of the view, which at 1.5 m (a 28-px head) outweighs a moving hand in the
+  // motion energy. Displacement-tolerant subtraction as in Elgammal, Harwood and Davis (ECCV 2000), reduced to its
+  // cheapest form; MOG2 has no such option. Off while warming up (no background yet) and while stabilising (the
+  // frame is then registered to the background already; its pixels are not in the background's coordinates).
+  void dropJitter(const cv::Mat& image, const cv::Rect& region, cv::Mat& mask);
   void reset();
 
  private:
@@ -36,6 +44,9 @@ class MotionExtractor {
   // Registers `input` to reference_ (the background's view); returns the frame MOG2 should see.
   const cv::Mat& stabilise(const cv::Mat& input, double rate);
   void follow(const cv::Point2d& reduced_shift, double rate);  // the view learns this frame
+  void refreshBackground();  // background_ (and its grey version) read out again when stale
+  cv::Mat jitter_low_, jitter_high_, jitter_mask_;  // dropJitter: the background's range around each pixel
+  int jitter_shift_px_ = 0;
   cv::Mat grey_, raw_, foreground_, open_kernel_, close_kernel_, background_, background_grey_;
   cv::Mat small_, reference_, aligned_, aligned_small_, still_, moved_small_;
   cv::Point2d mean_shift_{0, 0};

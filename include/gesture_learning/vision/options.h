@@ -44,6 +44,12 @@ struct MotionOptions {
   int background_refresh = 10;    // frames between read-outs of the background image for the ghost test
   double energy_opening = 0.2;    // extra opening of the mask the motion energy counts, head heights (0 = off):
                                   // flicker at edges from camera jitter is thin, a moving limb is not
+  // Camera jitter, cheaply: a foreground pixel of the energy mask whose colour lies, in every channel, within the
+  // range of the background up to jitter_shift away (fraction of the image width, at least 1 px; 0 = off), widened
+  // by jitter_tolerance levels, is the view shaking, not the subject moving. Only the motion energy (segmentation)
+  // uses it.
+  double jitter_shift = 0.003;     // 1 px at 320
+  int jitter_tolerance = 0;
   double camera_motion_fraction = 0.35;  // when this much of the whole image is foreground, the camera itself
                                          // moved (the robot stepped or turned): the background starts over
   // Camera jitter: each frame is registered to the background's view (a shift, by phase correlation) before the
@@ -147,6 +153,8 @@ void visitOptions(PerceptionOptions& o, F&& f) {
   f("motion/colour", m.colour);
   f("motion/background_refresh", m.background_refresh);
   f("motion/energy_opening", m.energy_opening);
+  f("motion/jitter_shift", m.jitter_shift);
+  f("motion/jitter_tolerance", m.jitter_tolerance);
   f("motion/camera_motion_fraction", m.camera_motion_fraction);
   f("motion/stabilise_max_shift", m.stabilise_max_shift);
   f("motion/stabilise_scale", m.stabilise_scale);
