@@ -39,16 +39,20 @@ objective:
   # evolve into copies of each other; 1 = all rows (no bagging); unitless in (0, 1]; default 1.0
   sample_fraction: 1.0
 
-classifier:               # multi-layer perceptron over the detector outputs: OpenCV ANN_MLP trained with RPROP
+classifier:               # multi-layer perceptron over the detector outputs (and the pose summary), trained with Rprop
+  loss: cross_entropy     # cross_entropy (softmax outputs, L2 penalty; gesture_learning's iRprop-) | squared_error
+                          # (OpenCV ANN_MLP's RPROP, no penalty; the default until 2026-12-17); default cross_entropy
+  l2_penalty: 1.0         # cross_entropy only: loss = sum of -log p(class) + l2_penalty / 2 * sum of squared weights
+                          # (inputs standardised); per unit weight^2; default 1.0 (docs/EVOLUTION.md)
   hidden_layers: [32]     # hidden layer sizes; neurons; default [32] (thesis 300-300 overfits 20-80 examples/class)
   max_iterations: 300     # RPROP iterations (full-batch epochs); default 300 (thesis: plateau after ~100)
   epsilon: 1.0e-6         # stop when the training error changes less than this; default 1e-6
   rprop_dw0: 0.1          # initial RPROP step; default 0.1 (OpenCV default)
   curve_every: 10         # training accuracy recorded every this many iterations (training curve); default 10
-  alpha: 1.0              # SIGMOID_SYM slope; default 1.0
-  beta: 1.0               # SIGMOID_SYM amplitude; default 1.0
+  alpha: 1.0              # SIGMOID_SYM slope of the hidden layers; default 1.0
+  beta: 1.0               # SIGMOID_SYM amplitude of the hidden layers; default 1.0
   validation_folds: 3     # RPROP iterations chosen by stratified CV inside the training data (0 = max_iterations); default 3
-  noise_copies: 0         # input noise, ANN_MLP's only weight penalty: train on this many jittered copies of every
+  noise_copies: 0         # input noise, the only weight penalty squared_error has: train on this many jittered copies of every
                           # example as well (0 = off); copies; default 0 (docs/EVOLUTION.md: it lifts a network
                           # without hidden layer from 0.84 to 0.97 on ten gestures, not the [32] default)
   noise_std: 0.3          # the jitter's standard deviation, in units of each input's std over the training data; default 0.3

@@ -1,7 +1,11 @@
 """The classifier over detector outputs (and the pose summary, gesture_learning.pose_summary): a multi-layer
-perceptron trained with RPROP by OpenCV's cv::ml::ANN_MLP
-(well kept, and the C++ side could even load OpenCV's own save), written to classifier.yaml as
-docs/MODEL_FORMATS.md specifies; class probabilities by a softmax whose temperature is fitted on training data.
+perceptron trained with Rprop, written to classifier.yaml as docs/MODEL_FORMATS.md specifies. Two losses
+(`classifier.loss`):
+- `cross_entropy` (the default): softmax cross-entropy with an L2 weight penalty, by RpropSoftmaxMLP below; a linear
+  output layer whose softmax is the class probabilities.
+- `squared_error`: OpenCV's cv::ml::ANN_MLP with RPROP (well kept, and the C++ side could even load OpenCV's own
+  save), squared error on squashed outputs and no weight penalty; class probabilities by a softmax whose temperature
+  is fitted on training data.
 
 Only training data ever reaches this module: evaluation code passes the test set to `predict_proba` and, for the
 training-curve picture only, to `train(..., watch=...)`, whose result never changes what is trained.
@@ -58,9 +62,11 @@ def scaled_outputs(model: Dict, F: np.ndarray) -> np.ndarray:
     for layer in model['layers']:
         W = np.asarray(layer['weights'], dtype=np.float64)
         u = x @ W.T + np.asarray(layer['bias'], dtype=np.float64)
+        if layer['activation'] == 'identity':
+            x = u
+            continue
         a, b = float(layer['alpha']), float(layer['beta'])
-        e = np.exp(-a * u)
-        x = b * (1.0 - e) / (1.0 + e)
+        x = b * np.tanh(0.5 * a * u)  # == b (1 - e^{-au}) / (1 + e^{-au}), without overflow for large |u|
     o = np.asarray(model['output_scale'], dtype=np.float64)
     return x * o[:, 0] + o[:, 1]
 
@@ -84,6 +90,107 @@ def _fit_temperature(o: np.ndarray, y: np.ndarray) -> float:
         return -np.log(np.maximum(p, 1e-12)).mean()
     r = minimize_scalar(nll, bounds=(0.1, 50.0), method='bounded', options={'xatol': 1e-4})
     return float(r.x)
+
+
+class RpropSoftmaxMLP:
+    """sigmoid_sym hidden layers and a linear output layer, trained full-batch by iRprop- (Igel and Huesken 2003,
+    "Empirical evaluation of the improved Rprop learning algorithms") on the softmax cross-entropy plus an L2
+    penalty on the weights (not the biases):  loss = sum_n -log p(y_n | x_n) + l2_penalty / 2 * sum_layers |W|^2.
+
+    Why by hand: ANN_MLP trains squared error on squashed outputs and has no weight penalty, and with ~100 inputs
+    and 16 examples per class that network fits the training set by inputs that do not generalise (docs/
+    EVOLUTION.md: 0.96-0.98 on ten gestures whatever its settings). scikit-learn's MLPClassifier has the loss and
+    the penalty but trains by L-BFGS, Adam or SGD, not Rprop; PyTorch's Rprop would be a large dependency for the
+    few lines below. The step sizes follow OpenCV's RPROP (x1.2 / x0.5, within [1e-6, 50], first step rprop_dw0).
+    Inputs are standardised on the training data; the scaling is the model's input_scale."""
+    ETA_PLUS, ETA_MINUS, STEP_MIN, STEP_MAX = 1.2, 0.5, 1e-6, 50.0
+
+    def __init__(self, F: np.ndarray, hidden: List[int], k: int, settings: Dict, seed: int):
+        rng = np.random.default_rng(int(seed))
+        F = np.asarray(F, dtype=np.float64)
+        mean, std = F.mean(axis=0), F.std(axis=0)
+        std[std < 1e-8] = 1.0                           # a constant input stays 0 after scaling
+        self.input_scale = np.stack([1.0 / std, -mean / std], axis=1)
+        sizes = [F.shape[1]] + list(hidden) + [k]
+        # Glorot-uniform initial weights, n_out x n_in as in the model file
+        self.W = [rng.uniform(-1.0, 1.0, (b, a)) * np.sqrt(6.0 / (a + b)) for a, b in zip(sizes[:-1], sizes[1:])]
+        self.b = [np.zeros(b) for b in sizes[1:]]
+        self.alpha, self.beta = float(settings['alpha']), float(settings['beta'])
+        self.l2 = float(settings['l2_penalty'])
+        self.epsilon = float(settings['epsilon'])
+        params = self.W + self.b
+        self.step = [np.full_like(p, float(settings['rprop_dw0'])) for p in params]
+        self.last_gradient = [np.zeros_like(p) for p in params]
+        self.last_loss = None
+
+    def _forward(self, F: np.ndarray) -> List[np.ndarray]:
+        x = np.asarray(F, dtype=np.float64) * self.input_scale[:, 0] + self.input_scale[:, 1]
+        acts = [x]
+        for i, (W, b) in enumerate(zip(self.W, self.b)):
+            u = acts[-1] @ W.T + b
+            acts.append(u if i == len(self.W) - 1 else self.beta * np.tanh(0.5 * self.alpha * u))
+        return acts
+
+    def outputs(self, F: np.ndarray) -> np.ndarray:
+        """The output layer's values (the logits), as scaled_outputs computes them from the model file."""
+        return self._forward(F)[-1]
+
+    def loss(self, F: np.ndarray, y: np.ndarray) -> float:
+        """Mean cross-entropy per example (without the penalty)."""
+        p = softmax(self.outputs(F), 1.0)[np.arange(len(y)), y]
+        return float(-np.log(np.maximum(p, 1e-300)).mean())
+
+    def fit(self, F: np.ndarray, y: np.ndarray, iterations: int) -> None:
+        """`iterations` more full-batch iRprop- steps; stops early when the penalised loss changes by less than
+        epsilon (relative), as ANN_MLP's TERM_CRITERIA_EPS does."""
+        targets = np.eye(len(self.b[-1]))[y]
+        for _ in range(int(iterations)):
+            acts = self._forward(F)
+            p = softmax(acts[-1], 1.0)
+            loss = -np.log(np.maximum(p[np.arange(len(y)), y], 1e-300)).sum() + \
+                0.5 * self.l2 * sum(float((W ** 2).sum()) for W in self.W)
+            if self.last_loss is not None and abs(self.last_loss - loss) <= self.epsilon * max(1.0, abs(loss)):
+                self.last_loss = loss
+                return
+            self.last_loss = loss
+            delta = p - targets                          # d loss / d logits
+            grad_W, grad_b = [None] * len(self.W), [None] * len(self.W)
+            for i in reversed(range(len(self.W))):
+                grad_W[i] = delta.T @ acts[i] + self.l2 * self.W[i]
+                grad_b[i] = delta.sum(axis=0)
+                if i:  # through sigmoid_sym: f'(u) = alpha / (2 beta) * (beta^2 - f^2)
+                    delta = (delta @ self.W[i]) * (0.5 * self.alpha / self.beta) * (self.beta ** 2 - acts[i] ** 2)
+            for j, (param, g) in enumerate(zip(self.W + self.b, grad_W + grad_b)):
+                agree = np.sign(g * self.last_gradient[j])
+                self.step[j] = np.clip(np.where(agree > 0, self.step[j] * self.ETA_PLUS,
+                                                np.where(agree < 0, self.step[j] * self.ETA_MINUS, self.step[j])),
+                                       self.STEP_MIN, self.STEP_MAX)
+                g = np.where(agree < 0, 0.0, g)          # iRprop-: after a sign change, no step and no memory
+                param -= np.sign(g) * self.step[j]
+                self.last_gradient[j] = g
+
+    def model_dict(self, class_names: Sequence[str], seed: int) -> Dict:
+        layers = []
+        for i, (W, b) in enumerate(zip(self.W, self.b)):
+            layer = {'activation': 'identity'} if i == len(self.W) - 1 else \
+                {'activation': 'sigmoid_sym', 'alpha': self.alpha, 'beta': self.beta}
+            layer['weights'] = [[float(v) for v in row] for row in W]
+            layer['bias'] = [float(v) for v in b]
+            layers.append(layer)
+        k = len(self.b[-1])
+        return {
+            'format': CLASSIFIER_FORMAT, 'version': 1,
+            'class_names': [str(c) for c in class_names],
+            'inputs': int(self.input_scale.shape[0]),
+            'input_scale': [[float(a), float(b)] for a, b in self.input_scale],
+            'layers': layers,
+            'output_scale': [[1.0, 0.0] for _ in range(k)],
+            # t = 1: the loss fitted the probabilities themselves; refitting t on the same training data would only
+            # make them sharper than the held-out data warrants
+            'probabilities': {'method': 'softmax', 'temperature': 1.0},
+            'trained_with': {'method': 'rprop', 'library': 'gesture_learning (iRprop-, numpy)',
+                             'loss': 'cross_entropy', 'l2_penalty': self.l2, 'seed': int(seed)},
+        }
 
 
 def _create(n_in: int, hidden: List[int], k: int, settings: Dict, seed: int):
@@ -115,31 +222,53 @@ def _input_noise(settings: Dict) -> Tuple[int, float]:
     return (copies, std) if copies > 0 and std > 0 else (0, 0.0)
 
 
+class _OpenCvMLP:
+    """ANN_MLP behind the interface of RpropSoftmaxMLP (fit more iterations, outputs, loss), for the
+    `squared_error` loss: training continues with UPDATE_WEIGHTS, so a curve can be recorded in chunks."""
+
+    def __init__(self, F, y, k, settings, seed):
+        self.mlp = _create(F.shape[1], [int(h) for h in settings['hidden_layers']], k, settings, seed)
+        self.k, self.flags, self.epsilon = k, 0, float(settings['epsilon'])
+        self.data = cv2.ml.TrainData_create(F, cv2.ml.ROW_SAMPLE, _targets(y, k))
+
+    def fit(self, F, y, iterations):  # F, y: those of the constructor (TrainData holds them)
+        self.mlp.setTermCriteria((cv2.TERM_CRITERIA_MAX_ITER | cv2.TERM_CRITERIA_EPS, int(iterations), self.epsilon))
+        self.mlp.train(self.data, self.flags)
+        self.flags = cv2.ml.ANN_MLP_UPDATE_WEIGHTS
+
+    def outputs(self, F):
+        return self.mlp.predict(np.asarray(F, dtype=np.float32))[1]
+
+    def loss(self, F, y):
+        """Mean squared error against the +-1 targets."""
+        return float(((self.outputs(F) - _targets(y, self.k)) ** 2).mean())
+
+
+def _loss(settings: Dict) -> str:
+    return str(settings.get('loss', 'squared_error'))  # models and settings from before the option: ANN_MLP
+
+
 def _run(F, y, k, settings, seed, iterations, watch_sets):
-    """RPROP in chunks of `curve_every` iterations (ANN_MLP UPDATE_WEIGHTS) on F, y with the input noise of
-    `settings`; after each chunk the accuracy on every (F, y) of watch_sets is recorded. Returns (mlp, iterations
-    list, accuracies per watch set, errors on the noiseless training data)."""
-    hidden = [int(h) for h in settings['hidden_layers']]
-    mlp = _create(F.shape[1], hidden, k, settings, seed)
+    """Rprop in chunks of `curve_every` iterations on F, y with the input noise of `settings`, by the network of
+    `settings['loss']`; after each chunk the accuracy on every (F, y) of watch_sets is recorded. Returns (network,
+    iterations list, accuracies per watch set, losses on the noiseless training data)."""
     chunk = max(1, min(int(settings['curve_every']), iterations))
-    T = _targets(y, k)
     F_noisy, y_noisy = with_input_noise(F, y, *_input_noise(settings), seed)
-    data = cv2.ml.TrainData_create(F_noisy, cv2.ml.ROW_SAMPLE, _targets(y_noisy, k))
+    if _loss(settings) == 'cross_entropy':
+        net = RpropSoftmaxMLP(F_noisy, [int(h) for h in settings['hidden_layers']], k, settings, seed)
+    else:
+        net = _OpenCvMLP(F_noisy, y_noisy, k, settings, seed)
     its, accs, errs = [], [[] for _ in watch_sets], []
-    done, flags = 0, 0
+    done = 0
     while done < iterations:
         step = min(chunk, iterations - done)
-        mlp.setTermCriteria((cv2.TERM_CRITERIA_MAX_ITER | cv2.TERM_CRITERIA_EPS, step, float(settings['epsilon'])))
-        mlp.train(data, flags)
-        flags = cv2.ml.ANN_MLP_UPDATE_WEIGHTS
+        net.fit(F_noisy, y_noisy, step)
         done += step
         its.append(done)
-        _, out = mlp.predict(F)
-        errs.append(float(((out - T) ** 2).mean()))
+        errs.append(net.loss(F, y))
         for a, (Fw, yw) in zip(accs, watch_sets):
-            _, o = mlp.predict(Fw)
-            a.append(float((o.argmax(1) == yw).mean()))
-    return mlp, its, accs, errs
+            a.append(float((net.outputs(Fw).argmax(1) == yw).mean()))
+    return net, its, accs, errs
 
 
 def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Dict, seed: int,
@@ -172,15 +301,20 @@ def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Di
         cv_curve = [float(v) for v in np.mean(per_fold, axis=0)]
         chosen = int(its[int(np.argmax(cv_curve))])     # earliest best
     watch_sets = [(F, y)] + ([(np.asarray(watch[0], dtype=np.float32), np.asarray(watch[1]))] if watch else [])
-    mlp, its, accs, errs = _run(F, y, k, settings, seed, chosen, watch_sets)
+    net, its, accs, errs = _run(F, y, k, settings, seed, chosen, watch_sets)
     curve = {'iteration': its, 'train_accuracy': accs[0], 'train_error': errs,
              'test_accuracy': accs[1] if watch else [], 'chosen_iterations': chosen,
              'validation_iteration': its if not cv_curve else None, 'validation_accuracy': cv_curve}
     if cv_curve:
         chunk = max(1, min(int(settings['curve_every']), total))
         curve['validation_iteration'] = [min(total, chunk * (i + 1)) for i in range(len(cv_curve))]
-    model = _model_dict(mlp, class_names, float(settings['alpha']), float(settings['beta']), seed, 1.0)
-    train.last_mlp = mlp                  # for tests comparing the YAML contract with OpenCV itself
+    if isinstance(net, RpropSoftmaxMLP):
+        model = net.model_dict(class_names, seed)
+        train.last_mlp = None
+    else:
+        model = _model_dict(net.mlp, class_names, float(settings['alpha']), float(settings['beta']), seed, 1.0)
+        model['trained_with']['loss'] = 'squared_error'
+        train.last_mlp = net.mlp          # for tests comparing the YAML contract with OpenCV itself
     model['trained_with']['iterations'] = chosen
     copies, std = _input_noise(settings)
     if copies:
@@ -191,7 +325,8 @@ def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Di
             raise ValueError(f"classifier: {F.shape[1]} inputs leave no room for the detectors beside a pose summary "
                              f"of {pose_summary.size(ps)} values")
         model['pose_summary'] = ps
-    model['probabilities']['temperature'] = _fit_temperature(scaled_outputs(model, F), y)
+    if not isinstance(net, RpropSoftmaxMLP):
+        model['probabilities']['temperature'] = _fit_temperature(scaled_outputs(model, F), y)
     return model, curve
 
 

@@ -285,21 +285,60 @@ def test_detectors_yaml_follows_model_formats(tmp_path):
 
 
 # ---------------------------------------------------------------- classifier
-def test_rprop_reduces_error_on_a_separable_toy_set():
+@pytest.mark.parametrize('loss', ['cross_entropy', 'squared_error'])
+def test_rprop_reduces_error_on_a_separable_toy_set(loss):
     rng = np.random.default_rng(0)
     X = rng.normal(size=(60, 4))
     y = (X[:, 0] + 0.5 * X[:, 1] > 0).astype(int)
     s = bank.load_settings(CONFIG)['classifier']
-    s = dict(s, max_iterations=100, validation_folds=0)
+    s = dict(s, max_iterations=100, validation_folds=0, loss=loss, curve_every=1)
     model, curve = classifier.train(X, y, ['neg', 'pos'], s, seed=1)
     assert curve['train_error'][-1] < 0.5 * curve['train_error'][0]
     assert curve['train_accuracy'][-1] >= 0.95
     p = classifier.predict_proba(model, X)
     np.testing.assert_allclose(p.sum(1), 1.0)
     assert (p.argmax(1) == y).mean() >= 0.95
-    # the YAML contract reproduces OpenCV's own forward pass
-    _, out = classifier.train.last_mlp.predict(X.astype(np.float32))
-    np.testing.assert_allclose(classifier.scaled_outputs(model, X), out, atol=1e-5)
+    assert model['trained_with']['loss'] == loss
+    if loss == 'squared_error':  # the YAML contract reproduces OpenCV's own forward pass
+        _, out = classifier.train.last_mlp.predict(X.astype(np.float32))
+        np.testing.assert_allclose(classifier.scaled_outputs(model, X), out, atol=1e-5)
+    else:  # a linear output layer: its softmax is the probability the loss fitted (t = 1)
+        assert model['layers'][-1]['activation'] == 'identity' and model['probabilities']['temperature'] == 1.0
+
+
+def test_cross_entropy_gradient_matches_finite_differences():
+    """The hand-written backward pass (sigmoid_sym hidden layer, softmax, L2) against central differences."""
+    rng = np.random.default_rng(4)
+    F, y = rng.normal(size=(12, 3)), rng.integers(0, 3, 12)
+    s = dict(bank.load_settings(CONFIG)['classifier'], alpha=0.8, beta=1.3, l2_penalty=0.7, rprop_dw0=1e-9)
+    net = classifier.RpropSoftmaxMLP(F, [4], 3, s, seed=2)
+
+    def penalised_loss():
+        return net.loss(F, y) * len(y) + 0.5 * net.l2 * sum(float((W ** 2).sum()) for W in net.W)
+    W0 = [W.copy() for W in net.W]
+    net.fit(F, y, 1)  # with steps of 1e-9 the update is negligible; last_gradient holds the gradient at W0
+    grad = [g.copy() for g in net.last_gradient[:len(net.W)]]
+    net.W = [W.copy() for W in W0]
+    for li, (i, j) in ((0, (1, 2)), (0, (3, 0)), (1, (2, 1))):
+        h = 1e-6
+        net.W[li][i, j] += h
+        up = penalised_loss()
+        net.W[li][i, j] -= 2 * h
+        down = penalised_loss()
+        net.W[li][i, j] += h
+        assert grad[li][i, j] == pytest.approx((up - down) / (2 * h), rel=1e-4, abs=1e-7)
+
+
+def test_l2_penalty_shrinks_the_weights():
+    """Few examples, many useless inputs: the penalty keeps the weights on them small."""
+    rng = np.random.default_rng(0)
+    X = rng.normal(size=(40, 30))
+    y = (X[:, 0] > 0).astype(int)
+    s = dict(bank.load_settings(CONFIG)['classifier'], max_iterations=200, validation_folds=0, hidden_layers=[8],
+             loss='cross_entropy')
+    norms = [float(np.square(classifier.train(X, y, ['neg', 'pos'], dict(s, l2_penalty=l2), seed=1)[0]
+                             ['layers'][0]['weights']).sum()) for l2 in (0.0, 3.0)]
+    assert norms[1] < 0.5 * norms[0]
 
 
 def test_input_noise_appends_seeded_jittered_copies_scaled_per_input():
@@ -322,7 +361,8 @@ def test_input_noise_shrinks_the_weights_like_a_penalty():
     rng = np.random.default_rng(0)
     X = rng.normal(size=(40, 30))
     y = (X[:, 0] > 0).astype(int)
-    s = dict(bank.load_settings(CONFIG)['classifier'], max_iterations=200, validation_folds=0, hidden_layers=[8])
+    s = dict(bank.load_settings(CONFIG)['classifier'], max_iterations=200, validation_folds=0, hidden_layers=[8],
+             loss='squared_error')
     norms = []
     for copies, std in ((0, 0.0), (10, 0.5)):
         model, _ = classifier.train(X, y, ['neg', 'pos'], dict(s, noise_copies=copies, noise_std=std), seed=1)
@@ -469,8 +509,9 @@ def test_settings_refuse_unknown_fields(tmp_path):
         bank.load_settings(CONFIG, {'bank': {'generationz': 3}})
 
 
-@pytest.mark.parametrize('field,value', [('noise_copies', -1), ('noise_copies', 2.5), ('noise_std', -0.1)])
-def test_settings_refuse_bad_input_noise(field, value):
+@pytest.mark.parametrize('field,value', [('noise_copies', -1), ('noise_copies', 2.5), ('noise_std', -0.1),
+                                         ('loss', 'hinge'), ('l2_penalty', -1.0), ('l2_penalty', 'much')])
+def test_settings_refuse_bad_classifier_settings(field, value):
     with pytest.raises(bank.SettingsError, match=f'classifier.{field}'):
         bank.load_settings(CONFIG, {'classifier': {field: value}})
 

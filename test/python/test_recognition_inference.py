@@ -28,6 +28,9 @@ def reference_probabilities(matrix, det, clf):
     v = np.array([a for a, _ in clf['input_scale']]) * y + np.array([b for _, b in clf['input_scale']])
     for layer in clf['layers']:
         u = np.array(layer['weights']) @ v + np.array(layer['bias'])
+        if layer['activation'] == 'identity':
+            v = u
+            continue
         a, b = layer['alpha'], layer['beta']
         v = b * (1 - np.exp(-a * u)) / (1 + np.exp(-a * u))
     o = np.array([a for a, _ in clf['output_scale']]) * v + np.array([b for _, b in clf['output_scale']])
@@ -68,3 +71,28 @@ def test_cpp_recogniser_refuses_a_model_of_another_size(tmp_path):
                          capture_output=True, text=True)
     assert out.returncode == 1
     assert 'another substrate size' in out.stderr and str(bad) in out.stderr
+
+
+@pytest.mark.skipif(not os.path.exists(TOOL), reason='classify_dataset not built (make build)')
+def test_cpp_recogniser_reads_a_cross_entropy_classifier(tmp_path):
+    """The default classifier (linear output layer, t = 1) as trained by gesture_learning.classifier, read by C++."""
+    from gesture_learning import classifier
+    from gesture_learning.evolution import bank
+    with open(os.path.join(DATA, 'detectors.yaml')) as f:
+        det = yaml.safe_load(f)
+    with open(os.path.join(DATA, 'classifier.yaml')) as f:
+        old = yaml.safe_load(f)
+    rng = np.random.default_rng(5)
+    F = rng.normal(size=(24, old['inputs']))
+    y = (F[:, 0] > 0).astype(int)
+    s = dict(bank.load_settings(None)['classifier'], max_iterations=30, validation_folds=0, loss='cross_entropy')
+    model, _ = classifier.train(F, y, old['class_names'], s, seed=3)
+    assert model['layers'][-1]['activation'] == 'identity'
+    path = tmp_path / 'classifier.yaml'
+    classifier.write(str(path), model)
+    out = subprocess.run([TOOL, os.path.join(DATA, 'tiny_dataset'), os.path.join(DATA, 'detectors.yaml'), str(path)],
+                         capture_output=True, text=True, check=True)
+    rows = [line.split(',') for line in out.stdout.strip().splitlines()][1:]
+    clf = classifier.read(str(path))
+    for row, matrix in zip(rows, read_dataset(os.path.join(DATA, 'tiny_dataset')).matrices):
+        np.testing.assert_allclose([float(p) for p in row[3:]], reference_probabilities(matrix, det, clf), atol=1e-6)

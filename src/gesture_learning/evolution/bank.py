@@ -30,7 +30,7 @@ DEFAULTS = {
     'objective': {'targets': 'mixed', 'sample_fraction': 1.0},
     'classifier': {'hidden_layers': [32], 'max_iterations': 300, 'epsilon': 1e-6, 'rprop_dw0': 0.1,
                    'curve_every': 10, 'alpha': 1.0, 'beta': 1.0, 'validation_folds': 3, 'noise_copies': 0,
-                   'noise_std': 0.3},
+                   'noise_std': 0.3, 'loss': 'cross_entropy', 'l2_penalty': 1.0},
     'pose_summary': {'time_bins': 3, 'vertices': ['left_elbow', 'right_elbow', 'left_hand', 'right_hand'],
                      'spread': True},
 }
@@ -100,6 +100,10 @@ def validate(s: Dict, source: str) -> None:
     need(isinstance(cl['hidden_layers'], list) and all(isinstance(h, int) and h > 0 for h in cl['hidden_layers']),
          'classifier.hidden_layers', 'must be a list of positive integers (may be empty)')
     need(int(cl['max_iterations']) >= 1, 'classifier.max_iterations', 'must be >= 1')
+    need(cl['loss'] in ('cross_entropy', 'squared_error'), 'classifier.loss',
+         f"must be cross_entropy or squared_error, got {cl['loss']!r}")
+    need(isinstance(cl['l2_penalty'], (int, float)) and not isinstance(cl['l2_penalty'], bool) and cl['l2_penalty'] >= 0,
+         'classifier.l2_penalty', 'must be a number >= 0 (0 = no penalty)')
     need(isinstance(cl['noise_copies'], int) and cl['noise_copies'] >= 0, 'classifier.noise_copies',
          'must be an integer >= 0 (0 = no input noise)')
     need(isinstance(cl['noise_std'], (int, float)) and cl['noise_std'] >= 0, 'classifier.noise_std',
