@@ -83,11 +83,15 @@ def predict_proba(model: Dict, F: np.ndarray) -> np.ndarray:
     return softmax(scaled_outputs(model, F), float(model['probabilities']['temperature']))
 
 
+def _negative_log_likelihood(p: np.ndarray, y: np.ndarray, floor: float = 1e-300) -> np.ndarray:
+    """-log p(y_n) per example for class probabilities p (n, K), floored so that a zero does not give infinity."""
+    return -np.log(np.maximum(p[np.arange(len(y)), y], floor))
+
+
 def _fit_temperature(o: np.ndarray, y: np.ndarray) -> float:
     """Temperature minimising the training negative log-likelihood, bounded to [0.1, 50] (training data only)."""
     def nll(t):
-        p = softmax(o, t)[np.arange(len(y)), y]
-        return -np.log(np.maximum(p, 1e-12)).mean()
+        return _negative_log_likelihood(softmax(o, t), y, floor=1e-12).mean()
     r = minimize_scalar(nll, bounds=(0.1, 50.0), method='bounded', options={'xatol': 1e-4})
     return float(r.x)
 
@@ -137,8 +141,7 @@ class RpropSoftmaxMLP:
 
     def loss(self, F: np.ndarray, y: np.ndarray) -> float:
         """Mean cross-entropy per example (without the penalty)."""
-        p = softmax(self.outputs(F), 1.0)[np.arange(len(y)), y]
-        return float(-np.log(np.maximum(p, 1e-300)).mean())
+        return float(_negative_log_likelihood(softmax(self.outputs(F), 1.0), y).mean())
 
     def fit(self, F: np.ndarray, y: np.ndarray, iterations: int) -> None:
         """`iterations` more full-batch iRprop- steps; stops early when the penalised loss changes by less than
@@ -147,8 +150,7 @@ class RpropSoftmaxMLP:
         for _ in range(int(iterations)):
             acts = self._forward(F)
             p = softmax(acts[-1], 1.0)
-            loss = -np.log(np.maximum(p[np.arange(len(y)), y], 1e-300)).sum() + \
-                0.5 * self.l2 * sum(float((W ** 2).sum()) for W in self.W)
+            loss = _negative_log_likelihood(p, y).sum() + 0.5 * self.l2 * sum(float((W ** 2).sum()) for W in self.W)
             if self.last_loss is not None and abs(self.last_loss - loss) <= self.epsilon * max(1.0, abs(loss)):
                 self.last_loss = loss
                 return
