@@ -171,7 +171,9 @@ class RpropSoftmaxMLP:
                 param -= np.sign(g) * self.step[j]
                 self.last_gradient[j] = g
 
-    def model_dict(self, class_names: Sequence[str], seed: int) -> Dict:
+    def model_dict(self, class_names: Sequence[str], seed: int, F=None, y=None) -> Dict:
+        """The classifier.yaml contents. F, y (the training data) are not needed: the loss fitted the
+        probabilities themselves."""
         layers = []
         for i, (W, b) in enumerate(zip(self.W, self.b)):
             layer = {'activation': 'identity'} if i == len(self.W) - 1 else \
@@ -231,6 +233,7 @@ class _OpenCvMLP:
     def __init__(self, F, y, k, settings, seed):
         self.mlp = _create(F.shape[1], [int(h) for h in settings['hidden_layers']], k, settings, seed)
         self.k, self.flags, self.epsilon = k, 0, float(settings['epsilon'])
+        self.alpha, self.beta = float(settings['alpha']), float(settings['beta'])
         self.data = cv2.ml.TrainData_create(F, cv2.ml.ROW_SAMPLE, _targets(y, k))
 
     def fit(self, F, y, iterations):  # F, y: those of the constructor (TrainData holds them)
@@ -245,9 +248,12 @@ class _OpenCvMLP:
         """Mean squared error against the +-1 targets."""
         return float(((self.outputs(F) - _targets(y, self.k)) ** 2).mean())
 
-
-def _loss(settings: Dict) -> str:
-    return str(settings.get('loss', 'squared_error'))  # models and settings from before the option: ANN_MLP
+    def model_dict(self, class_names, seed, F, y):
+        """The classifier.yaml contents, with the softmax temperature fitted on the training data F, y."""
+        model = _model_dict(self.mlp, class_names, self.alpha, self.beta, seed, 1.0)
+        model['trained_with']['loss'] = 'squared_error'
+        model['probabilities']['temperature'] = _fit_temperature(scaled_outputs(model, F), y)
+        return model
 
 
 def _run(F, y, k, settings, seed, iterations, watch_sets):
@@ -256,7 +262,7 @@ def _run(F, y, k, settings, seed, iterations, watch_sets):
     iterations list, accuracies per watch set, losses on the noiseless training data)."""
     chunk = max(1, min(int(settings['curve_every']), iterations))
     F_noisy, y_noisy = with_input_noise(F, y, *_input_noise(settings), seed)
-    if _loss(settings) == 'cross_entropy':
+    if settings['loss'] == 'cross_entropy':
         net = RpropSoftmaxMLP(F_noisy, [int(h) for h in settings['hidden_layers']], k, settings, seed)
     else:
         net = _OpenCvMLP(F_noisy, y_noisy, k, settings, seed)
@@ -310,13 +316,8 @@ def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Di
     if cv_curve:
         chunk = max(1, min(int(settings['curve_every']), total))
         curve['validation_iteration'] = [min(total, chunk * (i + 1)) for i in range(len(cv_curve))]
-    if isinstance(net, RpropSoftmaxMLP):
-        model = net.model_dict(class_names, seed)
-        train.last_mlp = None
-    else:
-        model = _model_dict(net.mlp, class_names, float(settings['alpha']), float(settings['beta']), seed, 1.0)
-        model['trained_with']['loss'] = 'squared_error'
-        train.last_mlp = net.mlp          # for tests comparing the YAML contract with OpenCV itself
+    model = net.model_dict(class_names, seed, F, y)
+    train.last_mlp = getattr(net, 'mlp', None)  # ANN_MLP: for tests comparing the YAML contract with OpenCV itself
     model['trained_with']['iterations'] = chosen
     copies, std = _input_noise(settings)
     if copies:
@@ -327,8 +328,6 @@ def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Di
             raise ValueError(f"classifier: {F.shape[1]} inputs leave no room for the detectors beside a pose summary "
                              f"of {pose_summary.size(ps)} values")
         model['pose_summary'] = ps
-    if not isinstance(net, RpropSoftmaxMLP):
-        model['probabilities']['temperature'] = _fit_temperature(scaled_outputs(model, F), y)
     return model, curve
 
 

@@ -329,15 +329,21 @@ def test_cross_entropy_gradient_matches_finite_differences():
         assert grad[li][i, j] == pytest.approx((up - down) / (2 * h), rel=1e-4, abs=1e-7)
 
 
-def test_l2_penalty_shrinks_the_weights():
-    """Few examples, many useless inputs: the penalty keeps the weights on them small."""
+def first_layer_norms_with_one_useful_input(loss, variants):
+    """Few examples (40), many useless inputs (29 of 30): the squared first-layer weights the classifier of `loss`
+    learns under each settings override of `variants`."""
     rng = np.random.default_rng(0)
     X = rng.normal(size=(40, 30))
     y = (X[:, 0] > 0).astype(int)
     s = dict(bank.load_settings(CONFIG)['classifier'], max_iterations=200, validation_folds=0, hidden_layers=[8],
-             loss='cross_entropy')
-    norms = [float(np.square(classifier.train(X, y, ['neg', 'pos'], dict(s, l2_penalty=l2), seed=1)[0]
-                             ['layers'][0]['weights']).sum()) for l2 in (0.0, 3.0)]
+             loss=loss)
+    return [float(np.square(classifier.train(X, y, ['neg', 'pos'], dict(s, **v), seed=1)[0]['layers'][0]['weights'])
+                  .sum()) for v in variants]
+
+
+def test_l2_penalty_shrinks_the_weights():
+    """The penalty keeps the weights on the useless inputs small."""
+    norms = first_layer_norms_with_one_useful_input('cross_entropy', [{'l2_penalty': 0.0}, {'l2_penalty': 3.0}])
     assert norms[1] < 0.5 * norms[0]
 
 
@@ -357,16 +363,9 @@ def test_input_noise_appends_seeded_jittered_copies_scaled_per_input():
 
 
 def test_input_noise_shrinks_the_weights_like_a_penalty():
-    """Few examples, many useless inputs: without noise RPROP grows large weights on them; noise keeps them small."""
-    rng = np.random.default_rng(0)
-    X = rng.normal(size=(40, 30))
-    y = (X[:, 0] > 0).astype(int)
-    s = dict(bank.load_settings(CONFIG)['classifier'], max_iterations=200, validation_folds=0, hidden_layers=[8],
-             loss='squared_error')
-    norms = []
-    for copies, std in ((0, 0.0), (10, 0.5)):
-        model, _ = classifier.train(X, y, ['neg', 'pos'], dict(s, noise_copies=copies, noise_std=std), seed=1)
-        norms.append(float(np.square(model['layers'][0]['weights']).sum()))
+    """Without noise RPROP grows large weights on the useless inputs; noise keeps them small."""
+    norms = first_layer_norms_with_one_useful_input('squared_error', [{'noise_copies': 0, 'noise_std': 0.0},
+                                                                      {'noise_copies': 10, 'noise_std': 0.5}])
     assert norms[1] < 0.5 * norms[0]
 
 
