@@ -7,6 +7,7 @@ inherited); Dask is Debian's python3-distributed. The shared inputs are sent onc
 """
 import concurrent.futures
 import multiprocessing
+import uuid
 from typing import Callable, Dict, List, Optional
 
 from tqdm import tqdm
@@ -59,9 +60,15 @@ def _run_dask(fn, shared, specs, scheduler, bar):
         client = scheduler if hasattr(scheduler, 'submit') else Client(scheduler)
         own = not hasattr(scheduler, 'submit')
     try:
-        shared_future = client.scatter(shared, broadcast=True)
-        futures = [client.submit(fn, shared_future, s, pure=False, key=f'detector-{s.get("detector_id", i)}-'
-                                 f'{s.get("seed", 0)}-{id(specs)}') for i, s in enumerate(specs)]
+        # Every key of this run is its own: keys that repeat an earlier run's (the same shared data hashed alike, the
+        # same detector and seed, and id(specs), which Python reuses) meet that run's futures on the scheduler while
+        # they are being released, and the tasks never ran (a test submitting the same bank twice hung so). The
+        # token names the run, not a random choice of the results.
+        run = uuid.uuid4().hex[:12]
+        shared_future = client.scatter(shared, broadcast=True, hash=False)
+        futures = [client.submit(fn, shared_future, s, pure=False,
+                                 key=f'detector-{s.get("detector_id", i)}-{s.get("seed", 0)}-{run}')
+                   for i, s in enumerate(specs)]
         for _ in as_completed(futures):
             bar.update(1)
         return client.gather(futures)
