@@ -227,42 +227,71 @@ def test_neat_draws_only_from_the_private_random():
     assert run(False) == run(True)
 
 
-def _dask_child(folder):
-    """Runs in a process of its own (see the test below): evolves through an in-process Dask cluster, handed in
-    as a Client and by address, and writes both detector files into `folder`."""
+def _dask_child(folder, address):
+    """Runs in a process of its own (see the test below): evolves the same bank twice on the cluster at `address`,
+    each run with a Client of its own, as evaluate_dataset --scheduler does once per fold."""
     import faulthandler
     import pathlib
-    import distributed
     faulthandler.dump_traceback_later(DASK_CHILD_TIMEOUT_S - 20, exit=False)  # stacks before the parent kills us
     tmp_path = pathlib.Path(folder)
     s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 3})
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None,
-                                  silence_logs=40) as cluster:
-        with distributed.Client(cluster) as client:
-            _evolve_to_files(tmp_path, 'dask', s, scheduler=client)
-            # and by address, as --scheduler ADDRESS does
-            _evolve_to_files(tmp_path, 'dask2', s, scheduler=cluster.scheduler_address)
+    _evolve_to_files(tmp_path, 'dask', s, scheduler=address)
+    _evolve_to_files(tmp_path, 'dask2', s, scheduler=address)
 
 
 DASK_CHILD_TIMEOUT_S = 180
+
+
+def _start_dask_cluster(tmp_path):
+    """A scheduler and one worker process from Debian's dask-scheduler / dask-worker, as a user starts them for
+    --scheduler ADDRESS. Returns (address, processes). An in-process LocalCluster with a second Client on it hung
+    in 3 of 11 runs (2026-12-17; stacks: idle worker threads, the client waiting in as_completed); real processes
+    are what users run, and what this test is about."""
+    import time
+    sched_file = tmp_path / 'scheduler.json'
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))   # the worker imports this package
+    log = open(tmp_path / 'dask.log', 'w')
+    procs = [subprocess.Popen(['/usr/bin/python3', '-m', 'distributed.cli.dask_scheduler', '--host', '127.0.0.1',
+                               '--port', '0', '--no-dashboard', '--scheduler-file', str(sched_file),
+                               '--idle-timeout', '600'], stdout=log, stderr=subprocess.STDOUT, env=env)]
+    deadline = time.monotonic() + 60
+    while not sched_file.exists() or not sched_file.read_text().strip():
+        if time.monotonic() > deadline or procs[0].poll() is not None:
+            raise RuntimeError(f'dask-scheduler did not start: {(tmp_path / "dask.log").read_text()}')
+        time.sleep(0.2)
+    address = json.loads(sched_file.read_text())['address']
+    procs.append(subprocess.Popen(['/usr/bin/python3', '-m', 'distributed.cli.dask_worker', address, '--nthreads',
+                                   '2', '--nworkers', '1', '--no-nanny', '--no-dashboard'],
+                                  stdout=log, stderr=subprocess.STDOUT, env=env))
+    return address, procs
 
 
 def test_dask_path_runs_and_matches_local(tmp_path):
     pytest.importorskip('distributed')
     s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 3})
     local, _ = _evolve_to_files(tmp_path, 'local', s)
-    # The cluster runs in a child process: in pytest's own process it shares the interpreter with every earlier
-    # test's threads and process pools, and once hung there (no result, no stack). In a child, a hang becomes a
-    # failure of this test, with the child's stacks on stderr.
-    import multiprocessing
-    child = multiprocessing.get_context('spawn').Process(target=_dask_child, args=(str(tmp_path),))
-    child.start()
-    child.join(DASK_CHILD_TIMEOUT_S)
-    if child.is_alive():
-        child.kill()
-        child.join()
-        pytest.fail(f'the Dask path did not finish within {DASK_CHILD_TIMEOUT_S} s (stacks above)')
-    assert child.exitcode == 0, f'the Dask child failed (exit {child.exitcode}; its traceback is above)'
+    address, procs = _start_dask_cluster(tmp_path)
+    try:
+        # The client runs in a child process as well: a hang becomes a failure of this test, with the child's
+        # stacks on stderr, and nothing of earlier tests' threads shares its interpreter.
+        import multiprocessing
+        child = multiprocessing.get_context('spawn').Process(target=_dask_child, args=(str(tmp_path), address))
+        child.start()
+        child.join(DASK_CHILD_TIMEOUT_S)
+        if child.is_alive():
+            child.kill()
+            child.join()
+            pytest.fail(f'the Dask path did not finish within {DASK_CHILD_TIMEOUT_S} s (stacks above; cluster log: '
+                        f'{(tmp_path / "dask.log").read_text()[-3000:]})')
+        assert child.exitcode == 0, f'the Dask child failed (exit {child.exitcode}; its traceback is above)'
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
     assert (tmp_path / 'dask.yaml').read_bytes() == local == (tmp_path / 'dask2.yaml').read_bytes()
 
 

@@ -53,12 +53,7 @@ def _run_dask(fn, shared, specs, scheduler, bar):
         from distributed import Client, as_completed
     except ImportError as e:  # pragma: no cover - python3-distributed is a declared dependency
         raise RuntimeError(f'--scheduler needs dask distributed (python3-distributed): {e}') from None
-    if isinstance(scheduler, str):
-        client = Client(scheduler, timeout='30s')
-        own = True
-    else:  # a Client or LocalCluster object handed in by a caller (tests)
-        client = scheduler if hasattr(scheduler, 'submit') else Client(scheduler)
-        own = not hasattr(scheduler, 'submit')
+    client = Client(scheduler, timeout='30s')
     try:
         # Every key of this run is its own: keys that repeat an earlier run's (the same shared data hashed alike, the
         # same detector and seed, and id(specs), which Python reuses) meet that run's futures on the scheduler while
@@ -73,5 +68,4 @@ def _run_dask(fn, shared, specs, scheduler, bar):
             bar.update(1)
         return client.gather(futures)
     finally:
-        if own:
-            client.close()
+        client.close()
