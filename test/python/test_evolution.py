@@ -553,39 +553,17 @@ def test_evolution_runs_at_larger_substrates(tmp_path, size):
     assert len(bk['detectors'][0]['weights']) == size * size
 
 
-def test_dtw_baseline_is_used_when_the_recognition_part_provides_it(tmp_path, monkeypatch):
-    import types
-    _write_toy_dataset(tmp_path / 'd', n=4)
-    calls = []
-    fake = types.ModuleType('gesture_learning.baselines')
-    fake.dtw_1nn_accuracy = lambda folder, tr, te: calls.append((folder, len(tr), len(te))) or 0.75
-    import gesture_learning
-    monkeypatch.setitem(sys.modules, 'gesture_learning.baselines', fake)
-    monkeypatch.setattr(gesture_learning, 'baselines', fake, raising=False)
-    s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 2})
-    r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
-    assert r['baselines']['dtw_1nn']['mean'] == pytest.approx(0.75)
-    assert [c[1:] for c in calls] == [(4, 4), (4, 4)]
-    # a dataset without feature-graph sequences: the baseline says why it was skipped, the run goes on
-    fake.dtw_1nn_accuracy = lambda folder, tr, te: (_ for _ in ()).throw(FileNotFoundError('no sequences/'))
-    r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
-    assert 'no sequences' in r['baselines']['dtw_1nn']['skipped']
-
-
-def test_dtw_baseline_from_the_recognition_parts_module(tmp_path):
-    baselines = pytest.importorskip('gesture_learning.baselines')
-    if not hasattr(baselines, 'load_sequence_set'):
-        pytest.skip('gesture_learning.baselines has no load_sequence_set')
-    _write_toy_dataset(tmp_path / 'd', n=4)
+def test_dtw_baseline_on_the_sequences_of_the_labels_in_use(tmp_path):
+    _write_toy_dataset(tmp_path / 'd', n=6)
     s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 2})
     r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
     assert 'no sequences' in r['baselines']['dtw_1nn']['skipped']       # this folder has no feature graphs
     ds = datasets.read_dataset(str(tmp_path / 'd'))
     (tmp_path / 'd' / 'sequences').mkdir()
     rng = np.random.default_rng(0)
+    import cv2
     for f, label in zip(ds.files, ds.labels):   # sequences whose class is obvious: DTW-1NN must get them all
         seq = rng.random((5 + rng.integers(3), 34)).astype(np.float32) * 0.1 + (1.0 if label == 'g1' else 0.0)
-        import cv2
         fs = cv2.FileStorage(str(tmp_path / 'd' / 'sequences' / f), cv2.FILE_STORAGE_WRITE)
         fs.write('format', 'gesture_learning/sequence')
         fs.write('version', 1)
@@ -594,6 +572,15 @@ def test_dtw_baseline_from_the_recognition_parts_module(tmp_path):
         fs.release()
     r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
     assert r['baselines']['dtw_1nn']['mean'] == 1.0
+    # a --labels subset gets the baseline on its own rows; a wrong label there is what DTW is measured against
+    subset = [(f, l) for f, l in zip(ds.files, ds.labels)][::2]
+    (tmp_path / 'sub.csv').write_text('file,label\n' + ''.join(f'{f},{l}\n' for f, l in subset))
+    r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, labels_csv=str(tmp_path / 'sub.csv'), progress=False)
+    assert r['examples'] == len(subset) and r['baselines']['dtw_1nn']['mean'] == 1.0
+    flipped = [(f, {'g0': 'g1', 'g1': 'g0'}[l]) if i == 0 else (f, l) for i, (f, l) in enumerate(subset)]
+    (tmp_path / 'flip.csv').write_text('file,label\n' + ''.join(f'{f},{l}\n' for f, l in flipped))
+    r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, labels_csv=str(tmp_path / 'flip.csv'), progress=False)
+    assert r['baselines']['dtw_1nn']['mean'] < 1.0
 
 
 def test_evaluate_reads_opencv3_era_files(tmp_path):

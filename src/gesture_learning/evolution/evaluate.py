@@ -17,6 +17,7 @@ from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 from tqdm import tqdm
 
+from .. import baselines as baselines_mod
 from .. import classifier, datasets, pose_summary, preprocessing
 from . import bank as bank_mod
 from . import cppn
@@ -76,34 +77,14 @@ def folds(kind: str, arg, y: np.ndarray, splits: List[str], seed: int, source: s
     return [(tr, te)]
 
 
-def _dtw_baseline(files: List[str]):
-    """A function (dataset_dir, train_idx, test_idx) -> DTW-1NN accuracy from gesture_learning.baselines (the
-    recognition part), or None when that module is absent. Uses its dtw_1nn_accuracy if it has one, else builds it
-    from load_sequence_set + dtw_1nn_predict. Raises FileNotFoundError when the folder has no sequences/."""
-    try:
-        from .. import baselines  # noqa: written by the recognition part; optional here
-    except ImportError:
-        return None
-    direct = getattr(baselines, 'dtw_1nn_accuracy', None)
-    if direct is not None:
-        return direct
-    if not (hasattr(baselines, 'load_sequence_set') and hasattr(baselines, 'dtw_1nn_predict')):
-        return None
-    cache = {}
-
-    def accuracy(folder, train_idx, test_idx):
-        if folder not in cache:
-            if not os.path.isdir(os.path.join(folder, 'sequences')):
-                raise FileNotFoundError(f'{folder}: no sequences/ folder (feature-graph sequences)')
-            s = baselines.load_sequence_set(folder)
-            if list(s.files) != list(files):
-                raise ValueError(f'{folder}/labels.csv lists other files than the labels used here')
-            cache[folder] = s
-        s = cache[folder]
-        pred = baselines.dtw_1nn_predict([s.sequences[i] for i in train_idx], [s.labels[i] for i in train_idx],
-                                         [s.sequences[i] for i in test_idx])
-        return float(np.mean([p == s.labels[i] for p, i in zip(pred, test_idx)]))
-    return accuracy
+def _dtw_sequences(folder: str, files: List[str]) -> List[np.ndarray]:
+    """The feature-graph sequences of `files` (sequences/<stem>.yaml for <stem>.yaml, in that order): those of the
+    labels in use, so a --labels subset gets its baseline too. Raises FileNotFoundError when the folder has no
+    sequences/ (a matrix-only dataset: the baseline is skipped, with the reason), DatasetError on a bad file."""
+    if not os.path.isdir(os.path.join(folder, 'sequences')):
+        raise FileNotFoundError(f'{folder}: no sequences/ folder (feature-graph sequences)')
+    return [baselines_mod.read_sequence(os.path.join(folder, 'sequences', os.path.splitext(os.path.basename(f))[0]
+                                                     + '.yaml'))[0] for f in files]
 
 
 def load_pose_summaries(folder: str, files: List[str], settings: Dict) -> Optional[np.ndarray]:
@@ -112,14 +93,13 @@ def load_pose_summaries(folder: str, files: List[str], settings: Dict) -> Option
     ps = settings['pose_summary']
     if not pose_summary.size(ps):
         return None
-    from .. import baselines
     if not os.path.isdir(os.path.join(folder, 'sequences')):
         raise EvaluationError(f"{folder}: no sequences/ folder, but pose_summary.time_bins is {ps['time_bins']}: the "
                               f"pose summary needs the feature-graph sequences (for a matrix-only dataset such as "
                               f"digits, use --set pose_summary.time_bins=0)")
     paths = [os.path.join(folder, 'sequences', os.path.splitext(os.path.basename(f))[0] + '.yaml') for f in files]
     try:
-        return pose_summary.summarise_all([baselines.read_sequence(p)[0] for p in paths], ps, paths)
+        return pose_summary.summarise_all([baselines_mod.read_sequence(p)[0] for p in paths], ps, paths)
     except (datasets.DatasetError, pose_summary.PoseSummaryError) as e:
         raise EvaluationError(str(e)) from None
 
@@ -150,8 +130,10 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
     K = len(names)
     cm = np.zeros((K, K), dtype=np.int64)
     acc, knn, lin, lin_pose, dtw_acc, distinct, objectives = [], [], [], [], [], [], []
-    dtw = _dtw_baseline(ds.files)
-    dtw_note = None if dtw else 'gesture_learning.baselines (DTW-1NN) not available'
+    try:
+        sequences, dtw_note = _dtw_sequences(folder, ds.files), None
+    except (OSError, datasets.DatasetError) as e:
+        sequences, dtw_note = None, str(e)
     first = None
     for si in range(n_seeds):
         seed = first_seed + si
@@ -187,12 +169,11 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
             if P is not None:    # what the pose summary alone carries, to see what the detectors add
                 linear = make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000))
                 lp_ok += int((linear.fit(P[tr], y[tr]).predict(P[te]) == y[te]).sum())
-            if dtw and dtw_note is None:
-                try:
-                    d_ok += float(dtw(folder, [int(i) for i in tr], [int(i) for i in te])) * len(te)
-                    d_n += len(te)
-                except (OSError, ValueError, KeyError, NotImplementedError) as e:
-                    dtw_note = str(e)
+            if sequences is not None:
+                pred = baselines_mod.dtw_1nn_predict([sequences[i] for i in tr], [ds.labels[i] for i in tr],
+                                                     [sequences[i] for i in te])
+                d_ok += sum(p == ds.labels[i] for p, i in zip(pred, te))
+                d_n += len(te)
         acc.append(correct / total)
         knn.append(k_ok / total)
         lin.append(l_ok / total)
@@ -206,7 +187,7 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
     baselines = {'knn1': _summary(knn), 'linear': _summary(lin)}
     if P is not None:
         baselines['linear_pose_summary'] = _summary(lin_pose)
-    baselines['dtw_1nn'] = _summary(dtw_acc) if dtw_acc and dtw_note is None else {'skipped': dtw_note}
+    baselines['dtw_1nn'] = _summary(dtw_acc) if dtw_acc else {'skipped': dtw_note}
     result = {
         'dataset': os.path.abspath(folder), 'protocol': protocol, 'seeds': n_seeds, 'first_seed': first_seed,
         'examples': len(y), 'class_names': names,
