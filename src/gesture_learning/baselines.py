@@ -81,27 +81,51 @@ def load_sequences(dataset_dir: str) -> Tuple[List[np.ndarray], List[str]]:
     return s.sequences, s.labels
 
 
+def _frames(x, what: str) -> np.ndarray:
+    x = np.asarray(x, dtype=np.float64)
+    if x.ndim != 2 or x.shape[0] == 0:
+        raise ValueError(f'dtw: {what} must be a non-empty 2-D array (frames x columns), got shape {x.shape}')
+    return x
+
+
+def dtw_distances(a: np.ndarray, others: Sequence[np.ndarray],
+                  band_fraction: float = DEFAULT_BAND_FRACTION) -> np.ndarray:
+    """DTW distance (as the C++ dtwDistance) of sequence `a` to each of `others` (rows = frames), all pairs in one
+    pass: the others are padded to the longest, and the recurrence runs over the anti-diagonals of every pair at
+    once, so a 1-NN query costs n + M numpy steps instead of that per pair. Every cell is computed with the same
+    operations as one pair alone, so the distances are bit-identical to one pair at a time."""
+    a = _frames(a, 'sequences')
+    bs = [_frames(b, 'sequences') for b in others]
+    n = a.shape[0]
+    for b in bs:
+        if b.shape[1] != a.shape[1]:
+            raise ValueError(f'dtw: sequences of different widths ({a.shape[1]} vs {b.shape[1]} columns)')
+    if not bs:
+        return np.zeros(0)
+    lengths = np.array([b.shape[0] for b in bs])
+    M = int(lengths.max())
+    cost = np.full((len(bs), n, M), np.inf)
+    i_idx, j_idx = np.indices((n, M))
+    for q, b in enumerate(bs):
+        m = b.shape[0]
+        band = max(int(math.ceil(band_fraction * max(n, m))), abs(n - m))
+        c = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=2))
+        c[np.abs(i_idx[:, :m] - j_idx[:, :m]) > band] = np.inf
+        cost[q, :, :m] = c            # columns beyond m stay infinite: no path of this pair reaches them
+    # Accumulated cost, padded: acc[q, i + 1, j + 1] = D_q[i][j]. Filled one anti-diagonal at a time.
+    acc = np.full((len(bs), n + 1, M + 1), np.inf)
+    acc[:, 0, 0] = 0.0
+    for k in range(n + M - 1):
+        i = np.arange(max(0, k - M + 1), min(n - 1, k) + 1)
+        j = k - i
+        acc[:, i + 1, j + 1] = cost[:, i, j] + np.minimum(np.minimum(acc[:, i, j], acc[:, i, j + 1]),
+                                                          acc[:, i + 1, j])
+    return acc[np.arange(len(bs)), n, lengths] / (n + lengths)
+
+
 def dtw_distance(a: np.ndarray, b: np.ndarray, band_fraction: float = DEFAULT_BAND_FRACTION) -> float:
     """DTW distance of two sequences (rows = frames), as the C++ dtwDistance."""
-    a = np.asarray(a, dtype=np.float64)
-    b = np.asarray(b, dtype=np.float64)
-    if a.ndim != 2 or b.ndim != 2 or a.shape[0] == 0 or b.shape[0] == 0:
-        raise ValueError('dtw: sequences must be non-empty 2-D arrays (frames x columns)')
-    if a.shape[1] != b.shape[1]:
-        raise ValueError(f'dtw: sequences of different widths ({a.shape[1]} vs {b.shape[1]} columns)')
-    n, m = a.shape[0], b.shape[0]
-    band = max(int(math.ceil(band_fraction * max(n, m))), abs(n - m))
-    cost = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=2))
-    i_idx, j_idx = np.indices((n, m))
-    cost[np.abs(i_idx - j_idx) > band] = np.inf
-    # Accumulated cost, padded: acc[i + 1, j + 1] = D[i][j]. Filled one anti-diagonal at a time (vectorised).
-    acc = np.full((n + 1, m + 1), np.inf)
-    acc[0, 0] = 0.0
-    for k in range(n + m - 1):
-        i = np.arange(max(0, k - m + 1), min(n - 1, k) + 1)
-        j = k - i
-        acc[i + 1, j + 1] = cost[i, j] + np.minimum(np.minimum(acc[i, j], acc[i, j + 1]), acc[i + 1, j])
-    return float(acc[n, m] / (n + m))
+    return float(dtw_distances(a, [b], band_fraction)[0])
 
 
 def dtw_1nn_predict(train_seqs: Sequence[np.ndarray], train_labels: Sequence[str], test_seqs: Sequence[np.ndarray],
@@ -111,7 +135,7 @@ def dtw_1nn_predict(train_seqs: Sequence[np.ndarray], train_labels: Sequence[str
         raise ValueError('dtw 1-NN: need as many training labels as training sequences, and at least one')
     out = []
     for t in test_seqs:
-        d = [dtw_distance(t, s, band_fraction) for s in train_seqs]
+        d = dtw_distances(t, train_seqs, band_fraction)
         out.append(train_labels[int(np.argmin(d))])  # argmin: first of equal minima, as the C++ side
     return out
 
@@ -123,7 +147,6 @@ def dtw_1nn_leave_one_out(seqs: Sequence[np.ndarray], labels: Sequence[str],
     if n < 2 or n != len(labels):
         raise ValueError('dtw leave-one-out: need at least two sequences and one label each')
     d = np.full((n, n), np.inf)
-    for i in range(n):
-        for k in range(i + 1, n):
-            d[i, k] = d[k, i] = dtw_distance(seqs[i], seqs[k], band_fraction)
+    for i in range(n - 1):
+        d[i, i + 1:] = d[i + 1:, i] = dtw_distances(seqs[i], seqs[i + 1:], band_fraction)
     return [labels[int(np.argmin(d[i]))] for i in range(n)]

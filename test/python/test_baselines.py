@@ -28,6 +28,33 @@ def test_dtw_hand_computed():
         baselines.dtw_distance(np.zeros((0, 1)), a)
 
 
+def _dtw_textbook(a, b, band_fraction):
+    """The definition, one cell at a time (the reference the batched version must equal)."""
+    import math
+    n, m = len(a), len(b)
+    band = max(int(math.ceil(band_fraction * max(n, m))), abs(n - m))
+    acc = np.full((n + 1, m + 1), np.inf)
+    acc[0, 0] = 0.0
+    for i in range(n):
+        for j in range(m):
+            if abs(i - j) <= band:
+                c = np.sqrt(((a[i] - b[j]) ** 2).sum())
+                acc[i + 1, j + 1] = c + min(min(acc[i, j], acc[i, j + 1]), acc[i + 1, j])
+    return acc[n, m] / (n + m)
+
+
+def test_dtw_batched_equals_one_pair_at_a_time():
+    rng = np.random.default_rng(5)
+    seqs = [rng.random((int(rng.integers(1, 25)), 3)) for _ in range(12)]
+    for band in (0.1, 0.2, 1.0):
+        for a in seqs[:4]:
+            got = baselines.dtw_distances(a, seqs, band)
+            assert got.tolist() == [_dtw_textbook(a, b, band) for b in seqs]     # bit for bit
+    assert baselines.dtw_distances(seqs[0], []).shape == (0,)
+    with pytest.raises(ValueError, match='widths'):
+        baselines.dtw_distances(seqs[0], [seqs[1], np.zeros((3, 2))])
+
+
 def test_reads_the_cpp_dataset_and_agrees_with_cpp_dtw():
     seqs, labels = baselines.load_sequences(TINY)
     assert labels == ['hit'] * 3 + ['hug'] * 3
