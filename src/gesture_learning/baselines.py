@@ -81,6 +81,9 @@ def load_sequences(dataset_dir: str) -> Tuple[List[np.ndarray], List[str]]:
     return s.sequences, s.labels
 
 
+_DTW_BATCH_CELLS = 4_000_000  # cells per batch of dtw_distances: 2 arrays of 32 MB
+
+
 def _frames(x, what: str) -> np.ndarray:
     x = np.asarray(x, dtype=np.float64)
     if x.ndim != 2 or x.shape[0] == 0:
@@ -102,6 +105,11 @@ def dtw_distances(a: np.ndarray, others: Sequence[np.ndarray],
             raise ValueError(f'dtw: sequences of different widths ({a.shape[1]} vs {b.shape[1]} columns)')
     if not bs:
         return np.zeros(0)
+    # Two (pairs x n x M) float64 arrays: bounded, so thousands of long sequences do not take gigabytes at once.
+    per_pair = n * max(b.shape[0] for b in bs)
+    chunk = max(1, _DTW_BATCH_CELLS // per_pair)
+    if len(bs) > chunk:
+        return np.concatenate([dtw_distances(a, bs[s:s + chunk], band_fraction) for s in range(0, len(bs), chunk)])
     lengths = np.array([b.shape[0] for b in bs])
     M = int(lengths.max())
     cost = np.full((len(bs), n, M), np.inf)

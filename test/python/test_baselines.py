@@ -43,7 +43,7 @@ def _dtw_textbook(a, b, band_fraction):
     return acc[n, m] / (n + m)
 
 
-def test_dtw_batched_equals_one_pair_at_a_time():
+def test_dtw_batched_equals_one_pair_at_a_time(monkeypatch):
     rng = np.random.default_rng(5)
     seqs = [rng.random((int(rng.integers(1, 25)), 3)) for _ in range(12)]
     for band in (0.1, 0.2, 1.0):
@@ -51,6 +51,8 @@ def test_dtw_batched_equals_one_pair_at_a_time():
             got = baselines.dtw_distances(a, seqs, band)
             assert got.tolist() == [_dtw_textbook(a, b, band) for b in seqs]     # bit for bit
     assert baselines.dtw_distances(seqs[0], []).shape == (0,)
+    monkeypatch.setattr(baselines, '_DTW_BATCH_CELLS', 1)     # one pair per batch: the same distances
+    assert baselines.dtw_distances(seqs[0], seqs, 0.2).tolist() == [_dtw_textbook(seqs[0], b, 0.2) for b in seqs]
     with pytest.raises(ValueError, match='widths'):
         baselines.dtw_distances(seqs[0], [seqs[1], np.zeros((3, 2))])
 
