@@ -553,6 +553,17 @@ def test_evolution_runs_at_larger_substrates(tmp_path, size):
     assert len(bk['detectors'][0]['weights']) == size * size
 
 
+def test_paired_comparison_is_mcnemars_exact_test():
+    r = evaluate.paired_comparison([True, True, False, False, True], [True, False, True, True, True])
+    assert r == {'only_baseline_right': 2, 'only_recogniser_right': 1, 'p_value': 1.0}
+    r = evaluate.paired_comparison([False] * 6 + [True] * 4, [True] * 10)
+    assert (r['only_baseline_right'], r['only_recogniser_right']) == (6, 0)
+    assert r['p_value'] == pytest.approx(2 * 0.5 ** 6)                  # two-sided: 6 of 6 one way
+    assert evaluate.paired_comparison([True], [True])['p_value'] == 1.0  # nothing differs
+    with pytest.raises(ValueError, match='2 recogniser results but 1'):
+        evaluate.paired_comparison([True, False], [True])
+
+
 def test_dtw_baseline_on_the_sequences_of_the_labels_in_use(tmp_path):
     _write_toy_dataset(tmp_path / 'd', n=6)
     s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 2})
@@ -572,6 +583,10 @@ def test_dtw_baseline_on_the_sequences_of_the_labels_in_use(tmp_path):
         fs.release()
     r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
     assert r['baselines']['dtw_1nn']['mean'] == 1.0
+    for name, base in r['baselines'].items():      # the paired counts are those of the two accuracies
+        (pair,) = base['paired_per_seed']
+        assert r['accuracy_mean'] - base['mean'] == pytest.approx(
+            (pair['only_recogniser_right'] - pair['only_baseline_right']) / r['examples']), name
     # a --labels subset gets the baseline on its own rows; a wrong label there is what DTW is measured against
     subset = [(f, l) for f, l in zip(ds.files, ds.labels)][::2]
     (tmp_path / 'sub.csv').write_text('file,label\n' + ''.join(f'{f},{l}\n' for f, l in subset))
@@ -581,6 +596,18 @@ def test_dtw_baseline_on_the_sequences_of_the_labels_in_use(tmp_path):
     (tmp_path / 'flip.csv').write_text('file,label\n' + ''.join(f'{f},{l}\n' for f, l in flipped))
     r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, labels_csv=str(tmp_path / 'flip.csv'), progress=False)
     assert r['baselines']['dtw_1nn']['mean'] < 1.0
+    # the tool prints the paired comparisons and writes them
+    sets = ['substrate.size=6', f'neat_config={small_ini(tmp_path)}', 'bank.detectors=2', 'bank.generations=2',
+            'bank.descriptor_examples=20', 'classifier.max_iterations=40', 'classifier.validation_folds=0',
+            'pose_summary.time_bins=0']
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
+                                                        os.environ.get('PYTHONPATH', '')]))
+    p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'evaluate_dataset'), '--data',
+                        str(tmp_path / 'd'), '--protocol', 'kfold:2', '--seeds', '2', '--json', str(tmp_path / 'o.json'),
+                        '--quiet'] + [a for kv in sets for a in ('--set', kv)], capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr
+    assert re.search(r'paired with dtw_1nn .*per seed: \d+/\d+ p=[\d.e-]+, \d+/\d+ p=', p.stdout), p.stdout
+    assert len(json.load(open(tmp_path / 'o.json'))['baselines']['dtw_1nn']['paired_per_seed']) == 2
 
 
 def test_evaluate_reads_opencv3_era_files(tmp_path):

@@ -7,9 +7,10 @@ evolution and training; the test part of a fold never reaches evolution, classif
 import json
 import os
 import time
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
+import scipy.stats
 from sklearn.linear_model import LogisticRegression
 from sklearn.model_selection import LeaveOneOut, StratifiedKFold, StratifiedShuffleSplit
 from sklearn.neighbors import KNeighborsClassifier
@@ -104,6 +105,25 @@ def load_pose_summaries(folder: str, files: List[str], settings: Dict) -> Option
         raise EvaluationError(str(e)) from None
 
 
+# The baselines of every run, in the order they are reported ('linear_pose_summary' only when there is a pose summary,
+# 'dtw_1nn' only when the folder has feature-graph sequences).
+BASELINES = ('knn1', 'linear', 'linear_pose_summary', 'dtw_1nn')
+
+
+def paired_comparison(recogniser_right: Sequence[bool], baseline_right: Sequence[bool]) -> Dict:
+    """McNemar's exact test on the same test examples: how many only the baseline got right, how many only the
+    recogniser, and the two-sided binomial p-value of that split under 'equally good' (1.0 when no example
+    differs). Per fold seed: across seeds the same examples come back, so the seeds are not independent draws."""
+    a = np.asarray(recogniser_right, dtype=bool)
+    b = np.asarray(baseline_right, dtype=bool)
+    if a.shape != b.shape:
+        raise ValueError(f'paired comparison: {a.size} recogniser results but {b.size} baseline results')
+    only_baseline, only_recogniser = int((~a & b).sum()), int((a & ~b).sum())
+    n = only_baseline + only_recogniser
+    p = float(scipy.stats.binomtest(only_baseline, n, 0.5).pvalue) if n else 1.0
+    return {'only_baseline_right': only_baseline, 'only_recogniser_right': only_recogniser, 'p_value': p}
+
+
 def _summary(per_seed: List[float]) -> Dict:
     a = np.asarray(per_seed, dtype=np.float64)
     return {'mean': float(a.mean()), 'std': float(a.std()), 'per_seed': [float(v) for v in a]}
@@ -129,7 +149,9 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
     P = load_pose_summaries(folder, ds.files, settings)
     K = len(names)
     cm = np.zeros((K, K), dtype=np.int64)
-    acc, knn, lin, lin_pose, dtw_acc, distinct, objectives = [], [], [], [], [], [], []
+    acc, distinct, objectives = [], [], []
+    base_acc = {name: [] for name in BASELINES}
+    paired = {name: [] for name in BASELINES}
     try:
         sequences, dtw_note = _dtw_sequences(folder, ds.files), None
     except (OSError, datasets.DatasetError) as e:
@@ -138,9 +160,7 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
     for si in range(n_seeds):
         seed = first_seed + si
         fl = folds(kind, arg, y, ds.splits, seed, source)
-        correct = total = 0
-        k_ok = l_ok = lp_ok = 0
-        d_ok, d_n = 0.0, 0
+        hits = {name: [] for name in ('recogniser',) + BASELINES}   # per test example, in test order: right?
         fold_bar = tqdm(fl, desc=f'seed {seed}: {len(fl)} folds ({protocol})', unit='fold', leave=False,
                         disable=not progress or len(fl) == 1)
         for fi, (tr, te) in enumerate(fold_bar):
@@ -157,37 +177,36 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
             pred = classifier.predict_proba(model, F_te).argmax(1)
             for t, p in zip(y[te], pred):
                 cm[t, p] += 1
-            correct += int((pred == y[te]).sum())
-            total += len(te)
+            hits['recogniser'] += list(pred == y[te])
             distinct.append(bk['distinct'])
             objectives.append(float(np.mean([r['objective'] for r in bk['detectors']])))
             if first is None:
                 first = {'bank': bk, 'W': W, 'curve': curve, 'seed': run_seed}
-            k_ok += int((KNeighborsClassifier(1).fit(X[tr], y[tr]).predict(X[te]) == y[te]).sum())
+            hits['knn1'] += list(KNeighborsClassifier(1).fit(X[tr], y[tr]).predict(X[te]) == y[te])
             linear = make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000))
-            l_ok += int((linear.fit(X[tr], y[tr]).predict(X[te]) == y[te]).sum())
+            hits['linear'] += list(linear.fit(X[tr], y[tr]).predict(X[te]) == y[te])
             if P is not None:    # what the pose summary alone carries, to see what the detectors add
                 linear = make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000))
-                lp_ok += int((linear.fit(P[tr], y[tr]).predict(P[te]) == y[te]).sum())
+                hits['linear_pose_summary'] += list(linear.fit(P[tr], y[tr]).predict(P[te]) == y[te])
             if sequences is not None:
                 pred = baselines_mod.dtw_1nn_predict([sequences[i] for i in tr], [ds.labels[i] for i in tr],
                                                      [sequences[i] for i in te])
-                d_ok += sum(p == ds.labels[i] for p, i in zip(pred, te))
-                d_n += len(te)
-        acc.append(correct / total)
-        knn.append(k_ok / total)
-        lin.append(l_ok / total)
-        lin_pose.append(lp_ok / total)
-        if d_n:
-            dtw_acc.append(d_ok / d_n)
+                hits['dtw_1nn'] += [p == ds.labels[i] for p, i in zip(pred, te)]
+        acc.append(float(np.mean(hits['recogniser'])))
+        for name in BASELINES:
+            if hits[name]:
+                base_acc[name].append(float(np.mean(hits[name])))
+                paired[name].append(paired_comparison(hits['recogniser'], hits[name]))
         if progress:
-            print(f'[evaluate] seed {seed}: accuracy {acc[-1]:.4f}  1-NN {knn[-1]:.4f}  linear {lin[-1]:.4f}',
-                  flush=True)
+            print(f"[evaluate] seed {seed}: accuracy {acc[-1]:.4f}  1-NN {base_acc['knn1'][-1]:.4f}  "
+                  f"linear {base_acc['linear'][-1]:.4f}", flush=True)
     per_class = {names[i]: float(cm[i, i] / cm[i].sum()) if cm[i].sum() else None for i in range(K)}
-    baselines = {'knn1': _summary(knn), 'linear': _summary(lin)}
-    if P is not None:
-        baselines['linear_pose_summary'] = _summary(lin_pose)
-    baselines['dtw_1nn'] = _summary(dtw_acc) if dtw_acc else {'skipped': dtw_note}
+    baselines = {}
+    for name in BASELINES:
+        if base_acc[name]:
+            baselines[name] = dict(_summary(base_acc[name]), paired_per_seed=paired[name])
+    if 'dtw_1nn' not in baselines:
+        baselines['dtw_1nn'] = {'skipped': dtw_note}
     result = {
         'dataset': os.path.abspath(folder), 'protocol': protocol, 'seeds': n_seeds, 'first_seed': first_seed,
         'examples': len(y), 'class_names': names,
