@@ -81,7 +81,7 @@ def load_sequences(dataset_dir: str) -> Tuple[List[np.ndarray], List[str]]:
     return s.sequences, s.labels
 
 
-_DTW_BATCH_CELLS = 4_000_000  # cells per batch of dtw_distances: 2 arrays of 32 MB
+_DTW_BATCH_CELLS = 4_000_000  # cells (pairs x n x M) per batch of dtw_distances: its two arrays stay near 32 MB each
 
 
 def _frames(x, what: str) -> np.ndarray:
@@ -105,7 +105,8 @@ def dtw_distances(a: np.ndarray, others: Sequence[np.ndarray],
             raise ValueError(f'dtw: sequences of different widths ({a.shape[1]} vs {b.shape[1]} columns)')
     if not bs:
         return np.zeros(0)
-    # Two (pairs x n x M) float64 arrays: bounded, so thousands of long sequences do not take gigabytes at once.
+    # Two (pairs x n x M) float64 arrays, batched so that thousands of long sequences do not take gigabytes at
+    # once (one pair longer than the bound still goes alone; its n x m x columns difference is made one pair at a time).
     per_pair = n * max(b.shape[0] for b in bs)
     chunk = max(1, _DTW_BATCH_CELLS // per_pair)
     if len(bs) > chunk:

@@ -1,4 +1,5 @@
 """Detector evolution (HyperNEAT + novelty search), the RPROP classifier and the evaluation tool, on tiny configs."""
+import contextlib
 import json
 import os
 import re
@@ -20,8 +21,14 @@ CONFIG = os.path.join(ROOT, 'config', 'evolution.yaml')
 INI = os.path.join(ROOT, 'config', 'cppn_neat.ini')
 
 
+def read_text(path):
+    """The file's text, closed again (open(...).read() leaves closing to the garbage collector)."""
+    with open(path) as f:
+        return f.read()
+
+
 def small_ini(tmp_path, pop=16):
-    text = re.sub(r'^pop_size\s*=.*$', f'pop_size = {pop}', open(INI).read(), flags=re.M)
+    text = re.sub(r'^pop_size\s*=.*$', f'pop_size = {pop}', read_text(INI), flags=re.M)
     p = tmp_path / 'small.ini'
     p.write_text(text)
     return str(p)
@@ -52,7 +59,7 @@ def toy_data(n_per_class=12, size=6, seed=0, classes=2):
 
 
 def neat_config():
-    return make_neat_config(open(INI).read())
+    return make_neat_config(read_text(INI))
 
 
 # ---------------------------------------------------------------- CPPN decoding
@@ -188,7 +195,7 @@ def test_resume_after_interruption_gives_the_same_files(tmp_path):
         _evolve_to_files(tmp_path, 'x', s, stop={1: 3}, ckpt=ckpt)
     files = sorted(os.listdir(ckpt))
     assert 'detector_000.result.json' in files and 'detector_001.checkpoint.json' in files
-    saved = json.load(open(os.path.join(ckpt, 'detector_001.checkpoint.json')))
+    saved = json.loads(read_text(os.path.join(ckpt, 'detector_001.checkpoint.json')))
     assert saved['neat']['generation'] == 2                          # last checkpoint (every 2 generations)
     resumed, _ = _evolve_to_files(tmp_path, 'resumed', s, ckpt=ckpt)
     assert resumed == ref
@@ -208,7 +215,7 @@ def test_neat_state_round_trips_through_json():
         g.fitness = 0.5
     text = json.dumps(state.population_to_json(pop, rng))
     rng2 = random.Random(99)
-    back = state.population_from_json(json.loads(text), make_neat_config(open(INI).read()), rng2)
+    back = state.population_from_json(json.loads(text), make_neat_config(read_text(INI)), rng2)
     assert json.dumps(state.population_to_json(back, rng2)) == text
 
 
@@ -242,36 +249,55 @@ def _dask_child(folder, address):
 DASK_CHILD_TIMEOUT_S = 180
 
 
-def _start_dask_cluster(tmp_path):
-    """A scheduler and one worker process from Debian's dask-scheduler / dask-worker, as a user starts them for
-    --scheduler ADDRESS. Returns (address, processes). An in-process LocalCluster with a second Client on it hung
-    in 3 of 11 runs (2026-12-17; stacks: idle worker threads, the client waiting in as_completed); real processes
-    are what users run, and what this test is about."""
+@contextlib.contextmanager
+def _dask_cluster(tmp_path):
+    """A scheduler and one worker process from distributed's dask-scheduler / dask-worker, as a user starts them for
+    --scheduler ADDRESS; yields the address, and stops (and reaps) both whatever happens. An in-process LocalCluster
+    with a second Client on it hung in 3 of 11 runs (2026-12-17; stacks: idle worker threads, the client waiting in
+    as_completed); real processes are what users run, and what this test is about. Their output: tmp_path/dask.log."""
     import time
     sched_file = tmp_path / 'scheduler.json'
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))   # the worker imports this package
-    log = open(tmp_path / 'dask.log', 'w')
-    procs = [subprocess.Popen(['/usr/bin/python3', '-m', 'distributed.cli.dask_scheduler', '--host', '127.0.0.1',
-                               '--port', '0', '--no-dashboard', '--scheduler-file', str(sched_file),
-                               '--idle-timeout', '600'], stdout=log, stderr=subprocess.STDOUT, env=env)]
-    deadline = time.monotonic() + 60
-    while not sched_file.exists() or not sched_file.read_text().strip():
-        if time.monotonic() > deadline or procs[0].poll() is not None:
-            raise RuntimeError(f'dask-scheduler did not start: {(tmp_path / "dask.log").read_text()}')
-        time.sleep(0.2)
-    address = json.loads(sched_file.read_text())['address']
-    procs.append(subprocess.Popen(['/usr/bin/python3', '-m', 'distributed.cli.dask_worker', address, '--nthreads',
-                                   '2', '--nworkers', '1', '--no-nanny', '--no-dashboard'],
-                                  stdout=log, stderr=subprocess.STDOUT, env=env))
-    return address, procs
+    procs = []
+    with open(tmp_path / 'dask.log', 'w') as log:
+        try:
+            procs.append(subprocess.Popen([sys.executable, '-m', 'distributed.cli.dask_scheduler', '--host',
+                                           '127.0.0.1', '--port', '0', '--no-dashboard', '--scheduler-file',
+                                           str(sched_file), '--idle-timeout', '600'],
+                                          stdout=log, stderr=subprocess.STDOUT, env=env))
+            deadline = time.monotonic() + 60
+            address = None
+            while address is None:
+                try:                                   # written non-atomically: retry until it parses
+                    address = json.loads(sched_file.read_text())['address']
+                except (OSError, ValueError, KeyError):
+                    if time.monotonic() > deadline or procs[0].poll() is not None:
+                        raise RuntimeError(f'dask-scheduler did not start: {_dask_log(tmp_path)}') from None
+                    time.sleep(0.2)
+            procs.append(subprocess.Popen([sys.executable, '-m', 'distributed.cli.dask_worker', address,
+                                           '--nthreads', '2', '--nworkers', '1', '--no-nanny', '--no-dashboard'],
+                                          stdout=log, stderr=subprocess.STDOUT, env=env))
+            yield address
+        finally:
+            for p in reversed(procs):
+                p.terminate()
+            for p in procs:
+                try:
+                    p.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait()
+
+
+def _dask_log(tmp_path):
+    return (tmp_path / 'dask.log').read_text()[-3000:]
 
 
 def test_dask_path_runs_and_matches_local(tmp_path):
     pytest.importorskip('distributed')
     s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 3})
     local, _ = _evolve_to_files(tmp_path, 'local', s)
-    address, procs = _start_dask_cluster(tmp_path)
-    try:
+    with _dask_cluster(tmp_path) as address:
         # The client runs in a child process as well: a hang becomes a failure of this test, with the child's
         # stacks on stderr, and nothing of earlier tests' threads shares its interpreter.
         import multiprocessing
@@ -281,17 +307,10 @@ def test_dask_path_runs_and_matches_local(tmp_path):
         if child.is_alive():
             child.kill()
             child.join()
-            pytest.fail(f'the Dask path did not finish within {DASK_CHILD_TIMEOUT_S} s (stacks above; cluster log: '
-                        f'{(tmp_path / "dask.log").read_text()[-3000:]})')
-        assert child.exitcode == 0, f'the Dask child failed (exit {child.exitcode}; its traceback is above)'
-    finally:
-        for p in reversed(procs):
-            p.terminate()
-        for p in procs:
-            try:
-                p.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                p.kill()
+            pytest.fail(f'the Dask path did not finish within {DASK_CHILD_TIMEOUT_S} s (stacks above; cluster '
+                        f'log: {_dask_log(tmp_path)})')
+        assert child.exitcode == 0, (f'the Dask child failed (exit {child.exitcode}; its traceback is above; '
+                                     f'cluster log: {_dask_log(tmp_path)})')
     assert (tmp_path / 'dask.yaml').read_bytes() == local == (tmp_path / 'dask2.yaml').read_bytes()
 
 
@@ -607,7 +626,7 @@ def test_dtw_baseline_on_the_sequences_of_the_labels_in_use(tmp_path):
                         '--quiet'] + [a for kv in sets for a in ('--set', kv)], capture_output=True, text=True, env=env)
     assert p.returncode == 0, p.stderr
     assert re.search(r'paired with dtw_1nn .*per seed: \d+/\d+ p=[\d.e-]+, \d+/\d+ p=', p.stdout), p.stdout
-    assert len(json.load(open(tmp_path / 'o.json'))['baselines']['dtw_1nn']['paired_per_seed']) == 2
+    assert len(json.loads((tmp_path / 'o.json').read_text())['baselines']['dtw_1nn']['paired_per_seed']) == 2
 
 
 def test_evaluate_reads_opencv3_era_files(tmp_path):
