@@ -21,6 +21,12 @@ CONFIG = os.path.join(ROOT, 'config', 'evolution.yaml')
 INI = os.path.join(ROOT, 'config', 'cppn_neat.ini')
 
 
+def _tool_env():
+    """The environment a script of this package runs in from the tests (its sources and .pydeps first)."""
+    return dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
+                                                        os.environ.get('PYTHONPATH', '')]))
+
+
 def read_text(path):
     """The file's text, closed again (open(...).read() leaves closing to the garbage collector)."""
     with open(path) as f:
@@ -257,7 +263,7 @@ def _dask_cluster(tmp_path):
     as_completed); real processes are what users run, and what this test is about. Their output: tmp_path/dask.log."""
     import time
     sched_file = tmp_path / 'scheduler.json'
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))   # the worker imports this package
+    env = _tool_env()  # the worker imports this package
     procs = []
     with open(tmp_path / 'dask.log', 'w') as log:
         try:
@@ -543,8 +549,7 @@ def test_bad_input_gives_clear_errors(tmp_path):
     with pytest.raises(evaluate.EvaluationError, match='--protocol'):
         evaluate.evaluate(str(mixed), 'kfold:x', 1, s, progress=False)
     # the tool exits non-zero with the message
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
-                                                        os.environ.get('PYTHONPATH', '')]))
+    env = _tool_env()
     p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'evaluate_dataset'), '--data', str(one),
                         '--protocol', 'kfold:2', '--seeds', '1', '--json', str(tmp_path / 'o.json')],
                        capture_output=True, text=True, env=env)
@@ -589,17 +594,8 @@ def test_dtw_baseline_on_the_sequences_of_the_labels_in_use(tmp_path):
     r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
     assert 'no sequences' in r['baselines']['dtw_1nn']['skipped']       # this folder has no feature graphs
     ds = datasets.read_dataset(str(tmp_path / 'd'))
-    (tmp_path / 'd' / 'sequences').mkdir()
-    rng = np.random.default_rng(0)
-    import cv2
-    for f, label in zip(ds.files, ds.labels):   # sequences whose class is obvious: DTW-1NN must get them all
-        seq = rng.random((5 + rng.integers(3), 34)).astype(np.float32) * 0.1 + (1.0 if label == 'g1' else 0.0)
-        fs = cv2.FileStorage(str(tmp_path / 'd' / 'sequences' / f), cv2.FILE_STORAGE_WRITE)
-        fs.write('format', 'gesture_learning/sequence')
-        fs.write('version', 1)
-        fs.write('label', label)
-        fs.write('mat', seq)
-        fs.release()
+    # sequences whose class is obvious (the left hand a head height apart): DTW-1NN must get them all
+    _write_sequences(tmp_path / 'd', lambda label: 1.0 if label == 'g1' else 0.0, np.random.default_rng(0))
     r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, s, progress=False)
     assert r['baselines']['dtw_1nn']['mean'] == 1.0
     for name, base in r['baselines'].items():      # the paired counts are those of the two accuracies
@@ -619,8 +615,7 @@ def test_dtw_baseline_on_the_sequences_of_the_labels_in_use(tmp_path):
     sets = ['substrate.size=6', f'neat_config={small_ini(tmp_path)}', 'bank.detectors=2', 'bank.generations=2',
             'bank.descriptor_examples=20', 'classifier.max_iterations=40', 'classifier.validation_folds=0',
             'pose_summary.time_bins=0']
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
-                                                        os.environ.get('PYTHONPATH', '')]))
+    env = _tool_env()
     p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'evaluate_dataset'), '--data',
                         str(tmp_path / 'd'), '--protocol', 'kfold:2', '--seeds', '2', '--json', str(tmp_path / 'o.json'),
                         '--quiet'] + [a for kv in sets for a in ('--set', kv)], capture_output=True, text=True, env=env)
@@ -654,8 +649,7 @@ def test_cpp_recogniser_reads_the_model_files_and_agrees(tmp_path):
         pytest.skip('classify_dataset not built')
     _write_toy_dataset(tmp_path / 'd', classes=3, n=5)
     _write_sequences(tmp_path / 'd', lambda label: float(label[1:]) - 1.0, np.random.default_rng(5))
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
-                                                        os.environ.get('PYTHONPATH', '')]))
+    env = _tool_env()
     out = tmp_path / 'models'
     subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'evolve_detectors'), '--data', str(tmp_path / 'd'),
                     '--out', str(out), '--quiet', '--config', CONFIG, '--set', 'bank.detectors=3',
