@@ -65,14 +65,20 @@ def read_sequence(path: str) -> Tuple[np.ndarray, str]:
     return mat, label
 
 
+def sequence_path(dataset_dir: str, matrix_file: str) -> str:
+    """Where the sequence of a matrix file lives: sequences/<stem>.yaml for <stem>.yaml."""
+    return os.path.join(dataset_dir, 'sequences', os.path.splitext(os.path.basename(matrix_file))[0] + '.yaml')
+
+
+def read_sequences(dataset_dir: str, files: Sequence[str]) -> List[np.ndarray]:
+    """The sequences of `files` (matrix files of the folder), in that order. Raises DatasetError naming a bad file."""
+    return [read_sequence(sequence_path(dataset_dir, f))[0] for f in files]
+
+
 def load_sequence_set(dataset_dir: str) -> SequenceSet:
     """Reads labels.csv of a dataset folder and sequences/<stem>.yaml for every entry."""
     ds = read_dataset(dataset_dir)
-    seqs = []
-    for f in ds.files:
-        stem = os.path.splitext(os.path.basename(f))[0]
-        seqs.append(read_sequence(os.path.join(dataset_dir, 'sequences', stem + '.yaml'))[0])
-    return SequenceSet(list(ds.files), list(ds.labels), list(ds.splits), seqs)
+    return SequenceSet(list(ds.files), list(ds.labels), list(ds.splits), read_sequences(dataset_dir, ds.files))
 
 
 def load_sequences(dataset_dir: str) -> Tuple[List[np.ndarray], List[str]]:

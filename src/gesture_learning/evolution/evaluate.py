@@ -78,29 +78,30 @@ def folds(kind: str, arg, y: np.ndarray, splits: List[str], seed: int, source: s
     return [(tr, te)]
 
 
-def _dtw_sequences(folder: str, files: List[str]) -> List[np.ndarray]:
-    """The feature-graph sequences of `files` (sequences/<stem>.yaml for <stem>.yaml, in that order): those of the
-    labels in use, so a --labels subset gets its baseline too. Raises FileNotFoundError when the folder has no
-    sequences/ (a matrix-only dataset: the baseline is skipped, with the reason), DatasetError on a bad file."""
+def _read_sequences(folder: str, files: List[str]) -> Optional[List[np.ndarray]]:
+    """The feature-graph sequences of `files` (those of the labels in use, so a --labels subset has its own), or None
+    when the folder has no sequences/ (a matrix-only dataset). Raises DatasetError naming a bad file."""
     if not os.path.isdir(os.path.join(folder, 'sequences')):
-        raise FileNotFoundError(f'{folder}: no sequences/ folder (feature-graph sequences)')
-    return [baselines_mod.read_sequence(os.path.join(folder, 'sequences', os.path.splitext(os.path.basename(f))[0]
-                                                     + '.yaml'))[0] for f in files]
+        return None
+    return baselines_mod.read_sequences(folder, files)
 
 
-def load_pose_summaries(folder: str, files: List[str], settings: Dict) -> Optional[np.ndarray]:
-    """(n, P) pose summaries of the sequences of `files` (sequences/<stem>.yaml for <stem>.yaml, in that order), or
-    None when settings['pose_summary'] has time_bins 0. Raises EvaluationError naming a missing or bad file."""
+def load_pose_summaries(folder: str, files: List[str], settings: Dict,
+                        sequences: Optional[List[np.ndarray]] = None) -> Optional[np.ndarray]:
+    """(n, P) pose summaries of the sequences of `files` (read here unless the caller has them), or None when
+    settings['pose_summary'] has time_bins 0. Raises EvaluationError naming a missing or bad file."""
     ps = settings['pose_summary']
     if not pose_summary.size(ps):
         return None
-    if not os.path.isdir(os.path.join(folder, 'sequences')):
-        raise EvaluationError(f"{folder}: no sequences/ folder, but pose_summary.time_bins is {ps['time_bins']}: the "
-                              f"pose summary needs the feature-graph sequences (for a matrix-only dataset such as "
-                              f"digits, use --set pose_summary.time_bins=0)")
-    paths = [os.path.join(folder, 'sequences', os.path.splitext(os.path.basename(f))[0] + '.yaml') for f in files]
+    paths = [baselines_mod.sequence_path(folder, f) for f in files]
     try:
-        return pose_summary.summarise_all([baselines_mod.read_sequence(p)[0] for p in paths], ps, paths)
+        if sequences is None:
+            sequences = _read_sequences(folder, files)
+        if sequences is None:
+            raise EvaluationError(f"{folder}: no sequences/ folder, but pose_summary.time_bins is {ps['time_bins']}: "
+                                  f"the pose summary needs the feature-graph sequences (for a matrix-only dataset "
+                                  f"such as digits, use --set pose_summary.time_bins=0)")
+        return pose_summary.summarise_all(sequences, ps, paths)
     except (datasets.DatasetError, pose_summary.PoseSummaryError) as e:
         raise EvaluationError(str(e)) from None
 
@@ -146,16 +147,19 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
                                          [os.path.join(folder, f) for f in ds.files])
     except preprocessing.PreprocessingError as e:
         raise EvaluationError(f'{folder}: {e}') from None
-    P = load_pose_summaries(folder, ds.files, settings)
+    # Read once, for the DTW baseline and the pose summary. A bad sequence file only skips the baseline (with the
+    # reason) unless the pose summary needs it: then load_pose_summaries reads it again and stops with the error.
+    try:
+        sequences = _read_sequences(folder, ds.files)
+        dtw_note = None if sequences is not None else f'{folder}: no sequences/ folder (feature-graph sequences)'
+    except datasets.DatasetError as e:
+        sequences, dtw_note = None, str(e)
+    P = load_pose_summaries(folder, ds.files, settings, sequences)
     K = len(names)
     cm = np.zeros((K, K), dtype=np.int64)
     acc, distinct, objectives = [], [], []
     base_acc = {name: [] for name in BASELINES}
     paired = {name: [] for name in BASELINES}
-    try:
-        sequences, dtw_note = _dtw_sequences(folder, ds.files), None
-    except (OSError, datasets.DatasetError) as e:
-        sequences, dtw_note = None, str(e)
     first = None
     for si in range(n_seeds):
         seed = first_seed + si
