@@ -90,10 +90,10 @@ def load_sequences(dataset_dir: str) -> Tuple[List[np.ndarray], List[str]]:
 _DTW_BATCH_CELLS = 4_000_000  # cells (pairs x n x M) per batch of dtw_distances: its two arrays stay near 32 MB each
 
 
-def _frames(x, what: str) -> np.ndarray:
+def _frames(x) -> np.ndarray:
     x = np.asarray(x, dtype=np.float64)
     if x.ndim != 2 or x.shape[0] == 0:
-        raise ValueError(f'dtw: {what} must be a non-empty 2-D array (frames x columns), got shape {x.shape}')
+        raise ValueError(f'dtw: sequences must be non-empty 2-D arrays (frames x columns), got shape {x.shape}')
     return x
 
 
@@ -103,8 +103,8 @@ def dtw_distances(a: np.ndarray, others: Sequence[np.ndarray],
     pass: the others are padded to the longest, and the recurrence runs over the anti-diagonals of every pair at
     once, so a 1-NN query costs n + M numpy steps instead of that per pair. Every cell is computed with the same
     operations as one pair alone, so the distances are bit-identical to one pair at a time."""
-    a = _frames(a, 'sequences')
-    bs = [_frames(b, 'sequences') for b in others]
+    a = _frames(a)
+    bs = [_frames(b) for b in others]
     n = a.shape[0]
     for b in bs:
         if b.shape[1] != a.shape[1]:
@@ -155,13 +155,21 @@ def dtw_1nn_predict(train_seqs: Sequence[np.ndarray], train_labels: Sequence[str
     return out
 
 
+def dtw_distance_matrix(seqs: Sequence[np.ndarray], band_fraction: float = DEFAULT_BAND_FRACTION) -> np.ndarray:
+    """(n, n) DTW distances of all pairs, each pair computed once (the distance is symmetric); 0 on the diagonal."""
+    n = len(seqs)
+    d = np.zeros((n, n))
+    for i in range(n - 1):
+        d[i, i + 1:] = d[i + 1:, i] = dtw_distances(seqs[i], seqs[i + 1:], band_fraction)
+    return d
+
+
 def dtw_1nn_leave_one_out(seqs: Sequence[np.ndarray], labels: Sequence[str],
                           band_fraction: float = DEFAULT_BAND_FRACTION) -> List[str]:
     """Leave-one-out predictions of DTW 1-NN (it has no training, so each pair is computed once)."""
     n = len(seqs)
     if n < 2 or n != len(labels):
         raise ValueError('dtw leave-one-out: need at least two sequences and one label each')
-    d = np.full((n, n), np.inf)
-    for i in range(n - 1):
-        d[i, i + 1:] = d[i + 1:, i] = dtw_distances(seqs[i], seqs[i + 1:], band_fraction)
+    d = dtw_distance_matrix(seqs, band_fraction)
+    np.fill_diagonal(d, np.inf)
     return [labels[int(np.argmin(d[i]))] for i in range(n)]

@@ -155,6 +155,9 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
     except datasets.DatasetError as e:
         sequences, dtw_note = None, str(e)
     P = load_pose_summaries(folder, ds.files, settings, sequences)
+    # DTW-1NN has no training: every pair's distance once, and each fold's neighbours looked up in it (the folds of
+    # all seeds reuse the same pairs)
+    dtw = None if sequences is None else baselines_mod.dtw_distance_matrix(sequences)
     K = len(names)
     cm = np.zeros((K, K), dtype=np.int64)
     acc, distinct, objectives = [], [], []
@@ -192,10 +195,9 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
             if P is not None:    # what the pose summary alone carries, to see what the detectors add
                 linear = make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000))
                 hits['linear_pose_summary'] += list(linear.fit(P[tr], y[tr]).predict(P[te]) == y[te])
-            if sequences is not None:
-                pred = baselines_mod.dtw_1nn_predict([sequences[i] for i in tr], [ds.labels[i] for i in tr],
-                                                     [sequences[i] for i in te])
-                hits['dtw_1nn'] += [p == ds.labels[i] for p, i in zip(pred, te)]
+            if dtw is not None:      # nearest training sequence; ties to the earlier one, as dtw_1nn_predict
+                nearest = np.asarray(tr)[dtw[np.ix_(te, tr)].argmin(axis=1)]
+                hits['dtw_1nn'] += list(y[nearest] == y[te])
         acc.append(float(np.mean(hits['recogniser'])))
         for name in BASELINES:
             if hits[name]:
