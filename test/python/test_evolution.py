@@ -488,8 +488,10 @@ def test_the_pose_summary_separates_what_the_matrices_cannot(tmp_path):
     assert without['accuracy_mean'] <= 0.75
     assert with_summary['accuracy_mean'] == 1.0
     assert with_summary['baselines']['linear_pose_summary']['mean'] == 1.0
+    assert with_summary['baselines']['lda_pose_summary']['mean'] == 1.0
+    assert len(with_summary['baselines']['lda_pose_summary']['paired_per_seed']) == 1
     assert with_summary['classifier_layers'][0] == 3 + 2 * 4 * 2      # detectors + bins x vertices x (x, y)
-    assert 'linear_pose_summary' not in without['baselines']
+    assert 'linear_pose_summary' not in without['baselines'] and 'lda_pose_summary' not in without['baselines']
 
 
 def test_the_pose_summary_without_sequences_is_a_clear_error(tmp_path):

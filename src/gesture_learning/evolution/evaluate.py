@@ -11,6 +11,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import scipy.stats
+from sklearn.discriminant_analysis import LinearDiscriminantAnalysis
 from sklearn.linear_model import LogisticRegression
 from sklearn.model_selection import LeaveOneOut, StratifiedKFold, StratifiedShuffleSplit
 from sklearn.neighbors import KNeighborsClassifier
@@ -106,9 +107,9 @@ def load_pose_summaries(folder: str, files: List[str], settings: Dict,
         raise EvaluationError(str(e)) from None
 
 
-# The baselines of every run, in the order they are reported ('linear_pose_summary' only when there is a pose summary,
-# 'dtw_1nn' only when the folder has feature-graph sequences).
-BASELINES = ('knn1', 'linear', 'linear_pose_summary', 'dtw_1nn')
+# The baselines of every run, in the order they are reported ('linear_pose_summary' and 'lda_pose_summary' only when
+# there is a pose summary, 'dtw_1nn' only when the folder has feature-graph sequences).
+BASELINES = ('knn1', 'linear', 'linear_pose_summary', 'lda_pose_summary', 'dtw_1nn')
 
 
 def paired_comparison(recogniser_right: Sequence[bool], baseline_right: Sequence[bool]) -> Dict:
@@ -195,6 +196,11 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
             if P is not None:    # what the pose summary alone carries, to see what the detectors add
                 linear = make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000))
                 hits['linear_pose_summary'] += list(linear.fit(P[tr], y[tr]).predict(P[te]) == y[te])
+                # A generative linear model on the same numbers: with 16 examples per class it uses them better than
+                # the discriminative ones (docs/EVOLUTION.md, "The summary holds it"); Ledoit-Wolf shrinkage, since
+                # the pooled covariance of ~50 numbers from ~160 examples is near singular
+                lda = make_pipeline(StandardScaler(), LinearDiscriminantAnalysis(solver='lsqr', shrinkage='auto'))
+                hits['lda_pose_summary'] += list(lda.fit(P[tr], y[tr]).predict(P[te]) == y[te])
             if dtw is not None:      # nearest training sequence; ties to the earlier one, as dtw_1nn_predict
                 nearest = np.asarray(tr)[dtw[np.ix_(te, tr)].argmin(axis=1)]
                 hits['dtw_1nn'] += list(y[nearest] == y[te])
