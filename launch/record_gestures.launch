@@ -13,6 +13,9 @@
   <!-- the recorder is another process: every image is serialised to it, so do not outrun it (2 is safe here) -->
   <arg name="real_time_factor" default="2"/>
   <arg name="pause" default="1.5"/>          <!-- s (simulated) of stillness between executions -->
+  <!-- s (simulated): when the first execution starts, if the recorder listens by then; a fixed start makes a
+       recording of the same seed repeat frame for frame -->
+  <arg name="first_start" default="8.0"/>
   <arg name="performer" value="$(eval 'demonstrator' if perform == 'gestures' else 'learner')"/>
   <arg name="observer" value="$(eval 'learner' if perform == 'gestures' else 'demonstrator')"/>
 
@@ -27,6 +30,7 @@
     <param name="trials" value="$(arg trials)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="pause" value="$(arg pause)"/>
+    <param name="first_start" value="$(arg first_start)"/>
     <param name="wait_for_subscriber" value="/$(arg observer)/camera/image_raw"/>
   </node>
   <node pkg="rosbag" type="record" name="recorder" output="log"

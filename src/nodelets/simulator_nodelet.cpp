@@ -80,6 +80,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
     ros::ServiceServer set_leds;
     std::optional<GoalHandle> goal;     // the running goal, if any
     std::uint32_t goal_execution = 0;
+    // A goal accepted with a start_at still ahead, started by the loop at the step nearest that time. Scheduling
+    // lives here, not in sim::World: the world starts primitives when told; *when* a goal arrives is an artefact of
+    // ROS and wall-clock delays, which this adapter absorbs so that the simulated timeline does not depend on them.
+    std::optional<GoalHandle> scheduled;
+    double scheduled_at = 0;            // simulated s
     int last_led = -1;
   };
 
@@ -182,6 +187,18 @@ class SimulatorNodelet : public nodelet::Nodelet {
       } else if (io.goal) {
         error = "robot '" + io.name + "' is already executing '" + world_->status(r).primitive +
                 "'; goals are not queued, send '" + goal->name + "' after that one ends";
+      } else if (io.scheduled) {
+        error = "robot '" + io.name + "' has '" + io.scheduled->getGoal()->name + "' scheduled at t=" +
+                std::to_string(io.scheduled_at) + " s; goals are not queued, send '" + goal->name +
+                "' after that one ends";
+      } else if (goal->start_at.toSec() > world_->time() + 0.5 * world_->dt()) {
+        error = world_->checkPrimitive(r, goal->name);
+        if (error.empty()) {
+          gh.setAccepted("scheduled " + goal->name + " at t=" + std::to_string(goal->start_at.toSec()) + " s");
+          io.scheduled = gh;
+          io.scheduled_at = goal->start_at.toSec();
+          return;
+        }
       } else {
         error = world_->startPrimitive(r, goal->name, goal->seed, goal->perturb);
       }
@@ -202,6 +219,14 @@ class SimulatorNodelet : public nodelet::Nodelet {
   void onCancel(int r, GoalHandle gh) {
     RobotIo& io = robots_[static_cast<std::size_t>(r)];
     std::lock_guard<std::mutex> lock(mutex_);
+    if (io.scheduled && *io.scheduled == gh) {   // not started yet: nothing to stop in the world
+      ExecutePrimitiveResult result;
+      result.success = false;
+      result.message = "canceled by the client before its start";
+      gh.setCanceled(result, result.message);
+      io.scheduled.reset();
+      return;
+    }
     if (!io.goal || !(*io.goal == gh)) return;
     world_->cancelPrimitive(r, "canceled by the client");
     ExecutePrimitiveResult result;
@@ -243,6 +268,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
         std::lock_guard<std::mutex> lock(mutex_);
         world_->step();
         now = world_->time();
+        startScheduled(now, finished);
         events = world_->takeEvents();
         for (const auto& e : events) {
           if (e.started) continue;
@@ -282,6 +308,28 @@ class SimulatorNodelet : public nodelet::Nodelet {
         const double wall_due = (now - sim0) / real_time_factor_;
         std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wall_due)));
       }
+    }
+  }
+
+  // Called with the mutex held after each step: starts the scheduled goals whose time has come (the step nearest
+  // start_at); a start the world refuses then (an unreachable waypoint) aborts its goal with the reason.
+  void startScheduled(double now, std::vector<std::pair<GoalHandle, ExecutePrimitiveResult>>& finished) {
+    for (int r = 0; r < 2; ++r) {
+      RobotIo& io = robots_[static_cast<std::size_t>(r)];
+      if (!io.scheduled || now + 0.5 * world_->dt() < io.scheduled_at) continue;
+      GoalHandle gh = *io.scheduled;
+      io.scheduled.reset();
+      const auto goal = gh.getGoal();
+      const std::string error = world_->startPrimitive(r, goal->name, goal->seed, goal->perturb);
+      if (error.empty()) {
+        io.goal = gh;
+        io.goal_execution = world_->status(r).execution_id;
+        continue;
+      }
+      ExecutePrimitiveResult result;
+      result.success = false;
+      result.message = error;
+      finished.emplace_back(gh, result);
     }
   }
 

@@ -246,15 +246,19 @@ std::string World::checkReachable(const Primitive& p, const std::vector<double>&
   return "";
 }
 
-std::string World::startPrimitive(int robot, const std::string& name, std::uint32_t seed, bool perturb) {
+std::string World::checkPrimitive(int robot, const std::string& name) const {
   if (robot < 0 || robot >= static_cast<int>(robots_.size())) return "unknown robot index " + std::to_string(robot);
+  if (primitives_->find(name)) return "";
+  std::string known;
+  for (const auto& n : primitives_->names()) known += (known.empty() ? "" : ", ") + n;
+  return "unknown primitive '" + name + "' (known: " + known + ")";
+}
+
+std::string World::startPrimitive(int robot, const std::string& name, std::uint32_t seed, bool perturb) {
+  const std::string unknown = checkPrimitive(robot, name);
+  if (!unknown.empty()) return unknown;
   Robot& r = robots_[static_cast<std::size_t>(robot)];
   const Primitive* p = primitives_->find(name);
-  if (!p) {
-    std::string known;
-    for (const auto& n : primitives_->names()) known += (known.empty() ? "" : ", ") + n;
-    return "unknown primitive '" + name + "' (known: " + known + ")";
-  }
   if (r.exec)
     return "robot '" + r.name + "' is already executing '" + r.status.primitive + "' (execution " +
            std::to_string(r.status.execution_id) + "); goals are not queued, send it after that one ends";

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """rostest: each primitive of config/primitives.yaml runs through the simulator's ExecutePrimitive action and
 succeeds; its PrimitiveEvent STARTED/ENDED pair brackets the action's [start, end]; a second goal while one runs,
-an unknown primitive and a bad LED colour get clear refusals; the simulator keeps running throughout."""
+an unknown primitive and a bad LED colour get clear refusals; a goal with a start_at ahead starts then; the
+simulator keeps running throughout."""
 import os
 import threading
 import unittest
@@ -121,6 +122,42 @@ class SimPrimitives(unittest.TestCase):
         finally:
             with open(path, 'w') as f:
                 f.write(good)
+
+    def test_5_a_scheduled_goal_starts_at_its_start_at_not_when_it_arrives(self):
+        """start_at ahead: accepted at once, started at the physics step nearest start_at (1/120 s), whatever the
+        wall-clock delay of the goal; a second goal meanwhile is refused, a cancel before the start stops it."""
+        c = self.clients['learner']
+        other = actionlib.SimpleActionClient('/learner/execute_primitive', ExecutePrimitiveAction)
+        self.assertTrue(other.wait_for_server(rospy.Duration(10)))
+        now = rospy.wait_for_message('/clock', Clock, timeout=10).clock
+        start_at = now + rospy.Duration(4.0)   # 1 s of wall time at the test's real-time factor 4
+        c.send_goal(ExecutePrimitiveGoal(name='evade', seed=5, perturb=False, start_at=start_at))
+        rospy.sleep(0.1)
+        other.send_goal(ExecutePrimitiveGoal(name='block', seed=6, perturb=False))
+        self.assertTrue(other.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(other.get_state(), GoalStatus.REJECTED)
+        self.assertIn("'evade' scheduled at t=", other.get_result().message)
+        self.assertTrue(c.wait_for_result(rospy.Duration(30)))
+        self.assertEqual(c.get_state(), GoalStatus.SUCCEEDED, c.get_result().message)
+        self.assertAlmostEqual(c.get_result().start.to_sec(), start_at.to_sec(), delta=0.5 / 120 + 1e-6)
+        rospy.sleep(0.2)
+        with self.lock:
+            started = [e for e in self.events if e.robot == 'learner' and e.primitive == 'evade' and e.seed == 5
+                       and e.phase == PrimitiveEvent.STARTED]
+        self.assertEqual(len(started), 1)
+        self.assertAlmostEqual(started[0].header.stamp.to_sec(), start_at.to_sec(), delta=0.5 / 120 + 1e-6)
+        # canceled before its start: never starts, and the robot takes the next goal
+        later = rospy.wait_for_message('/clock', Clock, timeout=10).clock + rospy.Duration(8.0)
+        c.send_goal(ExecutePrimitiveGoal(name='block', seed=7, perturb=False, start_at=later))
+        rospy.sleep(0.2)
+        c.cancel_goal()
+        self.assertTrue(c.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(c.get_state(), GoalStatus.PREEMPTED)
+        self.assertIn('before its start', c.get_result().message)
+        state, result = self.run_goal('learner', 'block', seed=8, perturb=False)
+        self.assertEqual(state, GoalStatus.SUCCEEDED, result.message)
+        with self.lock:
+            self.assertFalse([e for e in self.events if e.robot == 'learner' and e.seed == 7])
 
 
 if __name__ == '__main__':

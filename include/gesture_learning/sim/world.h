@@ -90,6 +90,7 @@ class World {
 
   // Starts a primitive; returns "" or why not (unknown name, already running, unreachable waypoint).
   std::string startPrimitive(int robot, const std::string& name, std::uint32_t seed, bool perturb);
+  std::string checkPrimitive(int robot, const std::string& name) const;   // "" or why the robot or name is unknown
   void cancelPrimitive(int robot, const std::string& why);
   const ExecutionStatus& status(int robot) const { return robots_[static_cast<std::size_t>(robot)].status; }
   std::vector<PrimitiveEventData> takeEvents();

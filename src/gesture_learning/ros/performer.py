@@ -53,18 +53,32 @@ def run():
             if any(topic == watched and nodes for topic, nodes in subscribers):
                 break
             rospy.sleep(0.1)
-    rospy.sleep(pause)  # an idle start: background models and segmentation settle
+    # Every start is scheduled in simulated time (the goal's start_at), so the recording does not depend on when a
+    # goal happens to reach the simulator: the first at ~first_start (an idle start, in which background models and
+    # segmentation settle), each next one `pause` after the previous one ended.
+    first_start = float(p.get('first_start', 8.0))
+    start = rospy.Time.now().to_sec() + pause
+    if start > first_start:
+        rospy.logwarn(f'performer: ready at t={start - pause:.2f} s, too late to start at ~first_start={first_start} '
+                      f's: this recording starts later and will not repeat another frame for frame')
+    start = max(start, first_start)
     order = schedule(spec[what], trials, seed)
     failures = 0
     for k, (t, name) in enumerate(order, start=1):
         if rospy.is_shutdown():
             return
-        client.send_goal(ExecutePrimitiveGoal(name=name, seed=seed * 100003 + k, perturb=perturb))
+        client.send_goal(ExecutePrimitiveGoal(name=name, seed=seed * 100003 + k, perturb=perturb,
+                                              start_at=rospy.Time(start)))
         client.wait_for_result()
-        ok = client.get_state() == GoalStatus.SUCCEEDED and client.get_result().success
+        result = client.get_result()
+        ok = client.get_state() == GoalStatus.SUCCEEDED and result.success
         failures += not ok
         rospy.loginfo(f'performer: [{k}/{len(order)}] trial {t + 1} {name}: {"ok" if ok else "FAILED " + client.get_goal_status_text()}')
-        rospy.sleep(pause)
+        if ok and result.start.to_sec() > start + 0.01:
+            rospy.logwarn(f'performer: {name} started {result.start.to_sec() - start:.3f} s after its start_at (the '
+                          f'goal arrived late: a loaded machine); from here the recording differs from another')
+        start = (result.end.to_sec() if ok else rospy.Time.now().to_sec()) + pause
+    rospy.sleep(max(0.0, start - rospy.Time.now().to_sec()))  # the last execution's stillness, as after the others
     rospy.loginfo(f'performer: done, {len(order)} executions, {failures} failed')
     if p.get('shutdown_when_done', True):
         # The recorder is another process and may lag behind (a loaded machine): give it wall time to write the
