@@ -5,7 +5,9 @@
 #              SEGMENTATION (motion), FORCE (0: a dataset folder that already has labels.csv is kept),
 #              SEEDS ("": one recording at SEED; "101 102 103": one recording of TRIALS per seed, i.e. per lighting
 #              and colour randomisation, all extracted into one dataset <set>[_reactions]_seeds<first>-<last>),
-#              PRINT_DIRS (1: only print each spec's dataset folder, the one naming rule train.sh relies on).
+#              PRINT_DIRS (1: only print each spec's dataset folder, the one naming rule train.sh relies on),
+#              FIRST_START (8: simulated s of the first execution) and FROM (5: simulated s of the first image
+#              extracted): both fixed, two recordings of the same seed give the same dataset (docs/RECOGNITION.md).
 # Each dataset: roslaunch record_gestures.launch -> bag, extract_dataset -> OUT/<set>[_reactions]_seed<SEED>/,
 # dtw_baseline (leave-one-out) -> dtw_baseline.txt in the folder; the bag is deleted unless KEEP_BAGS=1.
 # One recording at a time, on a master of its own (a free port), so it can run beside other ROS work.
@@ -14,6 +16,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$GL_ROOT"
 SEED=${SEED:-1}; TRIALS=${TRIALS:-20}; OUT=${OUT:-results/datasets}; BAGS=${BAGS:-results/bags}
 KEEP_BAGS=${KEEP_BAGS:-0}; RTF=${RTF:-2}; SEGMENTATION=${SEGMENTATION:-motion}; FORCE=${FORCE:-0}
+FIRST_START=${FIRST_START:-8}; FROM=${FROM:-5}
 SPECS=("$@"); [ ${#SPECS[@]} -eq 0 ] && SPECS=(two four ten two:reactions five:reactions)
 read -r -a seeds <<< "${SEEDS:-$SEED}"
 suffix="seed${seeds[0]}"; [ ${#seeds[@]} -gt 1 ] && suffix="seeds${seeds[0]}-${seeds[-1]}"
@@ -43,8 +46,8 @@ for spec in "${SPECS[@]}"; do
     bag="$BAGS/${name}_s${seed}.bag"
     echo "[datasets] $name: recording $set_name $perform, $TRIALS trials, seed $seed (RTF $RTF) -> $bag"
     roslaunch -p "$port" gesture_learning record_gestures.launch set:="$set_name" perform:="$perform" \
-      trials:="$TRIALS" seed:="$seed" randomise:=true real_time_factor:="$RTF" bag:="$(realpath -m "$bag")" \
-      2>&1 | grep --line-buffered -E "performer: \[|performer: done|ERROR|FATAL" || true
+      trials:="$TRIALS" seed:="$seed" randomise:=true real_time_factor:="$RTF" first_start:="$FIRST_START" \
+      bag:="$(realpath -m "$bag")" 2>&1 | grep --line-buffered -E "performer: \[|performer: done|WARN|ERROR|FATAL" || true
     [ -f "$bag" ] || { echo "[datasets] $name: recording wrote no bag ($bag)" >&2; exit 1; }
     bags+=("$bag"); bag_args+=(--bag "$bag")
   done
@@ -52,7 +55,7 @@ for spec in "${SPECS[@]}"; do
   echo "[datasets] $name: recorded $(du -ch "${bags[@]}" | tail -1 | cut -f1) in $((t1 - t0)) s; extracting ($SEGMENTATION segmentation)"
   rm -rf "$dir"
   "$BIN/extract_dataset" "${bag_args[@]}" --out "$dir" --segmentation "$SEGMENTATION" \
-    --camera "/$observer/camera/image_raw" --performer "$performer"
+    --camera "/$observer/camera/image_raw" --performer "$performer" --from "$FROM"
   t2=$(date +%s)
   # A loaded machine makes the recorder (another process) fall behind and drop messages: say so, loudly.
   missing=$(sed -n 's/^images_missing: *//p' "$dir/extraction.yaml")

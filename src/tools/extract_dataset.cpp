@@ -3,7 +3,7 @@
 //   rosrun gesture_learning extract_dataset --bag B [--bag B2 ...] --out DIR [--segmentation motion|oracle]
 //       [--camera /learner/camera/image_raw] [--performer demonstrator] [--events /primitive_events]
 //       [--perception-config config/perception.yaml] [--detector models/nao_detector.yaml] [--detector-type hog_svm]
-//       [--recognition-config config/recognition.yaml] [--frames-csv FILE]
+//       [--recognition-config config/recognition.yaml] [--frames-csv FILE] [--from SECONDS]
 //   rosrun gesture_learning extract_dataset --video FILE --segments CSV --out DIR [--fps N] [same options]
 //       (CSV: header `start,end,label`, seconds from the first frame; the ground truth of the video)
 //
@@ -59,6 +59,10 @@ struct Args {
   std::string perception_config, recognition_config, detector, detector_type = "hog_svm";
   std::string frames_csv;  // optional per-frame log (motion energy, segmentation state): why a gesture was missed
   double fps = 0;
+  // Bag images stamped earlier are skipped. The recorder subscribes at a time that varies from run to run, and
+  // perception's background model starts from the first image it gets: a fixed first image makes two recordings
+  // of the same timeline give the same dataset. 0 = from the first image.
+  double from = 0;
   bool quiet = false;
 };
 
@@ -91,7 +95,8 @@ const char* kUsage =
     "usage: extract_dataset (--bag B [--bag B2 ...] | --video FILE --segments CSV [--fps N]) --out DIR\n"
     "         [--segmentation motion|oracle] [--camera TOPIC] [--performer ROBOT] [--events TOPIC]\n"
     "         [--perception-config F] [--detector F] [--detector-type hog_svm|haar] [--recognition-config F]\n"
-    "         [--frames-csv F (per frame: subject found, head px, motion energy, in gesture)] [--quiet]\n";
+    "         [--frames-csv F (per frame: subject found, head px, motion energy, in gesture)]\n"
+    "         [--from S (bag images stamped before S seconds are skipped)] [--quiet]\n";
 
 std::string packagePath(const std::string& relative) {
   const std::string root = ros::package::getPath("gesture_learning");
@@ -128,10 +133,13 @@ Args parseArgs(int argc, char** argv) {
     else if (k == "--detector") a.detector = v;
     else if (k == "--detector-type") a.detector_type = v;
     else if (k == "--frames-csv") a.frames_csv = v;
+    else if (k == "--from") a.from = std::stod(v);
     else throw std::invalid_argument("unknown argument " + k);
   }
   if (a.out.empty()) throw std::invalid_argument("--out DIR is required");
   if (a.bags.empty() == a.video.empty()) throw std::invalid_argument("give either --bag (one or more) or --video");
+  if (a.from < 0) throw std::invalid_argument("--from must be >= 0 seconds");
+  if (a.from > 0 && !a.video.empty()) throw std::invalid_argument("--from applies to --bag only");
   if (!a.video.empty() && a.segments_csv.empty())
     throw std::invalid_argument("--video needs --segments CSV (start,end,label: the ground truth)");
   if (a.segmentation != "motion" && a.segmentation != "oracle")
@@ -294,6 +302,7 @@ Source readBag(const std::string& path, const Args& a) {
     auto image = m.instantiate<sensor_msgs::Image>();
     if (!image) continue;
     const double stamp = image->header.stamp.toSec();
+    if (stamp < a.from) continue;
     if (stamp < last) {
       std::fprintf(stderr, "extract_dataset: %s: image %u goes back in time (%.3f < %.3f); skipped\n", path.c_str(),
                    image->header.seq, stamp, last);

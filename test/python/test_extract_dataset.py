@@ -35,7 +35,8 @@ def frame(t, rng):
     return img
 
 
-def write_bag(path, camera='/learner/camera/image_raw', duration=10.0):
+def write_bag(path, camera='/learner/camera/image_raw', duration=10.0, first=0.0):
+    """`first`: the recorder's first image (s); earlier frames are drawn (same noise after it) but not written."""
     rng = np.random.default_rng(7)
     with rosbag.Bag(path, 'w') as bag:
         events = []
@@ -51,6 +52,8 @@ def write_bag(path, camera='/learner/camera/image_raw', duration=10.0):
         for i in range(int(duration * FPS)):
             t = i / FPS
             img = frame(t, rng)
+            if t < first:
+                continue
             m = Image(height=240, width=320, encoding='rgb8', step=960, data=img.tobytes())
             m.header.stamp = rospy.Time.from_sec(t)
             m.header.seq = i
@@ -103,6 +106,24 @@ def test_motion_segmentation_finds_the_gestures(bag, tmp_path):
     assert sorted(r[1] for r in rows) == ['hit', 'hit', 'hug'], r.stdout
     csv = open(os.path.join(out, 'extraction.csv')).read()
     assert csv.count(',found') == 3
+
+
+def test_from_skips_the_images_before_it_so_a_later_recorder_start_gives_the_same_dataset(bag, tmp_path):
+    late = str(tmp_path / 'late.bag')
+    write_bag(late, first=0.5)          # the recorder subscribed half a second later
+    a, b = str(tmp_path / 'a'), str(tmp_path / 'b')
+    for source, out in ((bag, a), (late, b)):
+        r = run('--bag', source, '--out', out, '--segmentation', 'motion', '--from', '1.0')
+        assert r.returncode == 0, r.stderr
+    assert sorted(r[1] for r in labels(a)) == ['hit', 'hit', 'hug'] and labels(a) == labels(b)
+    for out in (a, b):
+        assert f'images: {int(10.0 * FPS) - int(1.0 * FPS)}\n' in open(os.path.join(out, 'extraction.yaml')).read()
+    for name in os.listdir(a):          # everything but the source bag's name is the same
+        if name.endswith('.yaml') and name != 'extraction.yaml':
+            assert filecmp.cmp(os.path.join(a, name), os.path.join(b, name), shallow=False), name
+    assert filecmp.dircmp(os.path.join(a, 'sequences'), os.path.join(b, 'sequences')).diff_files == []
+    r = run('--bag', bag, '--out', str(tmp_path / 'c'), '--from', '-1')
+    assert r.returncode == 2 and '--from must be >= 0' in r.stderr
 
 
 def test_missing_bag_is_a_clear_error(tmp_path):

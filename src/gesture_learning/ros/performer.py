@@ -78,6 +78,10 @@ def run():
             rospy.logwarn(f'performer: {name} started {result.start.to_sec() - start:.3f} s after its start_at (the '
                           f'goal arrived late: a loaded machine); from here the recording differs from another')
         start = (result.end.to_sec() if ok else rospy.Time.now().to_sec()) + pause
+        # Let the finished goal's last status messages arrive before the next goal replaces it in the client (else
+        # actionlib logs "a transition callback on a goal handle that we're not tracking"); the start is scheduled,
+        # so this only shortens the head start the goal has before it is due, to 0.6 of the pause.
+        rospy.sleep(0.4 * pause)
     rospy.sleep(max(0.0, start - rospy.Time.now().to_sec()))  # the last execution's stillness, as after the others
     rospy.loginfo(f'performer: done, {len(order)} executions, {failures} failed')
     if p.get('shutdown_when_done', True):
