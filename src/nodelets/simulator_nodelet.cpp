@@ -84,7 +84,6 @@ class SimulatorNodelet : public nodelet::Nodelet {
     // lives here, not in sim::World: the world starts primitives when told; *when* a goal arrives is an artefact of
     // ROS and wall-clock delays, which this adapter absorbs so that the simulated timeline does not depend on them.
     std::optional<GoalHandle> scheduled;
-    double scheduled_at = 0;            // simulated s
     int last_led = -1;
   };
 
@@ -188,51 +187,66 @@ class SimulatorNodelet : public nodelet::Nodelet {
         error = "robot '" + io.name + "' is already executing '" + world_->status(r).primitive +
                 "'; goals are not queued, send '" + goal->name + "' after that one ends";
       } else if (io.scheduled) {
-        error = "robot '" + io.name + "' has '" + io.scheduled->getGoal()->name + "' scheduled at t=" +
-                std::to_string(io.scheduled_at) + " s; goals are not queued, send '" + goal->name +
+        const auto& waiting = *io.scheduled->getGoal();
+        error = "robot '" + io.name + "' has '" + waiting.name + "' scheduled at t=" +
+                std::to_string(waiting.start_at.toSec()) + " s; goals are not queued, send '" + goal->name +
                 "' after that one ends";
-      } else if (goal->start_at.toSec() > world_->time() + 0.5 * world_->dt()) {
+      } else if (!isDue(*goal)) {
         error = world_->checkPrimitive(r, goal->name);
         if (error.empty()) {
           gh.setAccepted("scheduled " + goal->name + " at t=" + std::to_string(goal->start_at.toSec()) + " s");
           io.scheduled = gh;
-          io.scheduled_at = goal->start_at.toSec();
           return;
         }
       } else {
-        error = world_->startPrimitive(r, goal->name, goal->seed, goal->perturb);
-      }
-      if (error.empty()) {
-        gh.setAccepted("executing " + goal->name);
-        io.goal = gh;
-        io.goal_execution = world_->status(r).execution_id;
-        return;
+        error = startGoal(r, gh);
+        if (error.empty()) {
+          gh.setAccepted("executing " + goal->name);
+          return;
+        }
       }
     }
+    NODELET_WARN_THROTTLE(1.0, "Simulator: %s: goal '%s' rejected: %s", io.name.c_str(), goal->name.c_str(), error.c_str());
+    gh.setRejected(failure(error), error);
+  }
+
+  static ExecutePrimitiveResult failure(const std::string& message) {
     ExecutePrimitiveResult result;
     result.success = false;
-    result.message = error;
-    NODELET_WARN_THROTTLE(1.0, "Simulator: %s: goal '%s' rejected: %s", io.name.c_str(), goal->name.c_str(), error.c_str());
-    gh.setRejected(result, error);
+    result.message = message;
+    return result;
+  }
+
+  // A goal starts at the physics step nearest its start_at (at once when that is 0 or past). Mutex held.
+  bool isDue(const ExecutePrimitiveGoal& goal) const {
+    return goal.start_at.toSec() <= world_->time() + 0.5 * world_->dt();
+  }
+
+  // Starts the goal's primitive in the world and makes it robot r's running goal; returns "" or why not. Mutex held.
+  std::string startGoal(int r, const GoalHandle& gh) {
+    const auto goal = gh.getGoal();
+    const std::string error = world_->startPrimitive(r, goal->name, goal->seed, goal->perturb);
+    if (error.empty()) {
+      RobotIo& io = robots_[static_cast<std::size_t>(r)];
+      io.goal = gh;
+      io.goal_execution = world_->status(r).execution_id;
+    }
+    return error;
   }
 
   void onCancel(int r, GoalHandle gh) {
     RobotIo& io = robots_[static_cast<std::size_t>(r)];
     std::lock_guard<std::mutex> lock(mutex_);
     if (io.scheduled && *io.scheduled == gh) {   // not started yet: nothing to stop in the world
-      ExecutePrimitiveResult result;
-      result.success = false;
-      result.message = "canceled by the client before its start";
-      gh.setCanceled(result, result.message);
+      const std::string why = "canceled by the client before its start";
+      gh.setCanceled(failure(why), why);
       io.scheduled.reset();
       return;
     }
     if (!io.goal || !(*io.goal == gh)) return;
-    world_->cancelPrimitive(r, "canceled by the client");
-    ExecutePrimitiveResult result;
-    result.success = false;
-    result.message = "canceled by the client";
-    gh.setCanceled(result, result.message);
+    const std::string why = "canceled by the client";
+    world_->cancelPrimitive(r, why);
+    gh.setCanceled(failure(why), why);
     io.goal.reset();
   }
 
@@ -268,7 +282,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
         std::lock_guard<std::mutex> lock(mutex_);
         world_->step();
         now = world_->time();
-        startScheduled(now, finished);
+        startScheduled(finished);
         events = world_->takeEvents();
         for (const auto& e : events) {
           if (e.started) continue;
@@ -313,23 +327,14 @@ class SimulatorNodelet : public nodelet::Nodelet {
 
   // Called with the mutex held after each step: starts the scheduled goals whose time has come (the step nearest
   // start_at); a start the world refuses then (an unreachable waypoint) aborts its goal with the reason.
-  void startScheduled(double now, std::vector<std::pair<GoalHandle, ExecutePrimitiveResult>>& finished) {
+  void startScheduled(std::vector<std::pair<GoalHandle, ExecutePrimitiveResult>>& finished) {
     for (int r = 0; r < 2; ++r) {
       RobotIo& io = robots_[static_cast<std::size_t>(r)];
-      if (!io.scheduled || now + 0.5 * world_->dt() < io.scheduled_at) continue;
-      GoalHandle gh = *io.scheduled;
+      if (!io.scheduled || !isDue(*io.scheduled->getGoal())) continue;
+      const GoalHandle gh = *io.scheduled;
       io.scheduled.reset();
-      const auto goal = gh.getGoal();
-      const std::string error = world_->startPrimitive(r, goal->name, goal->seed, goal->perturb);
-      if (error.empty()) {
-        io.goal = gh;
-        io.goal_execution = world_->status(r).execution_id;
-        continue;
-      }
-      ExecutePrimitiveResult result;
-      result.success = false;
-      result.message = error;
-      finished.emplace_back(gh, result);
+      const std::string error = startGoal(r, gh);
+      if (!error.empty()) finished.emplace_back(gh, failure(error));
     }
   }
 

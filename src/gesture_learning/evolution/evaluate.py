@@ -190,17 +190,19 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
             objectives.append(float(np.mean([r['objective'] for r in bk['detectors']])))
             if first is None:
                 first = {'bank': bk, 'W': W, 'curve': curve, 'seed': run_seed}
-            hits['knn1'] += list(KNeighborsClassifier(1).fit(X[tr], y[tr]).predict(X[te]) == y[te])
-            linear = make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000))
-            hits['linear'] += list(linear.fit(X[tr], y[tr]).predict(X[te]) == y[te])
+            def right(model, A):   # per test example of the fold: did `model`, trained on A's training rows, get it?
+                return list(model.fit(A[tr], y[tr]).predict(A[te]) == y[te])
+
+            hits['knn1'] += right(KNeighborsClassifier(1), X)
+            hits['linear'] += right(make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000)), X)
             if P is not None:    # what the pose summary alone carries, to see what the detectors add
-                linear = make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000))
-                hits['linear_pose_summary'] += list(linear.fit(P[tr], y[tr]).predict(P[te]) == y[te])
+                hits['linear_pose_summary'] += right(
+                    make_pipeline(StandardScaler(), LogisticRegression(max_iter=5000)), P)
                 # A generative linear model on the same numbers: with 16 examples per class it uses them better than
                 # the discriminative ones (docs/EVOLUTION.md, "The summary holds it"); Ledoit-Wolf shrinkage, since
                 # the pooled covariance of ~50 numbers from ~160 examples is near singular
-                lda = make_pipeline(StandardScaler(), LinearDiscriminantAnalysis(solver='lsqr', shrinkage='auto'))
-                hits['lda_pose_summary'] += list(lda.fit(P[tr], y[tr]).predict(P[te]) == y[te])
+                hits['lda_pose_summary'] += right(
+                    make_pipeline(StandardScaler(), LinearDiscriminantAnalysis(solver='lsqr', shrinkage='auto')), P)
             if dtw is not None:      # nearest training sequence; ties to the earlier one, as dtw_1nn_predict
                 nearest = np.asarray(tr)[dtw[np.ix_(te, tr)].argmin(axis=1)]
                 hits['dtw_1nn'] += list(y[nearest] == y[te])
