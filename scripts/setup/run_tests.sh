@@ -1,15 +1,27 @@
 #!/bin/bash
-# Runs every test: gtest and rostest through catkin, then pytest; prints one closing line
-# "N passed, N failed" that counts all of them, and exits non-zero when anything failed.
+# Runs every test: gtest and rostest through catkin, then pytest, and prints one closing line
+# "N passed, N failed[, N skipped]" that counts all of them, as the last line. It cannot say "0 failed" for tests
+# that did not run: a failed `catkin_make run_tests` (a test target that did not build, make killed) and a pytest
+# that ended with anything but 0 or 1 are recorded as failed cases, and every result file the tree promises (one per
+# gtest file, per .test, and pytest's) that is missing counts as a failure (summarise_tests.py --expect-from).
 set -o pipefail
 source "$(dirname "$0")/env.sh"
 results="$GL_WS/build/test_results"
 rm -rf "$results"
 mkdir -p "$results/gesture_learning"
+summarise=("/usr/bin/python3" "$GL_ROOT/scripts/setup/summarise_tests.py")
+record_failure() { "${summarise[@]}" --record-failure "$results/gesture_learning/$1" "$2" "$3"; }
+
 cd "$GL_WS" || exit 1
 echo "[test] gtest + rostest (catkin_make run_tests)"
 catkin_make -j"${GL_JOBS:-2}" run_tests > "$GL_WS/test.log" 2>&1
+catkin_rc=$?
 grep -E "^\[ *(RUN|  FAILED|       OK) *\]|FAILURE|\[ROSTEST\]|Ran [0-9]+ test" "$GL_WS/test.log" | grep -vE "^\[ RUN" | tail -80
+# run_tests exits 0 when tests fail (their XML says so), and non-zero only when make itself failed: then the targets
+# after the failing one never ran. Recorded as a failure; the missing result files are counted below as well.
+[ $catkin_rc -ne 0 ] && record_failure catkin_run_tests.xml catkin_make_run_tests \
+  "catkin_make run_tests exited $catkin_rc (see $GL_WS/test.log)"
+
 cd "$GL_ROOT" || exit 1
 echo "[test] pytest"
 # A test that hangs dumps every thread's stack after GL_PYTEST_STACKS_S, and the whole suite (about 2 min) is
@@ -17,14 +29,18 @@ echo "[test] pytest"
 timeout -k 30 "${GL_PYTEST_LIMIT_S:-600}" /usr/bin/python3 -m pytest -q -p no:cacheprovider \
   -o faulthandler_timeout="${GL_PYTEST_STACKS_S:-300}" test/python --junitxml="$results/gesture_learning/pytest.xml"
 pytest_rc=$?
-[ $pytest_rc -eq 5 ] && echo "[test] pytest collected no tests"
+case $pytest_rc in
+  0|1) ;;  # its XML holds every case, passed or failed
+  5) record_failure pytest_exit.xml pytest "pytest collected no tests (exit 5)";;
+  124|137) record_failure pytest_exit.xml pytest \
+    "pytest stopped after ${GL_PYTEST_LIMIT_S:-600} s: the tests after the one running then are not counted";;
+  *) record_failure pytest_exit.xml pytest "pytest did not finish (exit $pytest_rc): some tests are not counted";;
+esac
+
 echo "[test] catkin_test_results"
 catkin_test_results "$results" | tail -3
-/usr/bin/python3 "$GL_ROOT/scripts/setup/summarise_tests.py" "$results" | tee "$GL_WS/test_summary.txt"
-summary_rc=${PIPESTATUS[0]}
-# A pytest that was killed or crashed wrote no results: the summary above cannot count what never ran.
-case $pytest_rc in
-  0|1|5) exit "$summary_rc";;
-  124|137) echo "[test] pytest stopped after ${GL_PYTEST_LIMIT_S:-600} s: its tests are missing from the count above"; exit 1;;
-  *) echo "[test] pytest did not finish (exit $pytest_rc): its tests are missing from the count above"; exit 1;;
-esac
+# The closing line comes last: every explanation (FAILED ..., missing results) is printed before it.
+"${summarise[@]}" "$results" --expect-from "$GL_ROOT" > "$GL_WS/test_summary.txt"
+summary_rc=$?
+cat "$GL_WS/test_summary.txt"
+exit $summary_rc

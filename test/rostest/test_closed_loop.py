@@ -8,7 +8,7 @@ import time
 import unittest
 
 import rospy
-import rostest
+from gesture_learning.ros import rostest_runner
 
 from gesture_learning.msg import ConfidenceTable, GestureClassification, Interaction, PrimitiveEvent
 
@@ -113,4 +113,4 @@ class ClosedLoop(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('test_closed_loop')
-    rostest.rosrun(PKG, 'closed_loop', ClosedLoop)
+    rostest_runner.rosrun(PKG, 'closed_loop', ClosedLoop)

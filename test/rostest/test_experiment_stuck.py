@@ -7,7 +7,7 @@ import time
 import unittest
 
 import rospy
-import rostest
+from gesture_learning.ros import rostest_runner
 from rosgraph_msgs.msg import Log
 
 PKG = 'gesture_learning'
@@ -42,4 +42,4 @@ class StuckDemonstrator(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('test_experiment_stuck')
-    rostest.rosrun(PKG, 'stuck_demonstrator', StuckDemonstrator)
+    rostest_runner.rosrun(PKG, 'stuck_demonstrator', StuckDemonstrator)
