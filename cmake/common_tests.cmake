@@ -12,3 +12,8 @@ add_rostest_gtest(test_zero_copy_wiring test/rostest/zero_copy_wiring.test test/
 add_dependencies(test_zero_copy_wiring ${${PROJECT_NAME}_EXPORTED_TARGETS} gesture_learning_nodelets)
 target_link_libraries(test_zero_copy_wiring ${catkin_LIBRARIES})
 add_rostest(test/rostest/zero_copy_wiring_detects_copies.test DEPENDENCIES test_zero_copy_wiring)
+
+# Every C++ file reader under a seeded mutation fuzzer (bounded: about 20 s; GL_FUZZ_SCALE scales it).
+gl_add_gtest(test_fuzz_readers test/cpp/test_fuzz_readers.cpp
+  gesture_learning_common gesture_learning_recognition gesture_learning_sim gesture_learning_vision)
+target_compile_definitions(test_fuzz_readers PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

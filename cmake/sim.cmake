@@ -9,7 +9,7 @@ add_library(gesture_learning_sim
   src/sim/world.cpp
   src/sim/config.cpp)
 target_compile_definitions(gesture_learning_sim PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(gesture_learning_sim kdl_parser orocos-kdl urdfdom_model ${BULLET_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_link_libraries(gesture_learning_sim gesture_learning_common kdl_parser orocos-kdl urdfdom_model ${BULLET_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
 add_executable(render_views src/tools/render_views.cpp)
 target_link_libraries(render_views gesture_learning_sim ${OpenCV_LIBRARIES} ${YAML_CPP_LIBRARIES})

@@ -1,6 +1,7 @@
 #include "gesture_learning/common/dataset.h"
 
 #include "gesture_learning/common/legacy_yaml.h"
+#include "gesture_learning/common/text_file.h"
 
 #include <opencv2/core/persistence.hpp>
 
@@ -18,11 +19,11 @@ namespace gesture_learning::common {
 namespace {
 
 std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DatasetError(path + ": cannot open (missing or unreadable)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  try {
+    return readTextFile(path);
+  } catch (const TextFileError& e) {
+    throw DatasetError(e.what());
+  }
 }
 
 std::vector<std::string> splitCsvLine(const std::string& line) {
@@ -40,10 +41,30 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
 
 }  // namespace
 
+void checkMatrixNode(const cv::FileNode& node, const std::string& where) {
+  if (!node.isMap()) throw DatasetError(where + " is not an opencv-matrix");
+  if (!node["rows"].isInt() || !node["cols"].isInt()) throw DatasetError(where + ": rows and cols must be integers");
+  const int rows = static_cast<int>(node["rows"]);
+  const int cols = static_cast<int>(node["cols"]);
+  if (rows <= 0 || cols <= 0)
+    throw DatasetError(where + " has rows=" + std::to_string(rows) + " cols=" + std::to_string(cols) +
+                       " (must be positive)");
+  const cv::FileNode data = node["data"];
+  if (!data.isSeq()) throw DatasetError(where + ": data is not a list");
+  // In 64 bits: rows * cols overflows int (65536 x 65536 is 0), and OpenCV allocates before it reads the data.
+  const long long declared = static_cast<long long>(rows) * cols;
+  if (static_cast<long long>(data.size()) != declared)
+    throw DatasetError(where + " declares " + std::to_string(rows) + "x" + std::to_string(cols) + " = " +
+                       std::to_string(declared) + " values but its data holds " + std::to_string(data.size()));
+}
+
 cv::Mat readMatrix(const std::string& path) {
   const std::string text = readText(path);
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw DatasetError(path + ": file is empty");
   if (text.rfind("%YAML", 0) != 0) throw DatasetError(path + ": not an OpenCV FileStorage YAML file (no %YAML header)");
+  // checked before FileStorage parses it by recursion (text_file.h)
+  const std::string nesting = nestingProblem(text);
+  if (!nesting.empty()) throw DatasetError(path + ": " + nesting);
   const std::string canonical = normaliseLegacyOpenCvYaml(text, path);
 
   cv::Mat mat;
@@ -53,15 +74,7 @@ cv::Mat readMatrix(const std::string& path) {
     const cv::FileNode node = fs["mat"];
     if (node.empty() || node.isNone()) throw DatasetError(path + ": no 'mat' node");
     if (!node.isMap()) throw DatasetError(path + ": 'mat' is not an opencv-matrix");
-    const int rows = static_cast<int>(node["rows"]);
-    const int cols = static_cast<int>(node["cols"]);
-    const cv::FileNode data = node["data"];
-    if (rows <= 0 || cols <= 0) throw DatasetError(path + ": 'mat' has rows=" + std::to_string(rows) +
-                                                   " cols=" + std::to_string(cols) + " (must be positive)");
-    if (!data.isSeq()) throw DatasetError(path + ": 'mat.data' is not a list");
-    if (static_cast<int>(data.size()) != rows * cols)
-      throw DatasetError(path + ": 'mat' declares " + std::to_string(rows) + "x" + std::to_string(cols) + " = " +
-                         std::to_string(rows * cols) + " values but 'data' holds " + std::to_string(data.size()));
+    checkMatrixNode(node, path + ": 'mat'");
     node >> mat;
   } catch (const cv::Exception& e) {
     throw DatasetError(path + ": FileStorage error: " + e.msg);
@@ -89,7 +102,8 @@ std::vector<std::string> Dataset::classNames() const {
 }
 
 Dataset readDataset(const std::string& folder) {
-  if (!fs::is_directory(folder)) throw DatasetError(folder + ": not a folder");
+  std::error_code ec;  // error-code overloads: a name too long or a symlink loop is a DatasetError, not an abort
+  if (!fs::is_directory(folder, ec)) throw DatasetError(folder + ": not a folder" + (ec ? " (" + ec.message() + ")" : ""));
   const std::string csvPath = (fs::path(folder) / "labels.csv").string();
   std::istringstream csv(readText(csvPath));
 
@@ -118,7 +132,8 @@ Dataset readDataset(const std::string& folder) {
       throw DatasetError(where + ": split must be 'train' or 'test', got '" + e.split + "'");
     if (!seen.insert(e.file).second) throw DatasetError(where + ": '" + e.file + "' is listed twice");
     const std::string matrixPath = (fs::path(folder) / e.file).string();
-    if (!fs::exists(matrixPath)) throw DatasetError(where + ": names missing file '" + e.file + "'");
+    if (!fs::exists(matrixPath, ec))
+      throw DatasetError(where + ": names missing file '" + e.file + "'" + (ec ? " (" + ec.message() + ")" : ""));
     ds.matrices.push_back(readMatrix(matrixPath));
     ds.entries.push_back(e);
   }

@@ -124,6 +124,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     pnh.param("urdf_file", urdf_file, urdf_file);
     pnh.param("primitives_file", primitives_file, primitives_file);
     try {
+      sim::validateSimConfig(c, "simulator parameters (" + pnh.getNamespace() + ")");
       model_ = std::make_unique<sim::RobotModel>(sim::RobotModel::fromFile(urdf_file));
       primitives_ = std::make_unique<sim::PrimitiveFile>(primitives_file);
       world_ = std::make_unique<sim::World>(c, *model_, primitives_->library());

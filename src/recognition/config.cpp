@@ -1,8 +1,11 @@
 #include "gesture_learning/recognition/config.h"
 
 #include "gesture_learning/recognition/model.h"
+#include "yaml_file.h"
 
 #include <yaml-cpp/yaml.h>
+
+#include <cmath>
 
 namespace gesture_learning::recognition {
 namespace {
@@ -21,7 +24,7 @@ void read(const YAML::Node& section, const std::string& key, const std::string& 
 
 void validateParams(const AffinityParams& p, const std::string& source) {
   const auto positive = [&](double v, const char* name, bool strict) {
-    if (!(strict ? v > 0 : v >= 0)) throw ModelError(source + ": affinity." + name + " must be " +
+    if (!std::isfinite(v) || !(strict ? v > 0 : v >= 0)) throw ModelError(source + ": affinity." + name + " must be " +
                                                      (strict ? "> 0" : ">= 0") + ", got " + std::to_string(v));
   };
   positive(p.position_weight, "position_weight", false);
@@ -39,13 +42,13 @@ void validateParams(const AffinityParams& p, const std::string& source) {
 RecognitionConfig loadRecognitionConfig(const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ModelError(path + ": cannot open (missing or unreadable)");
+    root = loadYamlFile(path);
   } catch (const YAML::Exception& e) {
     throw ModelError(path + ": not valid YAML: " + e.what());
   }
+  if (!root.IsMap() && !root.IsNull()) throw ModelError(path + ": the top level must be a mapping");
   RecognitionConfig c;
+  try {  // a section that is not a mapping makes yaml-cpp throw: named with the file
   const YAML::Node a = root["affinity"];
   const std::string where = path + ": affinity";
   read(a, "position_weight", where, c.affinity.position_weight);
@@ -59,6 +62,9 @@ RecognitionConfig loadRecognitionConfig(const std::string& path) {
   read(a, "threshold", where, c.affinity.threshold);
   read(root, "min_frames", path, c.min_frames);
   read(root["dtw"], "band_fraction", path + ": dtw", c.dtw_band_fraction);
+  } catch (const YAML::Exception& e) {
+    throw ModelError(path + ": " + e.what());
+  }
   validateParams(c.affinity, path);
   if (c.min_frames < 1) throw ModelError(path + ": min_frames must be >= 1");
   if (!(c.dtw_band_fraction > 0)) throw ModelError(path + ": dtw.band_fraction must be > 0");

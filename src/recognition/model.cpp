@@ -1,6 +1,7 @@
 #include "gesture_learning/recognition/model.h"
 
 #include "gesture_learning/recognition/sequences.h"
+#include "yaml_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -96,9 +97,7 @@ struct Reader {
 
 YAML::Node loadYaml(const std::string& path) {
   try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ModelError(path + ": cannot open (missing or unreadable)");
+    return loadYamlFile(path);
   } catch (const YAML::Exception& e) {
     throw ModelError(path + ": not valid YAML: " + e.what());
   }

@@ -1,5 +1,7 @@
 #include "gesture_learning/recognition/sequences.h"
 
+#include "gesture_learning/common/text_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -94,21 +96,44 @@ void writeSequenceFile(const std::string& path, const cv::Mat& encoded, const st
   out.release();
 }
 
+namespace {
+cv::Mat readSequenceNodes(const cv::FileStorage& in, const std::string& path, std::string* label);
+}
+
 cv::Mat readSequenceFile(const std::string& path, std::string* label) {
-  if (!fs::exists(path)) throw DatasetError(path + ": cannot open (missing)");
+  std::string text;
+  try {
+    text = common::readTextFile(path);
+  } catch (const common::TextFileError& e) {
+    throw DatasetError(e.what());
+  }
+  // checked before FileStorage parses it by recursion (text_file.h)
+  const std::string nesting = common::nestingProblem(text);
+  if (!nesting.empty()) throw DatasetError(path + ": " + nesting);
   cv::FileStorage in;
   try {
-    in.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
+    in.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   } catch (const cv::Exception& e) {
     throw DatasetError(path + ": FileStorage could not parse it: " + e.msg);
   }
   if (!in.isOpened()) throw DatasetError(path + ": not a FileStorage YAML file");
+  try {  // FileStorage throws cv::Exception for a node of the wrong kind: named with the file
+    return readSequenceNodes(in, path, label);
+  } catch (const cv::Exception& e) {
+    throw DatasetError(path + ": " + e.msg);
+  }
+}
+
+namespace {
+cv::Mat readSequenceNodes(const cv::FileStorage& in, const std::string& path, std::string* label) {
   const std::string format = in["format"].isString() ? in["format"].string() : "";
   if (format != "gesture_learning/sequence")
     throw DatasetError(path + ": field 'format': expected 'gesture_learning/sequence', got '" + format + "'");
   if (!in["version"].isInt() || static_cast<int>(in["version"]) != 1)
     throw DatasetError(path + ": field 'version': this reader knows version 1");
   if (label) *label = in["label"].isString() ? in["label"].string() : "";
+  if (in["mat"].empty()) throw DatasetError(path + ": field 'mat': missing or empty");
+  common::checkMatrixNode(in["mat"], path + ": field 'mat'");
   cv::Mat m;
   try {
     in["mat"] >> m;
@@ -123,6 +148,7 @@ cv::Mat readSequenceFile(const std::string& path, std::string* label) {
   if (!cv::checkRange(m)) throw DatasetError(path + ": field 'mat': holds NaN or infinite values");
   return m;
 }
+}  // namespace
 
 void writeAffinityDataset(const std::string& folder, const std::vector<LabelledSequence>& items,
                           const AffinityParams& params) {

@@ -1,7 +1,10 @@
 #include "gesture_learning/sim/config.h"
 
+#include "gesture_learning/common/text_file.h"
+
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -20,16 +23,19 @@ std::string packagePath(const std::string& relative) {
 }
 
 SimConfig loadSimConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("sim config " + path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return simConfigFromYaml(ss.str(), path);
+  try {
+    return simConfigFromYaml(common::readTextFile(path), path);
+  } catch (const common::TextFileError& e) {
+    throw std::runtime_error(std::string("sim config ") + e.what());
+  }
 }
 
 SimConfig simConfigFromYaml(const std::string& text, const std::string& src) {
   SimConfig c;
   YAML::Node n;
+  // checked before yaml-cpp parses it by recursion (text_file.h)
+  const std::string nesting = common::nestingProblem(text);
+  if (!nesting.empty()) throw std::runtime_error("sim config " + src + ": " + nesting);
   try {
     n = YAML::Load(text);
   } catch (const YAML::Exception& e) {
@@ -66,9 +72,39 @@ SimConfig simConfigFromYaml(const std::string& text, const std::string& src) {
   get("room_half_size", c.room_half_size);
   get("room_height", c.room_height);
   get("rest_posture", c.rest_posture);
-  if (c.image_width <= 0 || c.image_height <= 0 || c.physics_rate <= 0 || c.camera_rate <= 0 || c.distance <= 0.2)
-    throw std::runtime_error("sim config " + src + ": image size and rates must be positive, distance > 0.2 m");
+  validateSimConfig(c, "sim config " + src);
   return c;
+}
+
+void validateSimConfig(const SimConfig& c, const std::string& source) {
+  // Ranges checked before anything is sized or stepped by them: images up to 4096 px, rates up to 10 kHz.
+  auto require = [&](bool ok, const char* key, const char* range) {
+    if (!ok) throw std::runtime_error(source + ": key '" + key + "' must be " + range);
+  };
+  auto within = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  require(c.image_width >= 16 && c.image_width <= 4096, "image_width", "in [16, 4096] px");
+  require(c.image_height >= 16 && c.image_height <= 4096, "image_height", "in [16, 4096] px");
+  require(within(c.physics_rate, 1, 10000), "physics_rate", "in [1, 10000] Hz");
+  require(within(c.camera_rate, 0.1, 1000) && c.camera_rate <= c.physics_rate, "camera_rate",
+          "in [0.1, 1000] Hz and <= physics_rate");
+  require(within(c.distance, 0.2, 20) && c.distance > 0.2, "distance", "in (0.2, 20] m");
+  require(within(c.hfov_deg, 1, 179), "hfov_deg", "in [1, 179] deg");
+  require(within(c.vfov_deg, 1, 179), "vfov_deg", "in [1, 179] deg");
+  require(within(c.head_pitch, -1.6, 1.6), "head_pitch", "in [-1.6, 1.6] rad");
+  require(within(c.start_time, 0, 1e9), "start_time", "in [0, 1e9] s");
+  require(within(c.light_direction_jitter, 0, 3.2), "light_direction_jitter", "in [0, 3.2] rad");
+  require(within(c.light_intensity_jitter, 0, 1), "light_intensity_jitter", "in [0, 1]");
+  require(within(c.colour_jitter, 0, 1), "colour_jitter", "in [0, 1]");
+  require(within(c.pixel_noise, 0, 128), "pixel_noise", "in [0, 128] grey levels");
+  require(within(c.camera_jitter_rotation, 0, 0.5), "camera_jitter_rotation", "in [0, 0.5] rad");
+  require(within(c.camera_jitter_translation, 0, 0.5), "camera_jitter_translation", "in [0, 0.5] m");
+  require(within(c.ik_tolerance, 1e-6, 1), "ik_tolerance", "in [1e-6, 1] m");
+  require(within(c.tracking_tolerance, 1e-6, 1), "tracking_tolerance", "in [1e-6, 1] m");
+  require(within(c.room_half_size, 0.5, 100) && c.room_half_size > c.distance / 2, "room_half_size",
+          "in [0.5, 100] m and larger than half the distance");
+  require(within(c.room_height, 0.7, 100), "room_height", "in [0.7, 100] m");
+  for (const auto& [joint, angle] : c.rest_posture)
+    if (!within(angle, -6.3, 6.3)) throw std::runtime_error(source + ": rest_posture." + joint + " must be in [-6.3, 6.3] rad");
 }
 
 }  // namespace gesture_learning::sim

@@ -1,7 +1,10 @@
 #include "gesture_learning/sim/primitives.h"
 
+#include "gesture_learning/common/text_file.h"
+
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <stdexcept>
@@ -18,17 +21,18 @@ double Primitive::peakTime() const {
 }
 
 PrimitiveLibrary PrimitiveLibrary::fromFile(const std::string& path) {
-  YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("primitives file " + path + ": " + e.what());
+    return fromYaml(common::readTextFile(path), path);
+  } catch (const common::TextFileError& e) {
+    throw std::runtime_error(std::string("primitives file ") + e.what());
   }
-  return fromYaml(YAML::Dump(root), path);
 }
 
 PrimitiveLibrary PrimitiveLibrary::fromYaml(const std::string& text, const std::string& src) {
   YAML::Node root;
+  // checked before yaml-cpp parses it by recursion (text_file.h)
+  const std::string nesting = common::nestingProblem(text);
+  if (!nesting.empty()) throw std::runtime_error("primitives file " + src + ": " + nesting);
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
@@ -40,11 +44,11 @@ PrimitiveLibrary PrimitiveLibrary::fromYaml(const std::string& text, const std::
   if (!root.IsMap() || !root["primitives"] || !root["primitives"].IsMap())
     fail("top level", "needs a map 'primitives: {name: {...}}'");
   PrimitiveLibrary lib;
-  const double time_scale = root["time_scale"] ? root["time_scale"].as<double>() : 1.0;
-  if (!(time_scale > 0)) fail("time_scale", "must be positive");
-  if (root["perturbation"]) lib.perturbation_ = root["perturbation"].as<double>();
-  if (!(lib.perturbation_ >= 0 && lib.perturbation_ < 0.2)) fail("perturbation", "must be in [0, 0.2) m");
-  try {
+  try {  // every yaml-cpp conversion below: a wrong type is named with the file
+    const double time_scale = root["time_scale"] ? root["time_scale"].as<double>() : 1.0;
+    if (!(time_scale > 0 && time_scale <= 10)) fail("time_scale", "must be in (0, 10]");
+    if (root["perturbation"]) lib.perturbation_ = root["perturbation"].as<double>();
+    if (!(lib.perturbation_ >= 0 && lib.perturbation_ < 0.2)) fail("perturbation", "must be in [0, 0.2) m");
     for (const auto& kv : root["primitives"]) {
       Primitive p;
       p.name = kv.first.as<std::string>();
@@ -55,7 +59,8 @@ PrimitiveLibrary PrimitiveLibrary::fromYaml(const std::string& text, const std::
       if (p.role != "gesture" && p.role != "reaction") fail(where + ".role", "must be 'gesture' or 'reaction'");
       p.description = n["description"] ? n["description"].as<std::string>() : "";
       p.return_time = (n["return"] ? n["return"].as<double>() : 1.0) * time_scale;
-      if (!(p.return_time >= 0)) fail(where + ".return", "must be >= 0 s");
+      if (!(p.return_time >= 0 && p.return_time <= kMaxPrimitiveSeconds))
+        fail(where + ".return", "must be in [0, " + std::to_string(static_cast<int>(kMaxPrimitiveSeconds)) + "] s");
       if (!n["tracks"] || !n["tracks"].IsSequence()) fail(where + ".tracks", "needs a list of tracks");
       for (std::size_t ti = 0; ti < n["tracks"].size(); ++ti) {
         const YAML::Node& tn = n["tracks"][ti];
@@ -78,11 +83,18 @@ PrimitiveLibrary PrimitiveLibrary::fromYaml(const std::string& text, const std::
           if (!wn["t"]) fail(ww, "needs t (s)");
           w.t = wn["t"].as<double>() * time_scale;
           if (!(w.t > last_t)) fail(ww + ".t", "times must increase and be > 0");
+          // a robot busy for ever is a typo, not a gesture: the thesis' longest primitive takes 4 s
+          if (!(w.t <= kMaxPrimitiveSeconds))
+            fail(ww + ".t", "must be <= " + std::to_string(static_cast<int>(kMaxPrimitiveSeconds)) + " s");
           last_t = w.t;
           const char* key = tr.isBase() ? "pose" : "xyz";
           if (!wn[key] || !wn[key].IsSequence() || wn[key].size() != 3)
             fail(ww + "." + key, tr.isBase() ? "needs [x, y, yaw] (m, m, rad)" : "needs [x, y, z] (m)");
-          for (int c = 0; c < 3; ++c) w.value[c] = wn[key][c].as<double>();
+          for (int c = 0; c < 3; ++c) {
+            w.value[c] = wn[key][c].as<double>();
+            if (!std::isfinite(w.value[c]) || std::abs(w.value[c]) > 10)
+              fail(ww + "." + key, "values must be finite and within 10 (m or rad)");
+          }
           tr.waypoints.push_back(w);
         }
         p.tracks.push_back(tr);

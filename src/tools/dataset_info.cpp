@@ -4,10 +4,18 @@
 
 #include <iostream>
 #include <map>
+#include <string>
 
 int main(int argc, char** argv) {
+  const std::string usage = "usage: dataset_info DATASET_FOLDER\n"
+                            "Reads labels.csv and every matrix it names; prints the counts per class and size.\n"
+                            "Exits 1 naming the file and line when anything in the folder is malformed.\n";
+  if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::cout << usage;
+    return 0;
+  }
   if (argc != 2) {
-    std::cerr << "usage: dataset_info DATASET_FOLDER\n";
+    std::cerr << usage;
     return 2;
   }
   try {
@@ -21,7 +29,7 @@ int main(int argc, char** argv) {
     std::cout << ds.folder << ": " << ds.entries.size() << " matrices, " << perClass.size() << " classes\n";
     for (const auto& [label, n] : perClass) std::cout << "  class " << label << ": " << n << "\n";
     for (const auto& [size, n] : perSize) std::cout << "  size " << size << ": " << n << "\n";
-  } catch (const gesture_learning::common::DatasetError& e) {
+  } catch (const std::exception& e) {  // DatasetError names the file; anything else is still a clean exit
     std::cerr << "dataset_info: " << e.what() << "\n";
     return 1;
   }

@@ -1,5 +1,7 @@
 #include "gesture_learning/vision/options.h"
 
+#include "gesture_learning/common/text_file.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <sstream>
@@ -44,7 +46,11 @@ void validate(const PerceptionOptions& o) {
 PerceptionOptions loadOptionsFile(const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    const std::string text = common::readTextFile(path);
+    // checked before yaml-cpp parses it by recursion (text_file.h)
+    const std::string nesting = common::nestingProblem(text);
+    if (!nesting.empty()) throw std::runtime_error(nesting);
+    root = YAML::Load(text);
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot read perception options (" + e.what() + ")");
   }
@@ -65,7 +71,11 @@ PerceptionOptions loadOptionsFile(const std::string& path) {
       throw std::runtime_error(path + ": field '" + key + "' has a bad value (" + e.what() + ")");
     }
   });
-  validate(o);
+  try {
+    validate(o);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
   return o;
 }
 

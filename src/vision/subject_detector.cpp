@@ -1,5 +1,7 @@
 #include "gesture_learning/vision/subject_detector.h"
 
+#include "gesture_learning/common/text_file.h"
+
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ml.hpp>
 
@@ -215,6 +217,21 @@ HogSvmModel readModel(const cv::FileNode& n, const std::string& part, const std:
   need("threshold") >> m.threshold;
   if (!n["score_scale"].empty()) n["score_scale"] >> m.score_scale;
   need("detector") >> m.detector;
+  // the HOG layout, checked before OpenCV sizes anything by it (its own checks are assertions)
+  const auto inRange = [](const cv::Size& v, int lo, int hi) {
+    return v.width >= lo && v.height >= lo && v.width <= hi && v.height <= hi;
+  };
+  if (!inRange(m.window, 8, 512) || !inRange(m.block, 2, 512) || !inRange(m.cell, 1, 512) ||
+      !inRange(m.block_stride, 1, 512) || m.block.width > m.window.width || m.block.height > m.window.height ||
+      m.block.width % m.cell.width || m.block.height % m.cell.height ||
+      (m.window.width - m.block.width) % m.block_stride.width ||
+      (m.window.height - m.block.height) % m.block_stride.height || m.bins < 1 || m.bins > 64)
+    throw std::runtime_error(path + ": " + part + ": window, block, block_stride, cell or bins is not a HOG layout "
+                             "(window 8..512 px, block within it and a multiple of cell, stride dividing the rest)");
+  if (!std::isfinite(m.threshold) || !std::isfinite(m.score_scale))
+    throw std::runtime_error(path + ": " + part + "/threshold and score_scale must be finite");
+  for (float v : m.detector)
+    if (!std::isfinite(v)) throw std::runtime_error(path + ": " + part + "/detector holds NaN or infinite values");
   const std::size_t expected = m.descriptor().getDescriptorSize() + 1;
   if (m.detector.size() != expected)
     throw std::runtime_error(path + ": " + part + "/detector has " + std::to_string(m.detector.size()) +
@@ -240,13 +257,32 @@ void HogSvmDetectorFile::save(const std::string& path) const {
 }
 
 HogSvmDetectorFile HogSvmDetectorFile::load(const std::string& path) {
+  std::string text;
+  try {
+    text = common::readTextFile(path);
+  } catch (const common::TextFileError& e) {
+    throw std::runtime_error(std::string(e.what()) + " (detector file)");
+  }
+  // FileStorage parses YAML and XML by recursion: only YAML (what train_subject_detector writes) is read, checked
+  // for nesting first (text_file.h).
+  if (text.rfind("%YAML", 0) != 0) throw std::runtime_error(path + ": not a detector file (no %YAML header)");
+  const std::string nesting = common::nestingProblem(text);
+  if (!nesting.empty()) throw std::runtime_error(path + ": not a detector file (" + nesting + ")");
   cv::FileStorage fs;
   try {
-    fs.open(path, cv::FileStorage::READ);
+    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   } catch (const cv::Exception& e) {
     throw std::runtime_error(path + ": not a detector file (" + e.what() + ")");
   }
   if (!fs.isOpened()) throw std::runtime_error(path + ": cannot open detector file");
+  try {  // FileStorage throws cv::Exception for a field of the wrong kind: named with the file
+    return readDetectorFile(fs, path);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": not a detector file (" + e.msg + ")");
+  }
+}
+
+HogSvmDetectorFile HogSvmDetectorFile::readDetectorFile(const cv::FileStorage& fs, const std::string& path) {
   std::string format;
   fs["format"] >> format;
   if (format.rfind("gesture_learning/hog_svm_subject_detector", 0) != 0)
@@ -257,6 +293,10 @@ HogSvmDetectorFile HogSvmDetectorFile::load(const std::string& path) {
   if (!fs["torso_width_ratio"].empty()) fs["torso_width_ratio"] >> f.torso_width_ratio;
   if (!fs["torso_height_ratio"].empty()) fs["torso_height_ratio"] >> f.torso_height_ratio;
   if (!fs["torso_offset_ratio"].empty()) fs["torso_offset_ratio"] >> f.torso_offset_ratio;
+  if (!(f.torso_width_ratio >= 0 && f.torso_width_ratio <= 10 && f.torso_height_ratio >= 0 &&
+        f.torso_height_ratio <= 10 && std::isfinite(f.torso_offset_ratio)))
+    throw std::runtime_error(path + ": torso_width_ratio and torso_height_ratio must be in [0, 10], "
+                             "torso_offset_ratio finite");
   f.head = readModel(fs["head"], "head", path);
   if (f.head.empty()) throw std::runtime_error(path + ": field 'head' is missing");
   f.torso = readModel(fs["torso"], "torso", path);

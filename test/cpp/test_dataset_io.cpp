@@ -117,6 +117,18 @@ TEST_F(DatasetIo, RejectsBrokenMatrixFilesWithMessagesNamingFileAndProblem) {
       {"nan.yaml", "%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 1\n   cols: 2\n   dt: f\n   data: [ 1., .Nan ]\n",
        "NaN"},
       {"garbage.yaml", "%YAML:1.0\n---\nmat: [ [ }\n", ""},
+      {"zero_rows.yaml", "%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 0\n   cols: 2\n   dt: f\n   data: [ ]\n",
+       "must be positive"},
+      {"negative_cols.yaml", "%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 1\n   cols: -2\n   dt: f\n   data: [ 1. ]\n",
+       "must be positive"},
+      {"data_scalar.yaml", "%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 1\n   cols: 1\n   dt: f\n   data: 1.\n",
+       "'data' is not"},
+      {"scalar_mat.yaml", "%YAML:1.0\n---\nmat: 3\n", "not an opencv-matrix"},
+      // rows * cols is 2^32: as int it was 0, which an empty data list matched, and OpenCV asked for 16 GiB
+      {"overflow.yaml", "%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 65536\n   cols: 65536\n   dt: d\n   data: []\n",
+       "= 4294967296 values"},
+      {"overflow_odd.yaml", "%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 65536\n   cols: 65537\n   dt: d\n   data: []\n",
+       "= 4295032832 values"},
   };
   for (const auto& c : cases) {
     const std::string path = write(c.name, c.text);
@@ -126,6 +138,30 @@ TEST_F(DatasetIo, RejectsBrokenMatrixFilesWithMessagesNamingFileAndProblem) {
     EXPECT_NE(msg.find(c.expected), std::string::npos) << c.name << ": " << msg;
   }
   EXPECT_NE(errorOf((dir_ / "absent.yaml").string()).find("cannot open"), std::string::npos);
+}
+
+TEST_F(DatasetIo, DeeplyNestedFilesAreRefusedNotParsed) {
+  // 40 000 nested lists overflowed FileStorage's recursive parser (SIGSEGV) in every reader
+  const std::string path = write("deep.yaml", "%YAML:1.0\n---\nmat: " + std::string(40000, '[') +
+                                                  std::string(40000, ']') + "\n");
+  EXPECT_NE(errorOf(path).find("nested deeper than"), std::string::npos) << errorOf(path);
+}
+
+TEST_F(DatasetIo, SymlinkLoopsAndOverlongNamesInLabelsAreNamed) {
+  fs::create_symlink(dir_ / "loop.yaml", dir_ / "loop.yaml");  // a link to itself: ELOOP, which aborted dataset_info
+  const std::pair<std::string, const char*> cases[] = {
+      {"file,label\nloop.yaml,1\n", "loop.yaml"},
+      {"file,label\n" + std::string(5000, 'x') + ".yaml,1\n", "line 2"},
+  };
+  for (const auto& [csv, expected] : cases) {
+    write("labels.csv", csv);
+    try {
+      readDataset(dir_.string());
+      ADD_FAILURE() << "accepted";
+    } catch (const DatasetError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(DatasetIo, RejectsBrokenLabelFiles) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/persistence.hpp>
 
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,10 @@ class DatasetError : public std::runtime_error {
 // Reads node `mat` of one matrix file. Throws DatasetError when the file is missing, empty, not a FileStorage
 // YAML file, has no `mat` matrix, has data that do not match rows x cols, or holds non-finite values.
 cv::Mat readMatrix(const std::string& path);
+
+// Throws DatasetError (message starting with `where`) unless `node` is an opencv-matrix whose positive integer
+// rows and cols match the length of its data list: checked before OpenCV allocates rows x cols.
+void checkMatrixNode(const cv::FileNode& node, const std::string& where);
 
 // Writes `mat` (single channel) as node `mat`, in the format OpenCV 4 reads and writes.
 void writeMatrix(const std::string& path, const cv::Mat& mat);

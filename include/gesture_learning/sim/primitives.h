@@ -24,6 +24,10 @@ struct Track {
   bool isBase() const { return effector == "base"; }
 };
 
+// The longest a primitive's waypoint time or return may be (s, after time_scale): shipped primitives last at
+// most 4 s; a file that says 1e9 would keep the robot busy for ever.
+constexpr double kMaxPrimitiveSeconds = 60.0;
+
 struct Primitive {
   std::string name;
   std::string role;               // "gesture" or "reaction"

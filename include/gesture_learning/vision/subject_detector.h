@@ -92,6 +92,9 @@ struct HogSvmDetectorFile {
   double torso_width_ratio = 0, torso_height_ratio = 0, torso_offset_ratio = -1e9;
   void save(const std::string& path) const;
   static HogSvmDetectorFile load(const std::string& path);  // throws std::runtime_error naming file and field
+
+ private:
+  static HogSvmDetectorFile readDetectorFile(const cv::FileStorage& fs, const std::string& path);
 };
 
 // One training image with its ground-truth boxes (labels only: never used at run time).
