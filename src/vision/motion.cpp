@@ -48,14 +48,17 @@ const cv::Mat& MotionExtractor::stabilise(const cv::Mat& input, double rate) {
   // the last frame are masked out, so a large limb close to the camera does not drag the estimate along.
   // cv::phaseCorrelate is cheaper but biased by up to 0.3 px for shifts under a pixel, and videostab is not in
   // Debian's OpenCV build.
-  if (input.channels() == 3)
+  // grey_ is written only by cvtColor; a grey input is used in place, never stored as grey_ (a later cvtColor
+  // into grey_ would then write into the caller's image).
+  cv::Mat grey = input;
+  if (input.channels() == 3) {
     cv::cvtColor(input, grey_, cv::COLOR_BGR2GRAY);  // channel order irrelevant for a shift
-  else
-    grey_ = input;
-  const cv::Size reduced(std::max(16, static_cast<int>(grey_.cols * options_.stabilise_scale)),
-                         std::max(16, static_cast<int>(grey_.rows * options_.stabilise_scale)));
-  const double up = static_cast<double>(grey_.cols) / reduced.width;
-  cv::resize(grey_, small_, reduced, 0, 0, cv::INTER_AREA);
+    grey = grey_;
+  }
+  const cv::Size reduced(std::max(16, static_cast<int>(grey.cols * options_.stabilise_scale)),
+                         std::max(16, static_cast<int>(grey.rows * options_.stabilise_scale)));
+  const double up = static_cast<double>(grey.cols) / reduced.width;
+  cv::resize(grey, small_, reduced, 0, 0, cv::INTER_AREA);
   small_.convertTo(small_, CV_32F);
   if (reference_.empty() || reference_.size() != small_.size()) {
     reference_ = small_.clone();

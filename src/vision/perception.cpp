@@ -142,6 +142,8 @@ void Perception::reset() {
   motion_segmenter_.reset();
   graph_.clearReference();
   was_moving_ = false;
+  stream_size_ = cv::Size();
+  stream_channels_ = 0;
 }
 
 void Perception::addPrimitiveEvent(const std::string& robot, const std::string& primitive, bool started,
@@ -178,20 +180,34 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
   // Working image: colour without alpha, at the working width. Both steps only run for unusual inputs.
   cv::Mat img = input;
   if (img.channels() == 4) cv::cvtColor(img, img, rgb ? cv::COLOR_RGBA2RGB : cv::COLOR_BGRA2BGR);
+  // One stream, one format: the background model and the detector keep state per pixel and channel. A frame with
+  // another channel count than the stream's first is converted to it (a mono8 frame in an rgb8 stream killed the
+  // manager); a new image size starts the pipeline afresh, as a new camera would.
+  if (stream_size_ != img.size()) {
+    if (!stream_size_.empty()) reset();
+    stream_size_ = img.size();
+    stream_channels_ = img.channels();
+  } else if (img.channels() != stream_channels_) {
+    cv::cvtColor(img, img, stream_channels_ == 1 ? (rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY)
+                                                 : (rgb ? cv::COLOR_GRAY2RGB : cv::COLOR_GRAY2BGR));
+  }
   if (options_.working_width > 0 && img.cols != options_.working_width) {
     r.scale = static_cast<double>(options_.working_width) / img.cols;
     cv::resize(img, img, cv::Size(), r.scale, r.scale, r.scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
   }
   r.image = img;
   r.rgb = rgb;
-  if (img.channels() == 3)
-    cv::cvtColor(img, grey_, rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
-  else
-    grey_ = img;
+  // grey_buffer_ is only ever written by cvtColor; a grey input is used in place. (the member grey_ used to be both: after a
+  // mono frame it viewed that message's buffer, and the next colour frame's cvtColor wrote into freed memory.)
+  cv::Mat grey = img;
+  if (img.channels() == 3) {
+    cv::cvtColor(img, grey_buffer_, rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+    grey = grey_buffer_;
+  }
   auto t = Clock::now();
   r.times.convert = msSince(t0);
 
-  r.subject = detector_->detect(grey_);
+  r.subject = detector_->detect(grey);
   r.times.detect = msSince(t);
   t = Clock::now();
 
@@ -200,7 +216,7 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
   const cv::Rect body = options_.motion.stabilise_max_shift > 0
                             ? bodyRegion(r.subject, img.size(), options_.motion.stabilise_body_margin)
                             : cv::Rect();
-  const cv::Mat& fg = motion_.apply(options_.motion.colour ? img : grey_, stamp, own_motion, body);
+  const cv::Mat& fg = motion_.apply(options_.motion.colour ? img : grey, stamp, own_motion, body);
   const cv::Rect region = motionRegion(r.subject, fg.size());
   bool region_moved = false;  // anything moved in the subject region before the jitter test (the limbs' cue)
   if (region.area() > 0) {
@@ -214,7 +230,7 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
     else
       fg(region).copyTo(energy_mask_);
     region_moved = cv::countNonZero(energy_mask_) > 0;
-    motion_.dropJitter(options_.motion.colour ? img : grey_, region, energy_mask_);
+    motion_.dropJitter(options_.motion.colour ? img : grey, region, energy_mask_);
     r.motion_energy = cv::countNonZero(energy_mask_) / static_cast<double>(region.area());
   }
   r.times.motion = msSince(t);
@@ -239,7 +255,7 @@ PerceptionResult Perception::process(const cv::Mat& input, bool rgb, double stam
   }
 
   const bool any_motion = region_moved;
-  r.limbs = limbs_.extract(fg, r.subject, grey_, any_motion && !motion_.warmingUp() ? &motion_.backgroundGrey() : nullptr);
+  r.limbs = limbs_.extract(fg, r.subject, grey, any_motion && !motion_.warmingUp() ? &motion_.backgroundGrey() : nullptr);
   r.times.limbs = msSince(t);
   t = Clock::now();
   r.graph = graph_.build(r.subject, r.limbs, stamp, seq, r.motion_energy);

@@ -412,3 +412,28 @@ TEST(Pipeline, RejectsOrConvertsUnusualImages) {
   EXPECT_TRUE(p.perception->process(bgra, false, 0.3, 5).ok);
   EXPECT_EQ(drawDebug(r).type(), CV_8UC3);
 }
+
+TEST(Pipeline, MixedEncodingsInOneStreamNeverWriteIntoAnInputImage) {
+  // A mono8 frame in an rgb8 stream killed the nodelet manager: the grey working image was a view of that
+  // message's buffer, and the next colour frame's conversion wrote into it after it had been freed. Here the
+  // inputs stay alive and are compared afterwards: any write into one of them is caught without a crash.
+  TruthPipeline p;
+  SyntheticScene scene(SceneOptions{{320, 240}, 1, 1.0});
+  std::vector<cv::Mat> inputs, copies;
+  for (int i = 0; i < 12; ++i) {
+    FigureTruth t;
+    cv::Mat frame = scene.render(restPose(160, 140, 30 + 5 * (i % 4)), 1, &t);
+    if (i % 3 == 1) cv::cvtColor(frame, frame, cv::COLOR_BGR2GRAY);  // every third frame mono
+    if (i % 5 == 4) cv::cvtColor(frame, frame, frame.channels() == 1 ? cv::COLOR_GRAY2BGRA : cv::COLOR_BGR2BGRA);
+    inputs.push_back(frame);
+    copies.push_back(frame.clone());
+    const PerceptionResult r = p.perception->process(frame, i % 2 == 0, 0.1 * i, static_cast<std::uint32_t>(i));
+    EXPECT_TRUE(r.ok) << "frame " << i << ": " << r.error;
+  }
+  for (std::size_t i = 0; i < inputs.size(); ++i)
+    EXPECT_EQ(cv::norm(inputs[i], copies[i], cv::NORM_INF), 0.0) << "input " << i << " was written to";
+  // a new size is a new camera: it starts afresh instead of feeding the old background model
+  FigureTruth t;
+  SyntheticScene other(SceneOptions{{160, 120}, 1, 0.5});
+  EXPECT_TRUE(p.perception->process(other.render(restPose(80, 70, 15), 1, &t), false, 2.0, 20).ok);
+}

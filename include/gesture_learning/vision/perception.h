@@ -87,7 +87,9 @@ class Perception {
   FeedbackLightDetector light_;
   bool oracle_ = false, was_moving_ = false;
   std::deque<std::pair<double, double>> own_motion_;  // [start, end] of the observer's own primitives, end = inf while open
-  cv::Mat grey_, energy_mask_;
+  cv::Mat grey_buffer_, energy_mask_;     // owned: never a view of an input image
+  cv::Size stream_size_;                  // of the stream's first frame (empty until then, and after reset())
+  int stream_channels_ = 0;
 };
 
 // The subject region whose moving fraction is the motion energy (whole image when nobody is found).
