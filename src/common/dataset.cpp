@@ -76,8 +76,10 @@ cv::Mat readMatrix(const std::string& path) {
     if (!node.isMap()) throw DatasetError(path + ": 'mat' is not an opencv-matrix");
     checkMatrixNode(node, path + ": 'mat'");
     node >> mat;
-  } catch (const cv::Exception& e) {
-    throw DatasetError(path + ": FileStorage error: " + e.msg);
+  } catch (const DatasetError&) {
+    throw;
+  } catch (const std::exception& e) {  // cv::Exception, and std::length_error for some malformed tags
+    throw DatasetError(path + ": FileStorage error: " + e.what());
   }
   if (mat.empty()) throw DatasetError(path + ": 'mat' is empty");
   cv::Mat asDouble;

@@ -113,8 +113,8 @@ cv::Mat readSequenceFile(const std::string& path, std::string* label) {
   cv::FileStorage in;
   try {
     in.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-  } catch (const cv::Exception& e) {
-    throw DatasetError(path + ": FileStorage could not parse it: " + e.msg);
+  } catch (const std::exception& e) {  // cv::Exception, and std::length_error for some malformed tags
+    throw DatasetError(path + ": FileStorage could not parse it: " + e.what());
   }
   if (!in.isOpened()) throw DatasetError(path + ": not a FileStorage YAML file");
   try {  // FileStorage throws cv::Exception for a node of the wrong kind: named with the file

@@ -271,7 +271,7 @@ HogSvmDetectorFile HogSvmDetectorFile::load(const std::string& path) {
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception, and std::length_error for some malformed tags
     throw std::runtime_error(path + ": not a detector file (" + e.what() + ")");
   }
   if (!fs.isOpened()) throw std::runtime_error(path + ": cannot open detector file");

@@ -127,6 +127,8 @@ TEST_F(DatasetIo, RejectsBrokenMatrixFilesWithMessagesNamingFileAndProblem) {
       // rows * cols is 2^32: as int it was 0, which an empty data list matched, and OpenCV asked for 16 GiB
       {"overflow.yaml", "%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 65536\n   cols: 65536\n   dt: d\n   data: []\n",
        "= 4294967296 values"},
+      // found by test_fuzz_readers: OpenCV's parser throws std::length_error (not cv::Exception) on this tag
+      {"quote_in_tag.yaml", "%YAML:1.0\n---\nmat: !!opencv-\"atrix\n   rows: 10\n   : 10\n   ", "FileStorage"},
       {"overflow_odd.yaml", "%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 65536\n   cols: 65537\n   dt: d\n   data: []\n",
        "= 4295032832 values"},
   };
