@@ -283,6 +283,9 @@ Eigen::VectorXd Classifier::outputs(const Eigen::VectorXd& x) const {
 
 Eigen::VectorXd Classifier::probabilities(const Eigen::VectorXd& x) const {
   const Eigen::VectorXd o = temperature * outputs(x);
+  // Finite weights can still overflow (output_scale 1e308): inf - inf in the softmax gave NaN probabilities that
+  // were published as a classification.
+  requireFinite(o, source + ": classifier outputs times the temperature (output_scale or temperature too large)");
   const Eigen::VectorXd e = (o.array() - o.maxCoeff()).exp();
   return e / e.sum();
 }

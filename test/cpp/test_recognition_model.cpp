@@ -229,6 +229,40 @@ TEST_F(ModelFiles, BadModelFilesAreClearErrors) {
                    {"c.yaml", "layers[0].alpha", "not finite"});
   expectModelError([&] { rec::loadClassifier(write("c.yaml", edit(kClassifier, "temperature: 3.0", "temperature: 0"))); },
                    {"probabilities.temperature"});
+
+  // bad-input paths no test reached before
+  expectModelError([&] { rec::loadDetectorBank(write("d.yaml", "- 1\n- 2\n")); }, {"d.yaml", "mapping"});
+  expectModelError([&] { rec::loadClassifier(write("c.yaml", "just text\n")); }, {"c.yaml", "mapping"});
+  expectModelError([&] { rec::loadDetectorBank(write("d.yaml", edit(kDetectors, "substrate_size: 2", "substrate_size: 0"))); },
+                   {"d.yaml", "substrate_size"});
+  expectModelError(
+      [&] { rec::loadDetectorBank(write("d.yaml", edit(kDetectors, "substrate_size: 2", "substrate_size: 2000"))); },
+      {"d.yaml", "substrate_size"});
+  expectModelError([&] {
+    const std::string text = kDetectors;
+    rec::loadDetectorBank(write("d.yaml", text.substr(0, text.find("detectors:")) + "detectors: []\n"));
+  }, {"d.yaml", "detectors"});
+  expectModelError([&] { rec::loadDetectorBank(write("d.yaml", edit(kDetectors, "activation: tanh", "activation: relu"))); },
+                   {"d.yaml", "activation"});
+  expectModelError([&] { rec::loadDetectorBank(write("d.yaml", edit(kDetectors, "inter_area", "cubic"))); },
+                   {"d.yaml", "preprocessing.resize"});
+  expectModelError([&] { rec::loadClassifier(write("c.yaml", edit(kClassifier, "method: softmax", "method: argmax"))); },
+                   {"c.yaml", "probabilities.method"});
+  expectModelError([&] { rec::loadClassifier(write("c.yaml", edit(kClassifier, "activation: sigmoid_sym", "activation: relu"))); },
+                   {"c.yaml", "layers[0].activation"});
+}
+
+TEST_F(ModelFiles, OverflowingOutputsAreAnErrorNotNaNProbabilities) {
+  // Finite but huge: output_scale 1e308 made inf - inf in the softmax, and NaN probabilities were published.
+  const rec::Classifier c = rec::loadClassifier(
+      write("c.yaml", edit(edit(kClassifier, "[1.5, 0.2]", "[1e308, 1e308]"), "[0.8, -0.1]", "[1e308, 1e308]")));
+  try {
+    const Eigen::VectorXd p = c.probabilities(Eigen::Vector3d(0.3, -0.2, 0.9));
+    ADD_FAILURE() << "probabilities " << p.transpose();
+  } catch (const rec::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("c.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(ModelFiles, MismatchedBankAndClassifierAreRefused) {
