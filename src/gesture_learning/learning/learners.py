@@ -84,18 +84,53 @@ class Learner:
         return d
 
     def load_state_dict(self, d):
+        """Loads a state_dict (from a file: anything may be in it). Every field is checked before it is used, so a
+        state that does not fit raises ValueError naming the field, never another exception (the learner node
+        reports that and starts afresh instead of dying at every start). On ValueError this learner may be half
+        loaded: callers load into a fresh learner and keep it only on success (LearnerSession.resume)."""
+        if not isinstance(d, dict):
+            raise ValueError(f'the learner state is a {type(d).__name__}, not a mapping')
         for key, want in (('kind', self.kind), ('n_gestures', self.K), ('n_reactions', self.R), ('batch', self.B)):
             if d.get(key) != want:
                 raise ValueError(f'state field "{key}" is {d.get(key)!r}, this learner has {want!r}')
-        for name in self._arrays:
-            a = getattr(self, name)
-            e = d[name]
-            arr = np.asarray(e['data'], dtype=e['dtype']).reshape(e['shape'])
-            if arr.shape != a.shape:
-                raise ValueError(f'state array "{name}" has shape {arr.shape}, expected {a.shape}')
+        arrays = {name: self._load_array(name, d.get(name)) for name in self._arrays}
+        updates = d.get('updates')
+        if not isinstance(updates, int) or isinstance(updates, bool) or updates < 0:
+            raise ValueError(f'state field "updates" is {updates!r}, not an integer >= 0')
+        try:
+            _set_rng_state(self.rng, d.get('rng'))
+        except (TypeError, ValueError, KeyError, OverflowError) as e:   # what numpy's setter raises for junk
+            raise ValueError(f'state field "rng" is not a {type(self.rng.bit_generator).__name__} state '
+                             f'({type(e).__name__}: {e})') from None
+        for name, arr in arrays.items():
             setattr(self, name, arr)
-        self.updates = int(d['updates'])
-        _set_rng_state(self.rng, d['rng'])
+        self.updates = updates
+
+    def _load_array(self, name, e):
+        """One saved array, checked against this learner's own: same dtype and shape, finite, in range."""
+        a = getattr(self, name)
+        if not isinstance(e, dict) or not isinstance(e.get('data'), list) or not isinstance(e.get('shape'), list):
+            raise ValueError(f'state array "{name}" is not a mapping with "dtype", "shape" and "data" lists')
+        if e.get('dtype') != str(a.dtype):
+            raise ValueError(f'state array "{name}" has dtype {e.get("dtype")!r}, expected {str(a.dtype)!r}')
+        if e['shape'] != list(a.shape):
+            raise ValueError(f'state array "{name}" has shape {e["shape"]}, expected {list(a.shape)}')
+        data = e['data']
+        kinds = (bool,) if a.dtype == bool else (int,) if a.dtype.kind == 'i' else (int, float)
+        if len(data) != a.size or not all(isinstance(v, kinds) and (a.dtype == bool or not isinstance(v, bool))
+                                          for v in data):
+            raise ValueError(f'state array "{name}" must hold {a.size} values of type {str(a.dtype)}')
+        try:
+            arr = np.asarray(data, dtype=a.dtype).reshape(a.shape)
+        except OverflowError:
+            raise ValueError(f'state array "{name}" holds a value out of the range of {str(a.dtype)}') from None
+        if arr.dtype.kind == 'f' and not np.all(np.isfinite(arr)):
+            raise ValueError(f'state array "{name}" holds NaN or infinite values')
+        self._check_array(name, arr)
+        return arr
+
+    def _check_array(self, name, arr):
+        """Learner-specific ranges of a loaded array (ValueError when out of range); the base has none."""
 
 
 class ConfidenceTable(Learner):
@@ -153,6 +188,10 @@ class Thompson(Learner):
     def params(self):
         return {'prior_alpha': self.a0, 'prior_beta': self.b0, 'discount': self.discount}
 
+    def _check_array(self, name, arr):
+        if (arr < 0).any():   # counts of greens and reds: a negative one makes the Beta sample fail
+            raise ValueError(f'state array "{name}" holds negative counts')
+
     def choose(self, rows, probs=None):
         s, f = self.successes[self._b, rows], self.failures[self._b, rows]
         return np.argmax(self.rng.beta(self.a0 + s, self.b0 + f), axis=1)
@@ -190,6 +229,10 @@ class Elimination(Learner):
 
     def params(self):
         return {'bijection': self.bijection}
+
+    def _check_array(self, name, arr):
+        if name == 'confirmed' and ((arr < -1) | (arr >= self.R)).any():   # -1 = none yet, else a reaction index
+            raise ValueError(f'state array "confirmed" holds a reaction index outside -1..{self.R - 1}')
 
     def _taken_elsewhere(self):
         """(B, K, R): reaction r is confirmed for some row other than k."""

@@ -85,6 +85,7 @@ class LearnerSession:
         self.pending = None   # (row, reaction, probs) of the reaction awaiting its light
         self.last_feedback = None
         self.messages = []    # what happened on load, for the node to log
+        self.problems = []    # those of them that are errors (a state file set aside or left alone)
 
     def _fresh(self):
         return make_learner(self.kind, len(self.gestures), len(self.reactions), batch=1, seed=self.seed,
@@ -101,6 +102,7 @@ class LearnerSession:
         payload, problem = self.store.load()
         if problem:
             self.messages.append(problem)
+            self.problems.append(problem)
             return False
         if payload is None:
             self.messages.append(f'no saved state at {self.store.path}; starting afresh')
@@ -109,17 +111,31 @@ class LearnerSession:
         if payload.get('gestures') != self.gestures or payload.get('reactions') != self.reactions:
             why = 'it was saved for other gestures or reactions'
         else:
+            # The checksum only says the file is as it was written, not that a writer (an older version, a user's
+            # script) wrote a learner state: every field is checked here or in load_state_dict (ValueError).
+            learner = self._fresh()
+            saved = payload.get('learner')
             try:
-                learner = self._fresh()
-                if payload['learner'].get('params') != learner.params():
-                    raise ValueError(f'its learner parameters {payload["learner"].get("params")} differ from the '
+                if not isinstance(saved, dict):
+                    raise ValueError(f'its "learner" is {type(saved).__name__} {saved!r:.60}, not a mapping')
+                if saved.get('params') != learner.params():
+                    raise ValueError(f'its learner parameters {saved.get("params")} differ from the '
                                      f'configured {learner.params()}')
-                learner.load_state_dict(payload['learner'])
-            except (KeyError, ValueError, TypeError) as e:
+                learner.load_state_dict(saved)
+                if payload.get('last_feedback') not in (None, True, False):
+                    raise ValueError(f'its "last_feedback" is {payload.get("last_feedback")!r:.60}, not true, '
+                                     f'false or null')
+            except ValueError as e:
                 why = f'it does not fit the configured learner ({e})'
         if why:
-            aside = self.store.set_aside('mismatch')
-            self.messages.append(f'{self.store.path}: {why}; moved it to {aside} and starting afresh')
+            try:
+                aside = self.store.set_aside('mismatch')
+                self.messages.append(f'{self.store.path}: {why}; moved it to {aside} and starting afresh')
+            except OSError as e:   # a read-only folder: keep the file, and never save over it
+                self.store.blocked = f'{self.store.path}: {why}; could not move it aside ({e.strerror or e})'
+                self.messages.append(f'{self.store.blocked}; starting afresh, and the state will not be saved '
+                                     f'over it')
+            self.problems.append(self.messages[-1])
             return False
         self.learner = learner
         self.last_feedback = payload.get('last_feedback')
@@ -151,7 +167,9 @@ class LearnerSession:
         self.pending = None
 
     def feedback(self, green):
-        """Applies the light to the pending reaction and saves the state (before returning)."""
+        """Applies the light to the pending reaction and saves the state (before returning). When the save fails
+        (persistence.StateSaveError, an OSError naming the path) the update is kept in memory and the next
+        feedback tries to save again."""
         if self.pending is None:
             raise RuntimeError('feedback without a pending reaction')
         row, reaction, p = self.pending

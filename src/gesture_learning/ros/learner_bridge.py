@@ -67,7 +67,7 @@ class LearnerBridge:
         self.light_colour = FeedbackLight.OFF
         resumed = self.session.resume()
         for m in self.session.messages:
-            (rospy.logerr if ('moved it to' in m) else rospy.loginfo)(f'learner: {m}')
+            (rospy.logerr if m in self.session.problems else rospy.loginfo)(f'learner: {m}')
         self.table_pub = rospy.Publisher(node.get('table_topic', 'confidence_table'), ConfidenceTable,
                                          queue_size=1, latch=True)
         self.marker_pub = rospy.Publisher(node.get('marker_topic', 'learner_markers'), MarkerArray,
@@ -149,8 +149,8 @@ class LearnerBridge:
             green = colour == FeedbackLight.GREEN
             try:
                 self.session.feedback(green)
-            except OSError as e:
-                rospy.logerr(f'learner: could not save state to {self.session.store.path}: {e}')
+            except OSError as e:   # StateSaveError names the path and says the state is kept in memory
+                rospy.logerr(f'learner: {e}')
             self.state = IDLE
             rospy.loginfo(f'learner: {"green" if green else "red"} light -> update {self.session.learner.updates}')
             self.publish()

@@ -1,0 +1,133 @@
+"""Bad input to the Python readers and tools (issue #20): each case is the input a review found, and the test
+asserts the clear error (naming the file, field or key) that replaced the traceback, crash, hang or silent harm."""
+import os
+
+import numpy as np
+import pytest
+
+from gesture_learning.learning.persistence import (CorruptStateError, StatePathError, StateSaveError, StateStore,
+                                                   load_state, save_state)
+from gesture_learning.learning.session import LearnerSession
+
+CFG = {'gestures': ['hit', 'hug'], 'reactions': ['evade', 'hug_back'], 'learner': {'kind': 'confidence_table'}}
+
+
+def _saved_state(path, **changes):
+    """A state file with a valid checksum, as a real session wrote it, with payload fields replaced."""
+    s = LearnerSession(CFG, state_path=path)
+    s.react('hit')
+    s.feedback(True)
+    payload = s._payload()
+    payload.update(changes)
+    save_state(path, payload)
+    return payload
+
+
+# -- 1. a checksummed state whose learner is not a learner state ----------------------------------------------
+@pytest.mark.parametrize('learner', [[], None, 'confidence_table', 7, {'kind': 'confidence_table', 'n_gestures': 2,
+                                                                         'n_reactions': 2, 'batch': 1}])
+def test_state_with_valid_checksum_but_no_learner_mapping_is_set_aside(tmp_path, learner):
+    p = str(tmp_path / 'state.json')
+    _saved_state(p, learner=learner)
+    s = LearnerSession(CFG, state_path=p)
+    assert not s.resume()
+    assert len(s.problems) == 1 and 'does not fit the configured learner' in s.problems[0]
+    assert p in s.problems[0] and 'moved it to' in s.problems[0]
+    aside = [n for n in os.listdir(tmp_path) if n.startswith('state.json.mismatch-')]
+    assert len(aside) == 1 and not os.path.exists(p)
+    assert s.learner.updates == 0
+
+
+@pytest.mark.parametrize('field,value', [
+    ('counts', [1, 2]), ('counts', {'dtype': 'object', 'shape': [1, 2, 2], 'data': [1, 2, 3, 4]}),
+    ('counts', {'dtype': 'int64', 'shape': [1, 2, 2], 'data': ['a', 2, 3, 4]}),
+    ('counts', {'dtype': 'int64', 'shape': [1, 2, 2], 'data': [10 ** 30, 2, 3, 4]}),
+    ('updates', 'abc'), ('updates', -1), ('updates', 1e308), ('rng', []), ('rng', {'bit_generator': 'PCG64'}),
+    ('rng', {'bit_generator': 'PCG64', 'state': {'state': 10 ** 50, 'inc': 1}, 'has_uint32': 0, 'uinteger': 0})])
+def test_state_with_bad_learner_fields_is_set_aside(tmp_path, field, value):
+    p = str(tmp_path / 'state.json')
+    s0 = LearnerSession(CFG, state_path=p)
+    s0.react('hit')
+    s0.feedback(True)
+    payload = s0._payload()
+    payload['learner'][field] = value
+    save_state(p, payload)
+    s = LearnerSession(CFG, state_path=p)
+    assert not s.resume()
+    assert field in s.problems[0] and 'moved it to' in s.problems[0]
+
+
+def test_state_with_bad_last_feedback_is_set_aside(tmp_path):
+    p = str(tmp_path / 'state.json')
+    _saved_state(p, last_feedback='green')
+    s = LearnerSession(CFG, state_path=p)
+    assert not s.resume() and 'last_feedback' in s.problems[0]
+
+
+# -- 2. a state file that is not text, or a folder; a save that fails ------------------------------------------
+@pytest.mark.parametrize('raw', [b'\xff\xfe\x00binary', b'{"format": "\xe9"}', bytes(range(256)),
+                                 b'[' * 100_000], ids=['binary', 'latin1', 'all_bytes', 'nested_100k'])
+def test_state_file_that_is_not_utf8_json_is_set_aside_unchanged(tmp_path, raw):
+    p = str(tmp_path / 'state.json')
+    with open(p, 'wb') as f:
+        f.write(raw)
+    with pytest.raises(CorruptStateError, match='state.json'):
+        load_state(p)
+    s = LearnerSession(CFG, state_path=p)
+    assert not s.resume()
+    assert 'moved it to' in s.problems[0] and p in s.problems[0]
+    aside = [n for n in os.listdir(tmp_path) if n.startswith('state.json.corrupt-')]
+    assert len(aside) == 1
+    assert open(tmp_path / aside[0], 'rb').read() == raw, 'nothing stored is lost'
+    s.react('hit')
+    s.feedback(True)   # and saving works again
+    assert load_state(p)['learner']['updates'] == 1
+
+
+def test_folder_at_state_path_is_reported_left_alone_and_saves_refused(tmp_path):
+    p = tmp_path / 'state.json'
+    p.mkdir()
+    (p / 'keep.txt').write_text('mine')
+    with pytest.raises(StatePathError, match='is a folder'):
+        load_state(str(p))
+    s = LearnerSession(CFG, state_path=str(p))
+    assert not s.resume()
+    assert 'is a folder' in s.problems[0] and 'left it as it is' in s.problems[0]
+    r = s.react('hit')
+    with pytest.raises(StateSaveError, match='is a folder') as e:
+        s.feedback(r == 'evade')
+    assert isinstance(e.value, OSError)   # the node's on_light catches OSError
+    assert s.learner.updates == 1 and s.last_feedback == (r == 'evade'), 'the update is kept in memory'
+    assert sorted(os.listdir(p)) == ['keep.txt'] and (p / 'keep.txt').read_text() == 'mine'
+    assert sorted(os.listdir(tmp_path)) == ['state.json'], 'nothing moved, no temporary file left'
+
+
+def test_save_failure_is_a_clear_error_and_keeps_the_state_in_memory(tmp_path):
+    blocker = tmp_path / 'not_a_folder'
+    blocker.write_text('a file where the state folder should be')
+    p = str(blocker / 'state.json')   # unwritable whoever runs the test (root ignores chmod)
+    s = LearnerSession(CFG, state_path=p)
+    assert not s.resume()
+    s.react('hit')
+    with pytest.raises(StateSaveError) as e:
+        s.feedback(True)
+    assert p in str(e.value) and 'in memory' in str(e.value)
+    values, _, updates = s.table()
+    assert updates == 1 and np.abs(values).sum() > 0
+    s.react('hug')
+    with pytest.raises(StateSaveError):
+        s.feedback(False)
+    assert s.table()[2] == 2, 'later updates are kept too'
+
+
+def test_save_that_fails_after_the_temporary_file_leaves_nothing_behind(tmp_path, monkeypatch):
+    p = str(tmp_path / 'state.json')
+    save_state(p, {'a': 1})
+
+    def fail(*_):
+        raise OSError(28, 'No space left on device')
+    monkeypatch.setattr(os, 'replace', fail)
+    with pytest.raises(StateSaveError, match='No space left'):
+        StateStore(p).save({'a': 2})
+    monkeypatch.undo()
+    assert sorted(os.listdir(tmp_path)) == ['state.json'] and load_state(p) == {'a': 1}
