@@ -18,7 +18,7 @@ from typing import List, Sequence, Tuple
 import cv2
 import numpy as np
 
-from gesture_learning.datasets import DatasetError, read_dataset
+from gesture_learning.datasets import DatasetError, check_nesting, read_dataset
 
 SEQUENCE_FORMAT = 'gesture_learning/sequence'
 SEQUENCE_COLUMNS = 34
@@ -38,8 +38,17 @@ def read_sequence(path: str) -> Tuple[np.ndarray, str]:
     """Reads one sequence file; returns (N x 34 float32 array, label). Raises DatasetError naming file and field."""
     if not os.path.isfile(path):
         raise DatasetError(f'{path}: cannot open (missing)')
+    # Read here and parsed from memory, so that the nesting is checked before OpenCV's recursive parser sees it
     try:
-        fs = cv2.FileStorage(path, cv2.FILE_STORAGE_READ | cv2.FILE_STORAGE_FORMAT_YAML)
+        with open(path, 'rb') as f:
+            text = f.read().decode('utf-8')
+    except OSError as e:
+        raise DatasetError(f'{path}: cannot open (unreadable): {e.strerror}') from None
+    except UnicodeDecodeError as e:
+        raise DatasetError(f'{path}: not a text file (not UTF-8 at byte {e.start})') from None
+    check_nesting(text, path)
+    try:
+        fs = cv2.FileStorage(text, cv2.FILE_STORAGE_READ | cv2.FILE_STORAGE_MEMORY | cv2.FILE_STORAGE_FORMAT_YAML)
     except (cv2.error, SystemError) as e:
         raise DatasetError(f'{path}: FileStorage could not parse it: {getattr(e, "err", e)}') from None
     try:
@@ -47,10 +56,12 @@ def read_sequence(path: str) -> Tuple[np.ndarray, str]:
         if fmt != SEQUENCE_FORMAT:
             raise DatasetError(f"{path}: field 'format': expected '{SEQUENCE_FORMAT}', got '{fmt}'")
         version = fs.getNode('version')
-        if version.isNone() or int(version.real()) != 1:
+        if version.isNone() or version.real() != 1:
             raise DatasetError(f"{path}: field 'version': this reader knows version 1")
         label = fs.getNode('label').string()
         mat = fs.getNode('mat').mat()
+    except cv2.error as e:   # e.g. a 'mat' that is not an opencv-matrix
+        raise DatasetError(f"{path}: FileStorage error: {e.err}") from None
     finally:
         fs.release()
     if mat is None or mat.size == 0:

@@ -7,6 +7,7 @@ refuses, are normalised first, by the same rules as the C++ reader.
 """
 import csv
 import dataclasses
+import io
 import os
 import re
 from typing import List, Optional
@@ -21,6 +22,46 @@ class DatasetError(ValueError):
 
 _MATRIX_KEYS = ('rows', 'cols', 'dt', 'data')
 _KEY_LINE = re.compile(r'^(\s*)([A-Za-z_]\w*)\s*:(.*)$')
+
+
+# OpenCV's FileStorage YAML parser nests by recursion on the C stack: 100 KB of '[' (or '{', or '- - - ...') made
+# the process segfault from a depth between 20 000 and 50 000 (issue #20). Our files nest 3 deep (a map, the
+# opencv-matrix map, its data list); anything deeper than this is refused before OpenCV sees it.
+MAX_NESTING = 64
+_BLOCK_OPENER = re.compile(r'(?:^|[\s\[{,])-(?=\s|$)|:(?=\s|$)')   # '- ' (sequence entry), ': ' (map value)
+
+
+def check_nesting(text: str, source: str, limit: int = MAX_NESTING) -> None:
+    """Raises DatasetError naming `source` when `text` may nest deeper than `limit`.
+
+    An upper bound, never an underestimate (so a file that passes cannot crash the parser): flow brackets
+    count whether or not they are inside quotes, and closing brackets stop counting down once a quote has
+    been seen (a quoted ']' must not hide real nesting); every '- ' and ': ' on a line counts as one more
+    level, on top of the lines' indentation levels. Linear in the file size, one regex pass per line."""
+    flow = 0
+    indents: List[int] = []
+    quoted = False
+    for number, line in enumerate(text.splitlines(), start=1):
+        content = line.lstrip(' \t')
+        if not content:
+            continue
+        if flow == 0:   # block context: a deeper indentation opens a level, a shallower one closes levels
+            indent = len(line) - len(content)
+            while indents and indents[-1] >= indent:
+                indents.pop()
+            indents.append(indent)
+        quoted = quoted or '"' in line or "'" in line
+        deepest = flow
+        for m in re.finditer(r'[\[\]{}]', line):
+            if m.group() in '[{':
+                flow += 1
+                deepest = max(deepest, flow)
+            elif not quoted:
+                flow = max(0, flow - 1)
+        depth = len(indents) + len(_BLOCK_OPENER.findall(line)) + deepest
+        if depth > limit:
+            raise DatasetError(f'{source}: line {number}: nested more than {limit} levels deep; not a matrix or '
+                               f'sequence file (the parser would overflow its stack)')
 
 
 def normalise_legacy_yaml(text: str, source: str) -> str:
@@ -84,6 +125,7 @@ def read_matrix(path: str) -> np.ndarray:
         raise DatasetError(f'{path}: file is empty')
     if not text.startswith('%YAML'):
         raise DatasetError(f'{path}: not an OpenCV FileStorage YAML file (no %YAML header)')
+    check_nesting(text, path)
     canonical = normalise_legacy_yaml(text, path)
     try:
         fs = cv2.FileStorage(canonical, cv2.FILE_STORAGE_READ | cv2.FILE_STORAGE_MEMORY | cv2.FILE_STORAGE_FORMAT_YAML)
@@ -95,10 +137,11 @@ def read_matrix(path: str) -> np.ndarray:
             raise DatasetError(f"{path}: no 'mat' node")
         if not node.isMap():
             raise DatasetError(f"{path}: 'mat' is not an opencv-matrix")
-        rows, cols = int(node.getNode('rows').real()), int(node.getNode('cols').real())
+        rows, cols = node.getNode('rows').real(), node.getNode('cols').real()
         data = node.getNode('data')
-        if rows <= 0 or cols <= 0:
-            raise DatasetError(f"{path}: 'mat' has rows={rows} cols={cols} (must be positive)")
+        if not (rows >= 1 and cols >= 1 and float(rows).is_integer() and float(cols).is_integer()):  # NaN too
+            raise DatasetError(f"{path}: 'mat' has rows={rows:g} cols={cols:g} (must be positive integers)")
+        rows, cols = int(rows), int(cols)
         if not data.isSeq():
             raise DatasetError(f"{path}: 'mat.data' is not a list")
         if data.size() != rows * cols:
@@ -160,10 +203,21 @@ def read_dataset(folder: str, labels_csv: Optional[str] = None) -> Dataset:
         raise DatasetError(f'{folder}: not a folder')
     csv_path = labels_csv or os.path.join(folder, 'labels.csv')
     try:
-        with open(csv_path, newline='', encoding='utf-8') as f:
-            rows = list(csv.reader(f))
+        with open(csv_path, 'rb') as f:
+            raw = f.read()
     except OSError as e:
         raise DatasetError(f'{csv_path}: cannot open (missing or unreadable): {e.strerror}') from None
+    try:   # decoded here, not by open(): a UnicodeDecodeError from inside csv would name neither file nor line
+        text = raw.decode('utf-8')
+    except UnicodeDecodeError as e:
+        line = raw.count(b'\n', 0, e.start) + 1
+        raise DatasetError(f'{csv_path}: line {line}: not UTF-8 text (byte 0x{raw[e.start]:02x}); save it as '
+                           f'UTF-8') from None
+    reader = csv.reader(io.StringIO(text, newline=''))
+    try:
+        rows = list(reader)
+    except csv.Error as e:   # e.g. a field longer than csv's limit
+        raise DatasetError(f'{csv_path}: line {reader.line_num}: not valid CSV ({e})') from None
     if not rows:
         raise DatasetError(f"{csv_path}: empty (expected header 'file,label[,split]')")
     header = [c.strip() for c in rows[0]]

@@ -1,14 +1,19 @@
 """Bad input to the Python readers and tools (issue #20): each case is the input a review found, and the test
 asserts the clear error (naming the file, field or key) that replaced the traceback, crash, hang or silent harm."""
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
+from gesture_learning import datasets
 from gesture_learning.learning.persistence import (CorruptStateError, StatePathError, StateSaveError, StateStore,
                                                    load_state, save_state)
 from gesture_learning.learning.session import LearnerSession
 
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
 CFG = {'gestures': ['hit', 'hug'], 'reactions': ['evade', 'hug_back'], 'learner': {'kind': 'confidence_table'}}
 
 
@@ -131,3 +136,84 @@ def test_save_that_fails_after_the_temporary_file_leaves_nothing_behind(tmp_path
         StateStore(p).save({'a': 2})
     monkeypatch.undo()
     assert sorted(os.listdir(tmp_path)) == ['state.json'] and load_state(p) == {'a': 1}
+
+
+# -- 3. deeply nested matrix and sequence files --------------------------------------------------------------
+def _tool_env():
+    return dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
+                                                        os.environ.get('PYTHONPATH', '')]))
+
+
+def _toy_dataset(folder, n=4):
+    datasets.write_dataset(str(folder), [f'm{i}.yaml' for i in range(n)], [f'g{i % 2}' for i in range(n)],
+                           [np.eye(4) * (i + 1) for i in range(n)])
+
+
+NESTED = {'flow_100k': '%YAML:1.0\n---\nmat: ' + '[' * 100_000 + '\n',
+          'maps_50k': '%YAML:1.0\n---\nmat: ' + '{a: ' * 50_000 + '1' + '}' * 50_000 + '\n',
+          'dashes_50k': '%YAML:1.0\n---\nmat:\n  ' + '- ' * 50_000 + '1\n',
+          'quoted_closers': '%YAML:1.0\n---\nmat: ' + '[ "]", ' * 30_000 + '\n'}
+
+
+@pytest.mark.parametrize('kind', sorted(NESTED))
+def test_deeply_nested_matrix_file_is_a_clear_error_not_a_crash(tmp_path, kind):
+    # In a child process: before the fix this segfaulted (OpenCV's recursive parser), which would end pytest too.
+    _toy_dataset(tmp_path)
+    (tmp_path / 'm1.yaml').write_text(NESTED[kind])
+    p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'check_dataset'), str(tmp_path)],
+                       capture_output=True, text=True, env=_tool_env(), timeout=120)
+    assert p.returncode == 1, p.stderr[-2000:]
+    assert str(tmp_path / 'm1.yaml') in p.stderr and 'nested more than' in p.stderr
+
+
+def test_deeply_nested_sequence_file_is_a_clear_error_not_a_crash(tmp_path):
+    seq = tmp_path / 'sequences'
+    seq.mkdir()
+    (seq / 's.yaml').write_text('%YAML:1.0\n---\nformat: gesture_learning/sequence\nmat: ' + '[' * 100_000 + '\n')
+    code = ('import sys\nfrom gesture_learning import baselines, datasets\ntry:\n    baselines.read_sequence(sys.argv[1])'
+            '\nexcept datasets.DatasetError as e:\n    print(e)\n    sys.exit(3)\n')
+    p = subprocess.run([sys.executable, '-c', code, str(seq / 's.yaml')], capture_output=True, text=True,
+                       env=_tool_env(), timeout=120)
+    assert p.returncode == 3, p.stderr[-2000:]
+    assert str(seq / 's.yaml') in p.stdout and 'nested more than' in p.stdout
+
+
+def test_shallow_files_still_load(tmp_path):
+    _toy_dataset(tmp_path)
+    assert len(datasets.read_dataset(str(tmp_path)).files) == 4
+    legacy = '%YAML:1.0\nmat: !!opencv-matrix\n   data: [ 1., 2., -3.,\n      4. ]\n   rows: 2\n   cols: 2\n   dt: d\n'
+    (tmp_path / 'legacy.yaml').write_text(legacy)
+    assert datasets.read_matrix(str(tmp_path / 'legacy.yaml')).tolist() == [[1, 2], [-3, 4]]
+
+
+@pytest.mark.parametrize('rows', ['.nan', '.inf', '2.5', '-1'])
+def test_matrix_with_non_integer_rows_is_a_dataset_error(tmp_path, rows):
+    p = tmp_path / 'm.yaml'
+    p.write_text(f'%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: {rows}\n   cols: 1\n   dt: d\n   data: [ 1. ]\n')
+    with pytest.raises(datasets.DatasetError, match="m.yaml: 'mat' has rows="):
+        datasets.read_matrix(str(p))
+
+
+# -- 4. labels.csv that is not UTF-8 --------------------------------------------------------------------------
+def test_labels_csv_not_utf8_names_the_file_and_line_everywhere(tmp_path):
+    _toy_dataset(tmp_path)
+    csv_path = tmp_path / 'labels.csv'
+    csv_path.write_bytes(csv_path.read_bytes().replace(b'g1', b'g\xe91'))   # latin-1 e-acute, line 3
+    with pytest.raises(datasets.DatasetError, match=r'labels.csv: line 3: not UTF-8'):
+        datasets.read_dataset(str(tmp_path))
+    env = _tool_env()
+    p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'check_dataset'), str(tmp_path)],
+                       capture_output=True, text=True, env=env, timeout=120)
+    assert p.returncode == 1 and f'{csv_path}: line 3: not UTF-8' in p.stderr and 'Traceback' not in p.stderr
+    p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'evaluate_dataset'), '--data', str(tmp_path),
+                        '--protocol', 'kfold:2', '--seeds', '1', '--json', str(tmp_path / 'o.json'), '--quiet',
+                        '--set', 'pose_summary.time_bins=0'], capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 1 and f'{csv_path}: line 3: not UTF-8' in p.stderr, p.stderr[-2000:]
+
+
+def test_labels_csv_with_an_oversized_field_is_a_dataset_error(tmp_path):
+    _toy_dataset(tmp_path)
+    with open(tmp_path / 'labels.csv', 'a') as f:
+        f.write('x.yaml,"' + 'a' * 200_000 + '"\n')
+    with pytest.raises(datasets.DatasetError, match=r'labels.csv: line \d+: not valid CSV'):
+        datasets.read_dataset(str(tmp_path))
