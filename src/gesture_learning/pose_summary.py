@@ -21,6 +21,9 @@ import numpy as np
 BODY_VERTICES = ('head', 'torso', 'left_shoulder', 'right_shoulder', 'left_elbow', 'right_elbow', 'left_hand',
                  'right_hand')
 PRESENT_THRESHOLD = 0.5  # the encoding writes 1 for present, 0 for absent
+# More bins than a gesture has frames only repeat frames (bin_bounds); a segment of 3 s at 30 Hz has 90. The cap
+# keeps a typo (100 000 bins ran for ever) from sizing the summary, in settings and in model files alike.
+MAX_TIME_BINS = 100
 
 
 class PoseSummaryError(ValueError):
@@ -32,8 +35,8 @@ def check_settings(settings: Dict, where: str = 'pose_summary') -> Dict:
     if not isinstance(settings, dict):
         raise PoseSummaryError(f'{where}: expected a mapping, got {settings!r}')
     bins = settings.get('time_bins', 0)
-    if not isinstance(bins, int) or isinstance(bins, bool) or bins < 0:
-        raise PoseSummaryError(f"{where}.time_bins: must be an integer >= 0, got {bins!r}")
+    if not isinstance(bins, int) or isinstance(bins, bool) or not 0 <= bins <= MAX_TIME_BINS:
+        raise PoseSummaryError(f"{where}.time_bins: must be an integer >= 0 and <= {MAX_TIME_BINS}, got {bins!r}")
     vertices = settings.get('vertices', [])
     if not isinstance(vertices, list) or not all(isinstance(v, str) for v in vertices):
         raise PoseSummaryError(f'{where}.vertices: expected a list of vertex names, got {vertices!r}')

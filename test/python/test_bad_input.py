@@ -217,3 +217,73 @@ def test_labels_csv_with_an_oversized_field_is_a_dataset_error(tmp_path):
         f.write('x.yaml,"' + 'a' * 200_000 + '"\n')
     with pytest.raises(datasets.DatasetError, match=r'labels.csv: line \d+: not valid CSV'):
         datasets.read_dataset(str(tmp_path))
+
+
+# -- 5. evolution settings: ranges, types, --json -------------------------------------------------------------
+from gesture_learning.evolution import bank as bank_mod   # noqa: E402
+
+
+@pytest.mark.parametrize('override,field', [  # the review's three, then more of the same kind
+    ('substrate.size=2000', 'substrate.size'), ('pose_summary.time_bins=100000', 'pose_summary.time_bins'),
+    ('substrate.weight_threshold=abc', 'substrate.weight_threshold'),
+    ('classifier.hidden_layers=[100000]', 'classifier.hidden_layers'), ('bank.detectors=true', 'bank.detectors'),
+    ('classifier.alpha=.nan', 'classifier.alpha')])
+def test_review_overrides_are_refused_naming_the_key(override, field):
+    with pytest.raises(bank_mod.SettingsError, match=rf'^--set: (field \')?{field}'):
+        bank_mod.load_settings(None, bank_mod.parse_overrides([override]))
+
+
+@pytest.mark.parametrize('section,key', [(n[0], n[1]) for n in bank_mod.NUMBERS])
+def test_every_numeric_setting_refuses_text_and_out_of_range(section, key):
+    for bad in ('abc', '[1, 2]', '1e400', '-1e300', '1e300'):
+        with pytest.raises(bank_mod.SettingsError, match=rf"--set: field '{section}.{key}'"):
+            bank_mod.load_settings(None, bank_mod.parse_overrides([f'{section}.{key}={bad}']))
+
+
+def test_numeric_settings_keep_their_meaning():
+    s = bank_mod.load_settings(None, bank_mod.parse_overrides(['classifier.epsilon=1e-6', 'bank.detectors=3.0',
+                                                               'substrate.size=1024']))
+    assert s['classifier']['epsilon'] == 1e-6 and s['bank']['detectors'] == 3 and type(s['bank']['detectors']) is int
+    assert s['substrate']['size'] == 1024   # the C++ detector reader's upper bound (model.cpp)
+
+
+def test_bad_setting_in_a_file_names_the_file(tmp_path):
+    cfg = tmp_path / 'evolution.yaml'
+    ini = os.path.join(ROOT, 'config', 'cppn_neat.ini')
+    cfg.write_text(f'neat_config: {ini}\nsubstrate:\n  size: 2000\n')
+    with pytest.raises(bank_mod.SettingsError, match=rf"^{cfg}: field 'substrate.size' must be in \[2, 1024\]"):
+        bank_mod.load_settings(str(cfg))
+    cfg.write_bytes(b'substrate: {size: \xe9}\n')
+    with pytest.raises(bank_mod.SettingsError, match=rf'^{cfg}: not UTF-8'):
+        bank_mod.load_settings(str(cfg))
+    cfg.write_text('- a list\n')
+    with pytest.raises(bank_mod.SettingsError, match=rf'^{cfg}: the file must be a mapping'):
+        bank_mod.load_settings(str(cfg))
+
+
+@pytest.mark.parametrize('item', ['=3', 'bank..detectors=3', 'bank.detectors=[1'])
+def test_malformed_set_is_a_settings_error(item):
+    with pytest.raises(bank_mod.SettingsError, match="--set '"):
+        bank_mod.parse_overrides([item])
+
+
+@pytest.mark.parametrize('tool', ['evaluate_dataset', 'evolve_detectors'])
+def test_tools_exit_non_zero_with_the_key_named(tmp_path, tool):
+    _toy_dataset(tmp_path / 'd')
+    out = ['--json', str(tmp_path / 'o.json'), '--protocol', 'kfold:2'] if tool == 'evaluate_dataset' else \
+        ['--out', str(tmp_path / 'out')]
+    p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', tool), '--data', str(tmp_path / 'd'), '--quiet',
+                        '--set', 'substrate.weight_threshold=abc'] + out, capture_output=True, text=True,
+                       env=_tool_env(), timeout=300)
+    assert p.returncode == 1 and "field 'substrate.weight_threshold' must be a number" in p.stderr, p.stderr[-2000:]
+    assert 'Traceback' not in p.stderr
+
+
+def test_json_in_a_missing_folder_is_refused_and_nothing_created(tmp_path):
+    _toy_dataset(tmp_path / 'd')
+    target = tmp_path / 'missing' / 'deeper' / 'x.json'
+    p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'evaluate_dataset'), '--data', str(tmp_path / 'd'),
+                        '--protocol', 'kfold:2', '--json', str(target), '--quiet'], capture_output=True, text=True,
+                       env=_tool_env(), timeout=300)
+    assert p.returncode != 0 and f'{tmp_path / "missing" / "deeper"} does not exist' in p.stderr, p.stderr[-2000:]
+    assert not (tmp_path / 'missing').exists()

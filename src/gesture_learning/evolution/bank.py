@@ -43,7 +43,12 @@ class SettingsError(ValueError):
 
 def _merge(defaults: Dict, given: Dict, source: str, where: str = '') -> Dict:
     out = copy.deepcopy(defaults)
-    for k, v in (given or {}).items():
+    if given is None:
+        return out
+    if not isinstance(given, dict):
+        raise SettingsError(f"{source}: {'field ' + repr(where[:-1]) if where else 'the file'} must be a mapping, "
+                            f"got {type(given).__name__}")
+    for k, v in given.items():
         if k not in defaults:
             raise SettingsError(f"{source}: unknown field '{where}{k}' (known: {sorted(defaults)})")
         if isinstance(defaults[k], dict):
@@ -55,68 +60,157 @@ def _merge(defaults: Dict, given: Dict, source: str, where: str = '') -> Dict:
     return out
 
 
+def _fields(tree: Dict, where: str = '') -> set:
+    """The dotted field names of a nested mapping ({'bank': {'detectors': 3}} -> {'bank.detectors'})."""
+    out = set()
+    for k, v in (tree or {}).items():
+        out |= _fields(v, f'{where}{k}.') if isinstance(v, dict) else {f'{where}{k}'}
+    return out
+
+
 def load_settings(path: Optional[str] = None, overrides: Optional[Dict] = None) -> Dict:
-    """Settings dict with defaults, plus 'neat_ini' (the NEAT config text) resolved relative to the file."""
+    """Settings dict with defaults, plus 'neat_ini' (the NEAT config text) resolved relative to the file.
+    Errors name the file, or '--set' for a field that an override gave."""
     path = path or DEFAULT_CONFIG
     try:
-        with open(path) as f:
-            given = yaml.safe_load(f) or {}
+        with open(path, 'rb') as f:
+            given = yaml.safe_load(f.read().decode('utf-8'))
     except OSError as e:
         raise SettingsError(f'{path}: cannot open: {e.strerror}') from None
+    except UnicodeDecodeError as e:
+        raise SettingsError(f'{path}: not UTF-8 text (byte {e.start})') from None
     except yaml.YAMLError as e:
         raise SettingsError(f'{path}: not valid YAML: {e}') from None
+    except RecursionError:   # PyYAML composes nested nodes by recursion
+        raise SettingsError(f'{path}: nested too deeply to be a settings file') from None
     s = _merge(DEFAULTS, given, path)
+    overridden = _fields(overrides)
     if overrides:
-        s = _merge(s, overrides, f'{path} (overrides)')
+        s = _merge(s, overrides, '--set')
     ini = s['neat_config']
+    if not isinstance(ini, str) or not ini:
+        raise SettingsError(f"{'--set' if 'neat_config' in overridden else path}: field 'neat_config' must be a "
+                            f"file name, got {ini!r}")
     ini_path = ini if os.path.isabs(ini) else os.path.join(os.path.dirname(os.path.abspath(path)), ini)
     try:
-        with open(ini_path) as f:
-            s['neat_ini'] = f.read()
+        with open(ini_path, 'rb') as f:
+            s['neat_ini'] = f.read().decode('utf-8')
     except OSError as e:
         raise SettingsError(f"{path}: field 'neat_config': cannot open {ini_path}: {e.strerror}") from None
-    validate(s, path)
+    except UnicodeDecodeError as e:
+        raise SettingsError(f"{path}: field 'neat_config': {ini_path} is not UTF-8 text (byte {e.start})") from None
+    validate(s, path, overridden)
     return s
 
 
-def validate(s: Dict, source: str) -> None:
+# Every number the settings hold: (section, key, int or float, lowest, highest, highest included). Checked, and
+# converted to its type, before anything is sized by them (a substrate of 2000 took all memory, 100 000 time bins
+# ran for ever, 'abc' gave a traceback). Upper bounds: substrate.size as the C++ detector reader (model.cpp,
+# substrate_size 1..1024; evolution needs >= 2 points per axis); pose_summary.time_bins as
+# pose_summary.MAX_TIME_BINS; the other caps are far beyond any useful value and keep a typo from taking the
+# machine (memory: detectors x S^2 weights, archive x descriptor, copies x examples; time: generations,
+# iterations).
+INF = math.inf
+NUMBERS = (
+    ('substrate', 'size', int, 2, 1024, True),
+    ('substrate', 'weight_threshold', float, 0.0, 1.0, False),
+    ('substrate', 'max_weight', float, 0.0, 1e6, True),
+    ('bank', 'detectors', int, 1, 10_000, True),
+    ('bank', 'generations', int, 1, 100_000, True),
+    ('bank', 'checkpoint_every', int, 1, 100_000, True),
+    ('bank', 'distinct_correlation', float, 0.0, 1.0, True),
+    ('bank', 'descriptor_examples', int, 2, 100_000, True),
+    ('novelty', 'k', int, 1, 10_000, True),
+    ('novelty', 'archive_threshold', float, 0.0, 1e6, True),
+    ('novelty', 'lower_after', int, 1, 100_000, True),
+    ('novelty', 'lower_factor', float, 0.0, 1.0, False),
+    ('novelty', 'raise_above', int, 0, 100_000, True),
+    ('novelty', 'raise_factor', float, 1.0, 1e6, True),
+    ('novelty', 'archive_max_size', int, 1, 100_000, True),
+    ('novelty', 'objective_mix', float, 0.0, 1.0, True),
+    ('objective', 'sample_fraction', float, 0.0, 1.0, True),
+    ('classifier', 'max_iterations', int, 1, 1_000_000, True),
+    ('classifier', 'epsilon', float, 0.0, 1.0, True),
+    ('classifier', 'rprop_dw0', float, 0.0, 50.0, True),       # RpropSoftmaxMLP.STEP_MAX
+    ('classifier', 'curve_every', int, 1, 1_000_000, True),
+    ('classifier', 'alpha', float, 0.0, 1e6, True),
+    ('classifier', 'beta', float, 0.0, 1e6, True),
+    ('classifier', 'validation_folds', int, 0, 100, True),
+    ('classifier', 'noise_copies', int, 0, 1000, True),
+    ('classifier', 'noise_std', float, 0.0, 1e6, True),
+    ('classifier', 'l2_penalty', float, 0.0, 1e12, True),
+)
+# lower bounds that are excluded (the others are included)
+EXCLUSIVE_LOW = {('substrate', 'max_weight'), ('bank', 'distinct_correlation'), ('novelty', 'archive_threshold'),
+                 ('novelty', 'lower_factor'), ('novelty', 'raise_factor'), ('objective', 'sample_fraction'),
+                 ('classifier', 'rprop_dw0'), ('classifier', 'alpha'), ('classifier', 'beta')}
+MAX_HIDDEN_LAYERS, MAX_LAYER_SIZE = 16, 4096
+
+
+def number(value, typ, field: str, source: str, low, high, high_included=True, low_included=True):
+    """`value` as `typ` (int: an integer, also 3.0; float: a finite number, also a YAML string such as '1e-6',
+    which YAML 1.1 does not read as a number), in the range; SettingsError naming the source and field."""
+    def fail(what):
+        raise SettingsError(f"{source}: field '{field}' {what}, got {value!r}")
+    if isinstance(value, bool):
+        fail(f'must be a number, not true/false')
+    if typ is int:
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        if not isinstance(value, int):
+            fail('must be an integer')
+    else:
+        if isinstance(value, str):
+            try:
+                value = float(value)
+            except ValueError:
+                fail('must be a number')
+        if not isinstance(value, (int, float)):
+            fail('must be a number')
+        value = float(value)
+        if not math.isfinite(value):
+            fail('must be a finite number')
+    low_ok = value >= low if low_included else value > low
+    high_ok = value <= high if high_included else value < high
+    if not (low_ok and high_ok):
+        fail(f"must be in {'[' if low_included else '('}{low:g}, {high:g}{']' if high_included else ')'}")
+    return value
+
+
+def validate(s: Dict, source: str, overridden: Sequence[str] = ()) -> None:
+    """Checks (and converts to their types) every field of merged settings; SettingsError names `source`, or
+    '--set' for the fields in `overridden`."""
+    def origin(field):   # a field, or a section whose fields were checked elsewhere (pose_summary)
+        given = any(f == field or f.startswith(field + '.') or field.startswith(f + '.') for f in overridden)
+        return '--set' if given else source
+
     def need(cond, field, what):
         if not cond:
-            raise SettingsError(f"{source}: field '{field}' {what}")
-    sub, bank, nov = s['substrate'], s['bank'], s['novelty']
-    need(isinstance(sub['size'], int) and sub['size'] >= 2, 'substrate.size', 'must be an integer >= 2')
-    need(0 <= sub['weight_threshold'] < 1, 'substrate.weight_threshold', 'must be in [0, 1)')
-    need(sub['max_weight'] > 0, 'substrate.max_weight', 'must be > 0')
-    need(int(bank['detectors']) >= 1, 'bank.detectors', 'must be >= 1')
-    need(int(bank['generations']) >= 1, 'bank.generations', 'must be >= 1')
-    need(int(bank['checkpoint_every']) >= 1, 'bank.checkpoint_every', 'must be >= 1')
-    need(0 < float(bank['distinct_correlation']) <= 1, 'bank.distinct_correlation', 'must be in (0, 1]')
-    need(int(bank['descriptor_examples']) >= 2, 'bank.descriptor_examples', 'must be >= 2')
-    need(int(nov['k']) >= 1, 'novelty.k', 'must be >= 1')
-    need(0 <= float(nov['objective_mix']) <= 1, 'novelty.objective_mix', 'must be in [0, 1]')
+            raise SettingsError(f"{origin(field)}: field '{field}' {what}")
+    for section, key, typ, low, high, high_included in NUMBERS:
+        field = f'{section}.{key}'
+        s[section][key] = number(s[section][key], typ, field, origin(field), low, high, high_included,
+                                 (section, key) not in EXCLUSIVE_LOW)
     need(s['objective']['targets'] in TARGETS, 'objective.targets', f'must be one of {TARGETS}')
-    need(0 < float(s['objective']['sample_fraction']) <= 1, 'objective.sample_fraction', 'must be in (0, 1]')
     cl = s['classifier']
-    need(isinstance(cl['hidden_layers'], list) and all(isinstance(h, int) and h > 0 for h in cl['hidden_layers']),
-         'classifier.hidden_layers', 'must be a list of positive integers (may be empty)')
-    need(int(cl['max_iterations']) >= 1, 'classifier.max_iterations', 'must be >= 1')
+    need(isinstance(cl['hidden_layers'], list) and len(cl['hidden_layers']) <= MAX_HIDDEN_LAYERS and
+         all(isinstance(h, int) and not isinstance(h, bool) and 0 < h <= MAX_LAYER_SIZE for h in cl['hidden_layers']),
+         'classifier.hidden_layers', f'must be a list of at most {MAX_HIDDEN_LAYERS} integers in 1..{MAX_LAYER_SIZE} '
+         f"(may be empty), got {cl['hidden_layers']!r}")
     need(cl['loss'] in ('cross_entropy', 'squared_error'), 'classifier.loss',
          f"must be cross_entropy or squared_error, got {cl['loss']!r}")
-    need(isinstance(cl['l2_penalty'], (int, float)) and not isinstance(cl['l2_penalty'], bool) and cl['l2_penalty'] >= 0,
-         'classifier.l2_penalty', 'must be a number >= 0 (0 = no penalty)')
-    need(isinstance(cl['noise_copies'], int) and cl['noise_copies'] >= 0, 'classifier.noise_copies',
-         'must be an integer >= 0 (0 = no input noise)')
-    need(isinstance(cl['noise_std'], (int, float)) and cl['noise_std'] >= 0, 'classifier.noise_std',
-         'must be a number >= 0 (input standard deviations)')
     try:
         preprocessing.check_settings(s['preprocessing'])
     except preprocessing.PreprocessingError as e:
-        raise SettingsError(f'{source}: {e}') from None
+        raise SettingsError(f"{origin('preprocessing')}: {e}") from None
     try:
         s['pose_summary'] = pose_summary.check_settings(s['pose_summary'])
     except pose_summary.PoseSummaryError as e:
-        raise SettingsError(f'{source}: {e}') from None
-    make_neat_config(s['neat_ini'], s['neat_config'])
+        raise SettingsError(f"{origin('pose_summary')}: {e}") from None
+    try:
+        make_neat_config(s['neat_ini'], s['neat_config'])
+    except ValueError as e:
+        raise SettingsError(str(e)) from None
 
 
 def positive_classes(n_classes: int, detector_id: int, run_seed: int, targets: str) -> List[int]:
@@ -267,15 +361,20 @@ def bank_outputs(bank_file: Dict, matrices: Sequence[np.ndarray], names: Sequenc
 
 
 def parse_overrides(items: Sequence[str]) -> Dict:
-    """['bank.generations=20', ...] -> {'bank': {'generations': 20}} (values parsed as YAML)."""
+    """['bank.generations=20', ...] -> {'bank': {'generations': 20}} (values parsed as YAML, safe_load)."""
     out: Dict = {}
     for item in items or []:
         key, sep, value = item.partition('=')
-        if not sep or not key:
+        parts = key.split('.')
+        if not sep or not all(parts):
             raise SettingsError(f"--set '{item}': expected SECTION.KEY=VALUE")
         node = out
-        parts = key.split('.')
-        for p in parts[:-1]:
+        for depth, p in enumerate(parts[:-1]):
             node = node.setdefault(p, {})
-        node[parts[-1]] = yaml.safe_load(value)
+            if not isinstance(node, dict):
+                raise SettingsError(f"--set '{item}': '{'.'.join(parts[:depth + 1])}' was set to a value before")
+        try:
+            node[parts[-1]] = yaml.safe_load(value)
+        except yaml.YAMLError as e:
+            raise SettingsError(f"--set '{item}': the value is not valid YAML ({e})") from None
     return out

@@ -61,9 +61,17 @@ VECTOR_ACTIVATIONS = {
 VECTOR_AGGREGATIONS = {'sum', 'product', 'max', 'min', 'mean'}
 
 
+MAX_POPULATION, MAX_INITIAL_HIDDEN = 10_000, 1000
+
+
 def check_neat_config(config: neat.Config, source: str) -> None:
     """Refuses a neat-python config that the substrate or the vectorised decoder cannot use."""
     gc = config.genome_config
+    # the population and the initial hidden nodes size what every generation allocates and queries
+    if not 1 <= config.pop_size <= MAX_POPULATION:
+        raise ValueError(f'{source}: [NEAT] pop_size must be in 1..{MAX_POPULATION}, got {config.pop_size}')
+    if not 0 <= gc.num_hidden <= MAX_INITIAL_HIDDEN:
+        raise ValueError(f'{source}: [DefaultGenome] num_hidden must be in 0..{MAX_INITIAL_HIDDEN}, got {gc.num_hidden}')
     if gc.num_inputs != CPPN_INPUTS or gc.num_outputs != CPPN_OUTPUTS:
         raise ValueError(f'{source}: [DefaultGenome] num_inputs must be {CPPN_INPUTS} (x, y, d, bias) and '
                          f'num_outputs {CPPN_OUTPUTS} (weight, bias); got {gc.num_inputs} and {gc.num_outputs}')

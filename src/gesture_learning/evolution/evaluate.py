@@ -260,7 +260,7 @@ def write_figures(folder: str, first: Dict, names, cm, S: int, protocol: str) ->
 
 
 def write_json(path: str, result: Dict) -> None:
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    """Writes the result; the folder must exist (OSError otherwise): no folders are made for a mistyped path."""
     with open(path, 'w') as f:
         json.dump(result, f, indent=2)
         f.write('\n')
