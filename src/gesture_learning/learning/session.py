@@ -49,6 +49,13 @@ def validate_config(cfg, source):
         need(v in r, f'expected_mapping.{k}', f'is {v!r}, not one of the reactions')
     lc = cfg.get('learner', {})
     need(isinstance(lc, dict) and isinstance(lc.get('kind'), str), 'learner.kind', 'is missing')
+    seed = lc.get('seed', 0)   # experiment.launch passes seed:=... here: 'abc' must be named, not a traceback
+    need(isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed < 2 ** 32, 'learner.seed',
+         f'must be an integer in 0..2^32-1, got {seed!r}')
+    pers = cfg.get('persistence', {}) or {}
+    need(isinstance(pers, dict), 'persistence', 'must be a mapping')
+    need(pers.get('path') is None or (isinstance(pers.get('path'), str) and pers.get('path')), 'persistence.path',
+         f"must be a file name, got {pers.get('path')!r}")
     params = lc.get(lc['kind'], {}) or {}
     need(isinstance(params, dict), f'learner.{lc["kind"]}', 'must be a mapping of parameters')
     try:

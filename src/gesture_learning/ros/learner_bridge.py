@@ -16,6 +16,7 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
+from gesture_learning.learning.node_settings import read_node_settings
 from gesture_learning.learning.segment_gate import SegmentGate
 from gesture_learning.learning.session import ConfigError, LearnerSession
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight,
@@ -40,23 +41,11 @@ class LearnerBridge:
         source = f'ROS parameters under {rospy.resolve_name("~")}'
         try:
             self.session = LearnerSession(cfg, source)
+            # checked before anything starts: a bad value is a named error at start, not a traceback later
+            self.opt = read_node_settings(cfg.get('node'), source)
         except ConfigError as e:
             rospy.logfatal(str(e))
             raise SystemExit(2)
-        node = cfg.get('node', {}) or {}
-        self.opt = {
-            'min_classification_confidence': float(node.get('min_classification_confidence', 0.0)),
-            'min_light_confidence': float(node.get('min_light_confidence', 0.5)),
-            'feedback_timeout': float(node.get('feedback_timeout', 20.0)),
-            'action_timeout': float(node.get('action_timeout', 60.0)),
-            'perturb': bool(node.get('perturb', True)),
-            'ego_motion_settle': float(node.get('ego_motion_settle', 0.5)),
-            'light_settle': float(node.get('light_settle', 0.5)),
-            'marker_frame': str(node.get('marker_frame', 'world')),
-            'table_origin': [float(x) for x in node.get('table_origin', [0.0, -1.5, 1.5])],
-            'cell_size': float(node.get('cell_size', 0.2)),
-            'light_position': [float(x) for x in node.get('light_position', [1.0, 0.0, 0.75])],
-        }
         self.lock = threading.Lock()
         self.state = IDLE
         self.goal_start = None
@@ -68,15 +57,13 @@ class LearnerBridge:
         resumed = self.session.resume()
         for m in self.session.messages:
             (rospy.logerr if m in self.session.problems else rospy.loginfo)(f'learner: {m}')
-        self.table_pub = rospy.Publisher(node.get('table_topic', 'confidence_table'), ConfidenceTable,
-                                         queue_size=1, latch=True)
-        self.marker_pub = rospy.Publisher(node.get('marker_topic', 'learner_markers'), MarkerArray,
-                                          queue_size=1, latch=True)
-        self.client = actionlib.SimpleActionClient(node.get('action', 'execute_primitive'), ExecutePrimitiveAction)
+        self.table_pub = rospy.Publisher(self.opt['table_topic'], ConfidenceTable, queue_size=1, latch=True)
+        self.marker_pub = rospy.Publisher(self.opt['marker_topic'], MarkerArray, queue_size=1, latch=True)
+        self.client = actionlib.SimpleActionClient(self.opt['action'], ExecutePrimitiveAction)
         self.publish()
-        self.gesture_topic = rospy.resolve_name(node.get('gesture_topic', 'gesture'))
+        self.gesture_topic = rospy.resolve_name(self.opt['gesture_topic'])
         rospy.Subscriber(self.gesture_topic, GestureClassification, self.on_gesture, queue_size=5)
-        rospy.Subscriber(node.get('light_topic', 'feedback_light'), FeedbackLight, self.on_light, queue_size=30)
+        rospy.Subscriber(self.opt['light_topic'], FeedbackLight, self.on_light, queue_size=30)
         self.timer = rospy.Timer(rospy.Duration(0.25), self.on_timer)
         rospy.loginfo(f'learner: {self.session.kind} over {len(self.session.gestures)} gestures x '
                       f'{len(self.session.reactions)} reactions, state {self.session.store.path} '
@@ -113,7 +100,7 @@ class LearnerBridge:
             self.goal_start = rospy.Time.now()
             rospy.loginfo(f'learner: saw {msg.label!r} -> reacting with {reaction!r}')
             # the perturbation seed follows the update count, so it keeps counting after a restart
-            seed = self.session.seed * 100003 + self.session.learner.updates + 1
+            seed = (self.session.seed * 100003 + self.session.learner.updates + 1) % 2 ** 32   # the goal's uint32
             goal = ExecutePrimitiveGoal(name=reaction, seed=seed, perturb=self.opt['perturb'])
             self.client.send_goal(goal, done_cb=self.on_done)
 
