@@ -324,3 +324,43 @@ def test_bad_learner_seed_is_a_config_error(seed):   # experiment.launch passes 
 def test_bad_persistence_section_is_a_config_error():
     with pytest.raises(ConfigError, match='persistence'):
         LearnerSession(dict(CFG, persistence=[1]), 'params')
+
+
+# -- 7. evolution workers die with their parent -----------------------------------------------------------------
+def _alive(pid):
+    """Running (not gone, not a zombie waiting to be reaped)."""
+    try:
+        with open(f'/proc/{pid}/stat') as f:
+            return f.read().rsplit(')', 1)[1].split()[0] != 'Z'
+    except FileNotFoundError:
+        return False
+
+
+def test_kill_9_of_the_parent_ends_its_workers(tmp_path):
+    import select
+    import signal
+    import time
+    parent = subprocess.Popen([sys.executable, os.path.join(HERE, 'parallel_parent.py')], stdout=subprocess.PIPE,
+                              text=True, env=_tool_env())
+    workers = []
+    try:
+        deadline = time.monotonic() + 120   # two spawned interpreters importing numpy, on a loaded machine
+        while len(workers) < 2 and time.monotonic() < deadline:
+            if select.select([parent.stdout], [], [], 1.0)[0]:
+                line = parent.stdout.readline()
+                if line.startswith('worker '):
+                    workers.append(int(line.split()[1]))
+        assert len(workers) == 2, 'the workers did not start'
+        assert all(_alive(w) for w in workers)
+        parent.send_signal(signal.SIGKILL)
+        parent.wait(30)
+        deadline = time.monotonic() + 10
+        while any(_alive(w) for w in workers) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not any(_alive(w) for w in workers), f'workers {workers} outlived their killed parent'
+    finally:
+        if parent.poll() is None:
+            parent.kill()
+        for w in workers:   # only the pids this test started
+            if _alive(w):
+                os.kill(w, signal.SIGKILL)
