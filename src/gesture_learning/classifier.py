@@ -78,9 +78,21 @@ def softmax(o: np.ndarray, t: float) -> np.ndarray:
     return e / e.sum(axis=1, keepdims=True)
 
 
-def predict_proba(model: Dict, F: np.ndarray) -> np.ndarray:
-    """Class probabilities (n, K) as docs/MODEL_FORMATS.md defines them."""
-    return softmax(scaled_outputs(model, F), float(model['probabilities']['temperature']))
+def predict_proba(model: Dict, F: np.ndarray, source: str = 'classifier') -> np.ndarray:
+    """Class probabilities (n, K) as docs/MODEL_FORMATS.md defines them. ModelError naming `source` (e.g. the
+    model file) when an input or a scaled output is not finite: finite weights can still overflow (an
+    output_scale of 1e308 made every probability NaN), and NaN probabilities must not reach a decision."""
+    F = np.asarray(F, dtype=np.float64)
+    bad = ~np.isfinite(F).all(axis=1) if F.ndim == 2 else np.array([])
+    if bad.any():
+        raise ModelError(f'{source}: input row {int(np.flatnonzero(bad)[0])} holds NaN or infinite values')
+    with np.errstate(over='ignore', invalid='ignore'):   # overflow is detected below, not warned about
+        z = float(model['probabilities']['temperature']) * scaled_outputs(model, F)
+    bad = ~np.isfinite(z).all(axis=1)
+    if bad.any():
+        raise ModelError(f'{source}: the scaled outputs of input row {int(np.flatnonzero(bad)[0])} are not finite '
+                         f'(weights, output_scale or temperature too large for float64); no probabilities')
+    return softmax(z, 1.0)
 
 
 def _negative_log_likelihood(p: np.ndarray, y: np.ndarray, floor: float = 1e-300) -> np.ndarray:
@@ -344,18 +356,83 @@ def write(path: str, model: Dict) -> None:
     model_files.write_atomically(path, to_yaml(model))
 
 
+class ModelError(ValueError):
+    """A classifier.yaml that cannot be used, or a model whose results are not finite; the message names the file
+    (or the given source) and the field."""
+
+
+def _finite_numbers(v, field: str, path: str, n: int) -> List[float]:
+    if not isinstance(v, list) or len(v) != n:
+        raise ModelError(f"{path}: field '{field}': expected a list of {n} numbers")
+    for i, x in enumerate(v):
+        if isinstance(x, bool) or not isinstance(x, (int, float)) or not np.isfinite(x):
+            raise ModelError(f"{path}: field '{field}[{i}]': expected a finite number, got {x!r}")
+    return v
+
+
+def _check(m: Dict, path: str) -> None:
+    """The checks of the C++ reader (src/recognition/model.cpp loadClassifier): shapes, names, finite numbers."""
+    names = m['class_names']
+    if not isinstance(names, list) or not names or not all(isinstance(n, str) and n for n in names):
+        raise ModelError(f"{path}: field 'class_names': expected a non-empty list of non-empty names")
+    if len(set(names)) != len(names):
+        raise ModelError(f"{path}: field 'class_names': a name appears twice")
+    n_in = m['inputs']
+    if isinstance(n_in, bool) or not isinstance(n_in, int) or n_in < 1:
+        raise ModelError(f"{path}: field 'inputs': must be a positive integer, got {n_in!r}")
+    for field, n in (('input_scale', n_in), ('output_scale', len(names))):
+        if not isinstance(m[field], list) or len(m[field]) != n:
+            raise ModelError(f"{path}: field '{field}': expected {n} [a, b] pairs")
+        for i, pair in enumerate(m[field]):
+            _finite_numbers(pair, f'{field}[{i}]', path, 2)
+    layers = m['layers']
+    if not isinstance(layers, list) or not layers:
+        raise ModelError(f"{path}: field 'layers': expected a non-empty list of layers")
+    for li, layer in enumerate(layers):
+        field = f'layers[{li}]'
+        if not isinstance(layer, dict):
+            raise ModelError(f"{path}: field '{field}': expected a mapping")
+        if layer.get('activation') not in ('sigmoid_sym', 'identity'):
+            raise ModelError(f"{path}: field '{field}.activation': expected 'sigmoid_sym' or 'identity', got "
+                             f"{layer.get('activation')!r}")
+        if layer['activation'] == 'sigmoid_sym':
+            for k in ('alpha', 'beta'):
+                _finite_numbers([layer.get(k)], f'{field}.{k}', path, 1)
+        w = layer.get('weights')
+        if not isinstance(w, list) or not w:
+            raise ModelError(f"{path}: field '{field}.weights': expected a list of rows (n_out x n_in)")
+        for j, row in enumerate(w):
+            _finite_numbers(row, f'{field}.weights[{j}]', path, n_in)
+        _finite_numbers(layer.get('bias'), f'{field}.bias', path, len(w))
+        n_in = len(w)
+    if n_in != len(names):
+        raise ModelError(f"{path}: the last layer has {n_in} outputs but 'class_names' names {len(names)}")
+    prob = m['probabilities']
+    if not isinstance(prob, dict) or prob.get('method') != 'softmax':
+        raise ModelError(f"{path}: field 'probabilities.method': only 'softmax' is known")
+    t = prob.get('temperature')
+    _finite_numbers([t], 'probabilities.temperature', path, 1)
+    if t <= 0:
+        raise ModelError(f"{path}: field 'probabilities.temperature': must be positive, got {t!r}")
+
+
 def read(path: str) -> Dict:
-    """Reads classifier.yaml, refusing other formats/versions with the file and field named."""
-    m = model_files.read_versioned(path, CLASSIFIER_FORMAT)
+    """Reads classifier.yaml, refusing other formats/versions, wrong shapes and non-finite numbers with the file and
+    field named (ModelError, a ValueError)."""
+    try:
+        m = model_files.read_versioned(path, CLASSIFIER_FORMAT)
+    except ValueError as e:
+        raise ModelError(str(e)) from None
     for field in ('class_names', 'inputs', 'input_scale', 'layers', 'output_scale', 'probabilities'):
         if field not in m:
-            raise ValueError(f"{path}: field '{field}' is missing")
+            raise ModelError(f"{path}: field '{field}' is missing")
+    _check(m, path)
     if 'pose_summary' in m:
         try:
             m['pose_summary'] = pose_summary.check_settings(m['pose_summary'])
         except pose_summary.PoseSummaryError as e:
-            raise ValueError(f'{path}: field {e}') from None
-    if len(m['layers'][-1]['bias']) != len(m['class_names']):
-        raise ValueError(f"{path}: the last layer has {len(m['layers'][-1]['bias'])} outputs but 'class_names' "
-                         f"names {len(m['class_names'])}")
+            raise ModelError(f'{path}: field {e}') from None
+        if pose_summary.size(m['pose_summary']) >= m['inputs']:
+            raise ModelError(f"{path}: field 'pose_summary': its {pose_summary.size(m['pose_summary'])} values leave "
+                             f"no input for the detectors (inputs {m['inputs']})")
     return m

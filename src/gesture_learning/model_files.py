@@ -9,12 +9,16 @@ import yaml
 def read_versioned(path: str, fmt: str, version: int = 1) -> Dict:
     """safe_load of `path`; ValueError naming the file and field unless it is `fmt`, version `version`."""
     try:
-        with open(path) as f:
-            doc = yaml.safe_load(f)
+        with open(path, 'rb') as f:
+            doc = yaml.safe_load(f.read().decode('utf-8'))
     except OSError as e:
         raise ValueError(f'{path}: cannot open: {e.strerror}') from None
+    except UnicodeDecodeError as e:
+        raise ValueError(f'{path}: not UTF-8 text (byte {e.start})') from None
     except yaml.YAMLError as e:
         raise ValueError(f'{path}: not valid YAML: {e}') from None
+    except RecursionError:   # PyYAML composes nested nodes by recursion
+        raise ValueError(f'{path}: nested too deeply to be a model file') from None
     if not isinstance(doc, dict) or doc.get('format') != fmt:
         raise ValueError(f"{path}: field 'format' is not '{fmt}'")
     if doc.get('version') != version:

@@ -364,3 +364,56 @@ def test_kill_9_of_the_parent_ends_its_workers(tmp_path):
         for w in workers:   # only the pids this test started
             if _alive(w):
                 os.kill(w, signal.SIGKILL)
+
+
+# -- 8. classifier models whose numbers overflow --------------------------------------------------------------
+import yaml   # noqa: E402
+
+from gesture_learning import classifier   # noqa: E402
+
+SHIPPED_CLASSIFIER = os.path.join(ROOT, 'models', 'two', 'classifier.yaml')
+
+
+def _model_file(tmp_path, edit):
+    with open(SHIPPED_CLASSIFIER) as f:
+        doc = yaml.safe_load(f)
+    edit(doc)
+    path = tmp_path / 'classifier.yaml'
+    path.write_text(yaml.safe_dump(doc))
+    return str(path), doc
+
+
+def test_output_scale_1e308_gives_an_error_not_nan_probabilities(tmp_path):
+    def edit(doc):
+        for pair in doc['output_scale']:
+            pair[0] = 1e308
+    path, doc = _model_file(tmp_path, edit)
+    model = classifier.read(path)   # finite numbers: the file itself is well-formed
+    F = np.random.default_rng(0).normal(size=(5, doc['inputs'])) * 3
+    with pytest.raises(classifier.ModelError, match=r'^' + path + r': the scaled outputs of input row \d+ are not '
+                                                                  r'finite'):
+        classifier.predict_proba(model, F, source=path)
+
+
+@pytest.mark.parametrize('edit,field', [
+    (lambda d: d['output_scale'][0].__setitem__(0, float('inf')), r'output_scale\[0\]\[0\]'),
+    (lambda d: d['input_scale'][1].__setitem__(1, float('nan')), r'input_scale\[1\]\[1\]'),
+    (lambda d: d['layers'][0]['weights'][0].__setitem__(0, 'x'), r'layers\[0\].weights\[0\]\[0\]'),
+    (lambda d: d['layers'][0].__setitem__('bias', [0.0]), r'layers\[0\].bias'),
+    (lambda d: d['probabilities'].__setitem__('temperature', float('inf')), 'probabilities.temperature'),
+    (lambda d: d['probabilities'].__setitem__('temperature', 0), 'probabilities.temperature'),
+    (lambda d: d.__setitem__('layers', [7]), r'layers\[0\]'),
+    (lambda d: d.__setitem__('class_names', ['a', 'a']), 'class_names')])
+def test_non_finite_or_malformed_model_values_are_refused_by_name(tmp_path, edit, field):
+    path, _ = _model_file(tmp_path, edit)
+    with pytest.raises(classifier.ModelError, match=rf"^{path}: (field '{field}|the last layer)"):
+        classifier.read(path)
+
+
+def test_non_finite_inputs_are_refused():
+    model = classifier.read(SHIPPED_CLASSIFIER)
+    F = np.zeros((2, model['inputs']))
+    F[1, 0] = np.nan
+    with pytest.raises(classifier.ModelError, match='input row 1'):
+        classifier.predict_proba(model, F)
+    assert np.allclose(classifier.predict_proba(model, F[:1]).sum(), 1.0)

@@ -334,21 +334,38 @@ def write_bank(path: str, bank: Dict, settings: Dict, class_names: Sequence[str]
     model_files.write_atomically(path, bank_to_yaml(bank, settings, class_names))
 
 
+class BankError(ValueError):
+    """A detectors.yaml that cannot be used; the message names the file and the field."""
+
+
 def read_bank(path: str) -> Dict:
-    """Reads detectors.yaml; returns {'size', 'preprocessing', 'W' (D, S*S), 'b' (D,), 'doc'}."""
-    doc = model_files.read_versioned(path, DETECTORS_FORMAT)
+    """Reads detectors.yaml; returns {'size', 'preprocessing', 'W' (D, S*S), 'b' (D,), 'doc'}. BankError (a
+    ValueError) naming the file and field for anything the C++ reader (model.cpp loadDetectorBank) refuses."""
+    try:
+        doc = model_files.read_versioned(path, DETECTORS_FORMAT)
+    except ValueError as e:
+        raise BankError(str(e)) from None
     S = doc.get('substrate_size')
-    if not isinstance(S, int) or S < 1:
-        raise ValueError(f"{path}: field 'substrate_size' must be a positive integer")
+    if isinstance(S, bool) or not isinstance(S, int) or not 1 <= S <= 1024:
+        raise BankError(f"{path}: field 'substrate_size' must be an integer in 1..1024 (as the C++ reader)")
     if doc.get('activation') != 'tanh':
-        raise ValueError(f"{path}: field 'activation' must be 'tanh'")
+        raise BankError(f"{path}: field 'activation' must be 'tanh'")
     dets = doc.get('detectors')
     if not isinstance(dets, list) or not dets:
-        raise ValueError(f"{path}: field 'detectors' must be a non-empty list")
+        raise BankError(f"{path}: field 'detectors' must be a non-empty list")
     for i, d in enumerate(dets):
-        if not isinstance(d.get('weights'), list) or len(d['weights']) != S * S:
-            raise ValueError(f"{path}: detectors[{i}].weights must hold substrate_size^2 = {S * S} numbers")
-    pre = preprocessing.check_settings(doc.get('preprocessing', {}))
+        if not isinstance(d, dict):
+            raise BankError(f"{path}: field 'detectors[{i}]' must be a mapping")
+        w, b = d.get('weights'), d.get('bias')
+        if not isinstance(w, list) or len(w) != S * S:
+            raise BankError(f"{path}: detectors[{i}].weights must hold substrate_size^2 = {S * S} numbers")
+        for field, values in (('weights', w), ('bias', [b])):
+            if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in values):
+                raise BankError(f"{path}: detectors[{i}].{field} must hold finite numbers")
+    try:
+        pre = preprocessing.check_settings(doc.get('preprocessing', {}))
+    except preprocessing.PreprocessingError as e:
+        raise BankError(f'{path}: field {e}') from None
     W = np.array([d['weights'] for d in dets], dtype=np.float64)
     b = np.array([d['bias'] for d in dets], dtype=np.float64)
     return {'size': S, 'preprocessing': pre, 'W': W, 'b': b, 'doc': doc}
