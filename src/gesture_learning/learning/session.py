@@ -68,12 +68,16 @@ def validate_config(cfg, source):
 def load_config(path):
     """Reads and checks a learning YAML file (safe_load only)."""
     try:
-        with open(path) as f:
-            cfg = yaml.safe_load(f)
+        with open(path, 'rb') as f:
+            cfg = yaml.safe_load(f.read().decode('utf-8'))
     except OSError as e:
         raise ConfigError(f'{path}: cannot read ({e.strerror})') from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(f'{path}: not UTF-8 text (byte {e.start})') from None
     except yaml.YAMLError as e:
         raise ConfigError(f'{path}: not valid YAML ({e})') from None
+    except RecursionError:   # PyYAML composes nested nodes by recursion
+        raise ConfigError(f'{path}: nested too deeply to be a learning configuration') from None
     return validate_config(cfg, path)
 
 
