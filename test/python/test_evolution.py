@@ -147,8 +147,17 @@ def test_cppns_grow_and_objective_improves(tmp_path):
     assert len(h) == 15
     assert h[-1]['cppn_nodes_mean'] > h[0]['cppn_nodes_mean']
     assert h[-1]['cppn_nodes_max'] > h[0]['cppn_nodes_max'] == 2          # started without hidden nodes
-    assert max(x['objective_max'] for x in h) >= h[0]['objective_max']
-    assert bk['detectors'][0]['archive_size'] > 0
+    # The objective improves under selection. The toy classes are so easy that a random CPPN of generation 0
+    # already nearly saturates the best objective (0.9998 of at most 1), so the population's mean objective is
+    # what shows it (0.37 at generation 0, 0.74 over the last five with this seed; about 0.1 if selection worked
+    # against the objective).
+    late = float(np.mean([x['objective_mean'] for x in h[-5:]]))
+    assert late > h[0]['objective_mean'] + 0.2, ([x['objective_mean'] for x in h], late)
+    # the champion kept is the best detector of all generations, and a later one than the random start
+    d = bk['detectors'][0]
+    assert d['objective'] == max(x['objective_max'] for x in h)
+    assert d['champion_generation'] > 0, d['champion_generation']
+    assert d['archive_size'] > 0
 
 
 
