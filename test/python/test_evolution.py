@@ -5,6 +5,7 @@ import os
 import re
 import subprocess
 import sys
+import time
 
 import neat
 import numpy as np
@@ -249,56 +250,83 @@ def test_neat_draws_only_from_the_private_random():
     assert run(False) == run(True)
 
 
-def _dask_child(folder, address):
+def _dask_child(folder, address, stacks_at):
     """Runs in a process of its own (see the test below): evolves the same bank twice on the cluster at `address`,
-    each run with a Client of its own, as evaluate_dataset --scheduler does once per fold."""
+    each run with a Client of its own, as evaluate_dataset --scheduler does once per fold. At wall time `stacks_at`
+    (time.time(): comparable across processes) it prints its stacks, shortly before the parent would kill it."""
     import faulthandler
     import pathlib
-    faulthandler.dump_traceback_later(DASK_CHILD_TIMEOUT_S - 20, exit=False)  # stacks before the parent kills us
+    faulthandler.dump_traceback_later(max(1.0, stacks_at - time.time()), exit=False)
     tmp_path = pathlib.Path(folder)
     s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 3})
     _evolve_to_files(tmp_path, 'dask', s, scheduler=address)
     _evolve_to_files(tmp_path, 'dask2', s, scheduler=address)
 
 
-DASK_CHILD_TIMEOUT_S = 180
+# The Dask test's waits are hang guards, not speed limits. Each is HANG_FACTOR times what its work took on this machine
+# just before (so a loaded machine gets longer ones), never shorter than HANG_FLOOR_S, and all of them end before the
+# limit the runner puts around one test (_HangBudget), reaping the processes included.
+HANG_FACTOR = 20
+HANG_FLOOR_S = 120.0
+REAP_S = 10.0          # a cluster process that ignores SIGTERM this long is killed
+STACKS_LEAD_S = 10.0   # the child prints its stacks this long before its guard ends
+
+
+class _HangBudget:
+    """Deadlines of one test inside the limit around it: pytest's faulthandler_timeout (scripts/setup/run_tests.sh
+    sets it, 300 s by default: a test running longer is reported as hanging, with the parent's stacks only), counted
+    from the creation of this object at the start of the test. `reserve` seconds are kept for reaping and reporting.
+    Without such a limit (a plain pytest run) only the derived guards apply; a limit too short for them shortens
+    them (the test then fails rather than outlive the limit)."""
+
+    def __init__(self, config, reserve):
+        limit = float(config.getini('faulthandler_timeout') or 0.0)
+        self.end = time.monotonic() + limit - reserve if limit > 0 else float('inf')
+
+    def guard(self, measured_s):
+        """Seconds to wait for work that took `measured_s` when done by itself: generous, within the budget."""
+        return max(0.0, min(max(HANG_FLOOR_S, HANG_FACTOR * measured_s), self.end - time.monotonic()))
 
 
 @contextlib.contextmanager
-def _dask_cluster(tmp_path):
+def _dask_cluster(tmp_path, budget, measured_s):
     """A scheduler and one worker process from distributed's dask-scheduler / dask-worker, as a user starts them for
-    --scheduler ADDRESS; yields the address, and stops (and reaps) both whatever happens. An in-process LocalCluster
-    with a second Client on it hung in 3 of 11 runs (2026-12-17; stacks: idle worker threads, the client waiting in
-    as_completed); real processes are what users run, and what this test is about. Their output: tmp_path/dask.log."""
-    import time
+    --scheduler ADDRESS; yields (address, seconds the scheduler took to write its address), and stops (and reaps)
+    both whatever happens, within 2 * REAP_S. The wait for the scheduler is budget.guard(measured_s). An in-process
+    LocalCluster with a second Client on it hung in 3 of 11 runs (2026-12-17; stacks: idle worker threads, the client
+    waiting in as_completed); real processes are what users run, and what this test is about. Their output:
+    tmp_path/dask.log."""
     sched_file = tmp_path / 'scheduler.json'
     env = _tool_env()  # the worker imports this package
     procs = []
     with open(tmp_path / 'dask.log', 'w') as log:
         try:
+            t0 = time.monotonic()
             procs.append(subprocess.Popen([sys.executable, '-m', 'distributed.cli.dask_scheduler', '--host',
                                            '127.0.0.1', '--port', '0', '--no-dashboard', '--scheduler-file',
                                            str(sched_file), '--idle-timeout', '600'],
                                           stdout=log, stderr=subprocess.STDOUT, env=env))
-            deadline = time.monotonic() + 60
+            wait_s = budget.guard(measured_s)
             address = None
             while address is None:
                 try:                                   # written non-atomically: retry until it parses
                     address = json.loads(sched_file.read_text())['address']
                 except (OSError, ValueError, KeyError):
-                    if time.monotonic() > deadline or procs[0].poll() is not None:
-                        raise RuntimeError(f'dask-scheduler did not start: {_dask_log(tmp_path)}') from None
+                    if time.monotonic() - t0 > wait_s or procs[0].poll() is not None:
+                        raise RuntimeError(f'dask-scheduler did not start within {wait_s:.0f} s: '
+                                           f'{_dask_log(tmp_path)}') from None
                     time.sleep(0.2)
+            started_s = time.monotonic() - t0
             procs.append(subprocess.Popen([sys.executable, '-m', 'distributed.cli.dask_worker', address,
                                            '--nthreads', '2', '--nworkers', '1', '--no-nanny', '--no-dashboard'],
                                           stdout=log, stderr=subprocess.STDOUT, env=env))
-            yield address
+            yield address, started_s
         finally:
             for p in reversed(procs):
                 p.terminate()
             for p in procs:
                 try:
-                    p.wait(timeout=20)
+                    p.wait(timeout=REAP_S)
                 except subprocess.TimeoutExpired:
                     p.kill()
                     p.wait()
@@ -308,22 +336,31 @@ def _dask_log(tmp_path):
     return (tmp_path / 'dask.log').read_text()[-3000:]
 
 
-def test_dask_path_runs_and_matches_local(tmp_path):
+def test_dask_path_runs_and_matches_local(tmp_path, request):
     pytest.importorskip('distributed')
+    import multiprocessing
+    budget = _HangBudget(request.config, reserve=3 * REAP_S)   # the two cluster processes and the child
     s = small_settings(tmp_path, bank={'detectors': 2, 'generations': 3})
+    t0 = time.monotonic()
     local, _ = _evolve_to_files(tmp_path, 'local', s)
-    with _dask_cluster(tmp_path) as address:
+    local_s = time.monotonic() - t0
+    # the scheduler's start (a Python process importing distributed) is measured against the in-process run
+    with _dask_cluster(tmp_path, budget, local_s) as (address, started_s):
         # The client runs in a child process as well: a hang becomes a failure of this test, with the child's
-        # stacks on stderr, and nothing of earlier tests' threads shares its interpreter.
-        import multiprocessing
-        child = multiprocessing.get_context('spawn').Process(target=_dask_child, args=(str(tmp_path), address))
+        # stacks on stderr, and nothing of earlier tests' threads shares its interpreter. Its work: start like the
+        # scheduler did (and the worker does), then evolve the bank twice.
+        guard = budget.guard(started_s + 2 * local_s)
+        stacks_at = time.time() + max(1.0, guard - STACKS_LEAD_S)
+        child = multiprocessing.get_context('spawn').Process(target=_dask_child,
+                                                             args=(str(tmp_path), address, stacks_at))
         child.start()
-        child.join(DASK_CHILD_TIMEOUT_S)
+        child.join(guard)
         if child.is_alive():
             child.kill()
-            child.join()
-            pytest.fail(f'the Dask path did not finish within {DASK_CHILD_TIMEOUT_S} s (stacks above; cluster '
-                        f'log: {_dask_log(tmp_path)})')
+            child.join(REAP_S)
+            pytest.fail(f'the Dask path did not finish within {guard:.0f} s (the same bank took {local_s:.1f} s '
+                        f'in-process, the scheduler {started_s:.1f} s to start; stacks above; cluster log: '
+                        f'{_dask_log(tmp_path)})')
         assert child.exitcode == 0, (f'the Dask child failed (exit {child.exitcode}; its traceback is above; '
                                      f'cluster log: {_dask_log(tmp_path)})')
     assert (tmp_path / 'dask.yaml').read_bytes() == local == (tmp_path / 'dask2.yaml').read_bytes()
