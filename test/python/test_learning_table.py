@@ -61,26 +61,54 @@ def test_rejects_a_non_positive_step():
         ConfidenceTable(2, 2, c=0.0)
 
 
-@pytest.mark.parametrize('row', [[0, 0, 0, 0, 0], [2, 2, -4, 2, -2]])
-def test_tie_break_is_uniform_among_the_maxima(row):
+ROWS = [[0, 0, 0, 0, 0], [2, 2, -4, 2, -2]]
+
+
+def tie_break_check(row, rng=None):
+    """ConfidenceTable.choose on a row with the given confidences (in units of c), 30000 times in one batch and 5000
+    times one by one: (picks of non-maximal reactions, chi-square p-value of the batch's picks among the tied maxima,
+    the same for the single picks). `rng` replaces the tables' random source (default: their seeded one)."""
     n = 30000
     t = ConfidenceTable(1, 5, batch=n, seed=1234)
     t.counts[:, 0, :] = row
-    picks = t.choose(np.zeros(n, dtype=int))
-    counts = np.bincount(picks, minlength=5)
-    tied = np.flatnonzero(np.array(row) == max(row))
-    assert counts[np.setdiff1d(np.arange(5), tied)].sum() == 0, 'never picks a non-maximal reaction'
-    chi2 = stats.chisquare(counts[tied])
-    assert chi2.pvalue > 1e-3, (counts, chi2)
-    # repeated single choices (batch 1) are uniform too
     t1 = ConfidenceTable(1, 5, batch=1, seed=99)
     t1.counts[0, 0, :] = row
+    if rng is not None:
+        t.rng = t1.rng = rng
+    counts = np.bincount(t.choose(np.zeros(n, dtype=int)), minlength=5)
     single = np.bincount([t1.choose(one(0))[0] for _ in range(5000)], minlength=5)
-    assert stats.chisquare(single[tied]).pvalue > 1e-3, single
+    tied = np.flatnonzero(np.array(row) == max(row))
+    wrong = counts[np.setdiff1d(np.arange(5), tied)].sum() + single[np.setdiff1d(np.arange(5), tied)].sum()
+    return wrong, stats.chisquare(counts[tied]).pvalue, stats.chisquare(single[tied]).pvalue
 
 
-def test_a_biased_tie_break_would_be_caught():
-    """The statistical test above can fail: a first-argmax rule (the original code's) is rejected."""
-    picks = np.zeros(30000, dtype=int)  # always the first maximum
-    counts = np.bincount(picks, minlength=5)
-    assert stats.chisquare(counts).pvalue < 1e-3
+@pytest.mark.parametrize('row', ROWS)
+def test_tie_break_is_uniform_among_the_maxima(row):
+    wrong, p_batch, p_single = tie_break_check(row)
+    assert wrong == 0, 'never picks a non-maximal reaction'
+    assert p_batch > 1e-3 and p_single > 1e-3, (p_batch, p_single)
+
+
+class FavourTheFirst:
+    """A random source for ConfidenceTable.rng whose numbers favour the first reactions of a row: uniform (seeded)
+    plus `bias` times (R - 1 - column); with `uniform=False` only the ramp, i.e. the first maximum always wins (the
+    original code's argmax)."""
+
+    def __init__(self, bias, uniform=True):
+        self.g, self.bias, self.uniform = np.random.default_rng(7), bias, uniform
+
+    def random(self, shape):
+        ramp = self.bias * (shape[-1] - 1 - np.arange(shape[-1]))
+        return (self.g.random(shape) if self.uniform else np.zeros(shape)) + ramp
+
+
+@pytest.mark.parametrize('row', ROWS)
+@pytest.mark.parametrize('bias,uniform', [(0.1, False), (0.01, True)],
+                         ids=['first_maximum', 'slightly_favours_the_first'])
+def test_a_biased_tie_break_would_be_caught(row, bias, uniform):
+    """The check above can fail: the same check, on ConfidenceTable.choose drawing from a biased random source,
+    rejects the original code's first-argmax rule and also a mild preference (the first of five tied reactions
+    picked 0.226 of the time instead of 0.2; of three, 0.354 instead of 0.333)."""
+    wrong, p_batch, p_single = tie_break_check(row, FavourTheFirst(bias, uniform))
+    assert wrong == 0
+    assert p_batch < 1e-3 and p_single < 1e-3, (p_batch, p_single)
