@@ -232,9 +232,15 @@ def test_drift_and_noisy_feedback_are_reported():
     assert s['recovered_rate'] > 0.8 and 0 < s['recovery_median'] < 200
     stuck = summarise(emulate(cfg(accuracy=0.9, iterations=400, drift_at=200), 'elimination'))
     assert stuck['recovered_rate'] < s['recovered_rate']
+    # A misread light misleads the learner (the bayes learner knows the error rate, but each light tells it less):
+    # it learns later and earns fewer real greens. Same seed, so both face the same gestures (paired); measured
+    # 0.546 against 0.608, and the whole mapping right after 72 against 33 interactions (medians).
     noisy = summarise(emulate(cfg(feedback_error=0.2), 'bayes'))
     clean = summarise(emulate(cfg(), 'bayes'))
-    assert noisy['green_rate'] <= clean['green_rate'] + 0.02
+    assert noisy['feedback_error'] == 0.2 and clean['feedback_error'] == 0.0
+    assert noisy['green_rate'] < clean['green_rate'] - 0.03, (noisy['green_rate'], clean['green_rate'])
+    assert noisy['first_full_mapping_median'] > clean['first_full_mapping_median'], (
+        noisy['first_full_mapping_median'], clean['first_full_mapping_median'])
 
 
 def test_cli_writes_the_issue_keys(tmp_path, capsys):
