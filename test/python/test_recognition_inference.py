@@ -92,7 +92,14 @@ def test_cpp_recogniser_reads_a_cross_entropy_classifier(tmp_path):
     classifier.write(str(path), model)
     out = subprocess.run([TOOL, os.path.join(DATA, 'tiny_dataset'), os.path.join(DATA, 'detectors.yaml'), str(path)],
                          capture_output=True, text=True, check=True)
-    rows = [line.split(',') for line in out.stdout.strip().splitlines()][1:]
+    lines = out.stdout.strip().splitlines()
     clf = classifier.read(str(path))
-    for row, matrix in zip(rows, read_dataset(os.path.join(DATA, 'tiny_dataset')).matrices):
-        np.testing.assert_allclose([float(p) for p in row[3:]], reference_probabilities(matrix, det, clf), atol=1e-6)
+    assert lines[0].split(',') == ['file', 'label', 'predicted'] + [f'p_{n}' for n in clf['class_names']]
+    rows = [line.split(',') for line in lines[1:]]
+    ds = read_dataset(os.path.join(DATA, 'tiny_dataset'))
+    # one row per matrix, in labels.csv order: without this a header-only output would compare nothing
+    assert [r[0] for r in rows] == ds.files, out.stdout
+    for row, matrix in zip(rows, ds.matrices, strict=True):
+        ref = reference_probabilities(matrix, det, clf)
+        np.testing.assert_allclose([float(p) for p in row[3:]], ref, atol=1e-6)
+        assert row[2] == clf['class_names'][int(np.argmax(ref))]
