@@ -1,8 +1,10 @@
 """Dataset I/O (Python side): legacy files, round trips, and clear errors on broken files."""
 import os
+import subprocess
 
 import numpy as np
 import pytest
+import yaml
 
 from gesture_learning import datasets
 from gesture_learning.datasets import DatasetError
@@ -29,9 +31,104 @@ def test_reads_legacy_opencv3_file_with_keys_in_any_order(tmp_path):
     np.testing.assert_allclose(m, [[1, 2.5, -3], [4, 0.525, 6]], rtol=1e-6)
 
 
+def built_tool(name):
+    """The package's built executable `name`, found as rosrun finds it (roslib.packages.find_node: the libexec folders
+    of the sourced workspaces, i.e. devel/lib/gesture_learning); the test is skipped when it is not built."""
+    try:
+        import roslib.packages
+        import rospkg
+    except ImportError as e:
+        pytest.skip(f'{name}: ROS Python packages missing ({e})')
+    try:
+        found = roslib.packages.find_node('gesture_learning', name)
+    except rospkg.ResourceNotFound:
+        found = []
+    if not found:
+        pytest.skip(f'{name} is not built or its workspace is not sourced (make build; source scripts/setup/env.sh)')
+    return found[0]
+
+
+# 3 x 3 matrices as OpenCV 2/3 wrote them and as people edited them: no '---', keys in another order, data over
+# several lines, a comment, deeper indentation, Windows line ends. Every value differs, so that a value read from the
+# wrong place shows.
+_VALUES = [[-4.5, 0.25, 3.0], [1.0e+00, -2.75, 0.5], [4.0, -1.25, 2.0]]
+
+
+def _legacy_variants():
+    data = ', '.join(repr(x) for r in _VALUES for x in r)
+    return {
+        'no_dashes.txt': ('%YAML:1.0\nmat: !!opencv-matrix\n   cols: 3\n'
+                          '   data: [ -4.5, 2.5e-01, 3.,\n       1.00000000e+00, -2.75, 0.5,\n       4., -1.25, 2. ]\n'
+                          '   dt: f\n   rows: 3\n'),
+        'comment_data_first.txt': (f'%YAML:1.0\n# written by hand\n---\nmat: !!opencv-matrix\n'
+                                   f'      data: [ {data} ]\n      rows: 3\n      dt: f\n      cols: 3\n'),
+        'crlf.txt': (f'%YAML:1.0\r\nmat: !!opencv-matrix\r\n   dt: f\r\n   rows: 3\r\n   cols: 3\r\n'
+                     f'   data: [ {data} ]\r\n'),
+        'canonical.yaml': (f'%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: f\n'
+                           f'   data: [ {data} ]\n'),
+    }
+
+
+_SCALE = 0.1   # detector i: tanh(0.1 * x_i), invertible and far from saturation for |x| <= 5
+
+
+def _write_cell_reader_model(folder):
+    """A model whose class probabilities give back the matrix it was given: substrate 3 (a 3 x 3 matrix is not
+    resized), no normalisation, detector i = tanh(_SCALE * cell i), the logit of class cell<i> = detector i and that
+    of class 'zero' = 0, softmax at t = 1. Then cell i = atanh(log(p_i / p_zero)) / _SCALE."""
+    det = {'format': 'gesture_learning/detectors', 'version': 1, 'substrate_size': 3,
+           'preprocessing': {'resize': 'inter_area', 'normalisation': 'none'}, 'activation': 'tanh', 'seed': 0,
+           'detectors': [{'id': i, 'bias': 0.0, 'weights': [_SCALE if k == i else 0.0 for k in range(9)]}
+                         for i in range(9)]}
+    clf = {'format': 'gesture_learning/classifier', 'version': 1,
+           'class_names': [f'cell{i}' for i in range(9)] + ['zero'], 'inputs': 9,
+           'input_scale': [[1.0, 0.0]] * 9,
+           'layers': [{'activation': 'identity', 'weights': [[1.0 if k == j else 0.0 for k in range(9)]
+                                                              for j in range(10)], 'bias': [0.0] * 10}],
+           'output_scale': [[1.0, 0.0]] * 10, 'probabilities': {'method': 'softmax', 'temperature': 1.0}}
+    paths = folder / 'detectors.yaml', folder / 'classifier.yaml'
+    for path, doc in zip(paths, (det, clf)):
+        path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    return [str(p) for p in paths]
+
+
 def test_python_and_cpp_normalise_alike(tmp_path):
-    canonical = "%YAML:1.0\n---\nmat: !!opencv-matrix\n   rows: 1\n   cols: 1\n   dt: f\n   data: [ 1. ]\n"
-    assert datasets.normalise_legacy_yaml(canonical, 'x') == canonical
+    """The Python reader and the C++ one (common/legacy_yaml.cpp, through the built tools classify_dataset and
+    dataset_info) read legacy files to the same matrices, and refuse a broken one with the same message."""
+    classify, info = built_tool('classify_dataset'), built_tool('dataset_info')
+    folder = tmp_path / 'legacy'
+    folder.mkdir()
+    variants = _legacy_variants()
+    for name, text in variants.items():
+        (folder / name).write_bytes(text.encode())
+    (folder / 'labels.csv').write_text('file,label\n' + ''.join(f'{name},zero\n' for name in variants))
+    ds = datasets.read_dataset(str(folder))
+    for name, m in zip(ds.files, ds.matrices):
+        np.testing.assert_array_equal(m, np.float32(_VALUES), err_msg=f'Python read {name}')
+    out = subprocess.run([classify, str(folder)] + _write_cell_reader_model(tmp_path), capture_output=True,
+                         text=True, check=True).stdout.splitlines()
+    assert [line.split(',')[0] for line in out[1:]] == ds.files, out
+    for line, m in zip(out[1:], ds.matrices, strict=True):
+        p = np.array([float(v) for v in line.split(',')[3:]])
+        cpp = (np.arctanh(np.log(p[:9] / p[9])) / _SCALE).reshape(3, 3)
+        np.testing.assert_allclose(cpp, m, rtol=0, atol=1e-9, err_msg=f'C++ read {line.split(",")[0]}')
+    # a non-square one: both give its shape the same way round
+    (tmp_path / 'wide').mkdir()
+    write(tmp_path / 'wide', 'w.txt', LEGACY)
+    write(tmp_path / 'wide', 'labels.csv', 'file,label\nw.txt,a\n')
+    assert datasets.read_dataset(str(tmp_path / 'wide')).matrices[0].shape == (2, 3)
+    p = subprocess.run([info, str(tmp_path / 'wide')], capture_output=True, text=True)
+    assert p.returncode == 0 and '  size 2x3: 1' in p.stdout.splitlines(), p.stdout + p.stderr
+    # a broken one: the same refusal, naming the file, the line and the field
+    (tmp_path / 'broken').mkdir()
+    bad = write(tmp_path / 'broken', 'b.txt',
+                '%YAML:1.0\nmat: !!opencv-matrix\n   cols: 2\n   dt: f\n   data: [ 1., 2. ]\n')
+    write(tmp_path / 'broken', 'labels.csv', 'file,label\nb.txt,a\n')
+    with pytest.raises(DatasetError) as err:
+        datasets.read_dataset(str(tmp_path / 'broken'))
+    assert str(err.value) == f"{bad}: matrix at line 2 has no 'rows' field"
+    p = subprocess.run([info, str(tmp_path / 'broken')], capture_output=True, text=True)
+    assert p.returncode == 1 and str(err.value) in p.stderr, p.stderr
 
 
 def test_round_trip_with_splits(tmp_path):
