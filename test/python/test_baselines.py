@@ -1,7 +1,10 @@
 """The DTW 1-NN baseline in Python: hand-computed distances, and agreement with the C++ side on a dataset written
 by the C++ dataset writer (test/data/recognition/tiny_dataset, made by
 `synthetic_dataset test/data/recognition/tiny_dataset --gestures hit,hug --trials 3 --frames 12 --noise 0.1 --seed 2`)."""
+import itertools
 import os
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -57,20 +60,65 @@ def test_dtw_batched_equals_one_pair_at_a_time(monkeypatch):
         baselines.dtw_distances(seqs[0], [seqs[1], np.zeros((3, 2))])
 
 
-def test_reads_the_cpp_dataset_and_agrees_with_cpp_dtw():
+def built_tool(name):
+    """The package's built executable `name`, found as rosrun finds it (roslib.packages.find_node: the libexec folders
+    of the sourced workspaces, i.e. devel/lib/gesture_learning); the test is skipped when it is not built."""
+    try:
+        import roslib.packages
+        import rospkg
+    except ImportError as e:
+        pytest.skip(f'{name}: ROS Python packages missing ({e})')
+    try:
+        found = roslib.packages.find_node('gesture_learning', name)
+    except rospkg.ResourceNotFound:
+        found = []
+    if not found:
+        pytest.skip(f'{name} is not built or its workspace is not sourced (make build; source scripts/setup/env.sh)')
+    return found[0]
+
+
+def cpp_dtw_baseline(folder, *args):
+    """({(file, file): distance}, {file: leave-one-out prediction}) as the C++ dtw_baseline prints them."""
+    out = subprocess.run([built_tool('dtw_baseline'), str(folder), '--distances', *args], capture_output=True,
+                         text=True, check=True).stdout
+    distances, predicted = {}, {}
+    for line in out.splitlines():
+        f = line.split('\t')
+        if f[0] == 'distance':
+            distances[f[1], f[2]] = float(f[3])          # printed with %.17g: the double itself
+        elif len(f) == 3:
+            predicted[f[0]] = f[2]                        # file, label, predicted
+    return distances, predicted
+
+
+def test_reads_the_cpp_dataset_and_agrees_with_cpp_dtw(tmp_path):
     seqs, labels = baselines.load_sequences(TINY)
     assert labels == ['hit'] * 3 + ['hug'] * 3
     assert all(s.shape[1] == baselines.SEQUENCE_COLUMNS and s.dtype == np.float32 for s in seqs)
-    full = baselines.load_sequence_set(TINY)
-    assert full.files[0] == 'hit_000.yaml'
-    # Values printed by `dtw_baseline tiny_dataset --distances` (C++ dtwDistance, band 0.2).
-    assert baselines.dtw_distance(seqs[0], seqs[3]) == pytest.approx(1.5376381941036479, rel=1e-12)
-    assert baselines.dtw_distance(seqs[1], seqs[2]) == pytest.approx(0.31258927455323737, rel=1e-12)
-    # Leave-one-out 1-NN, as `dtw_baseline tiny_dataset` (6 / 6).
+    files = baselines.load_sequence_set(TINY).files
+    assert files[0] == 'hit_000.yaml'
+    # every pairwise distance against the C++ dtwDistance on the same files, at the default band and a wider one
+    for band, args in ((baselines.DEFAULT_BAND_FRACTION, ()), (0.5, ('--band', '0.5'))):
+        cpp, _ = cpp_dtw_baseline(TINY, *args)
+        assert set(cpp) == set(itertools.product(files, files)), sorted(cpp)
+        for (i, a), (k, b) in itertools.product(enumerate(files), repeat=2):
+            assert baselines.dtw_distance(seqs[i], seqs[k], band) == pytest.approx(cpp[a, b], rel=1e-12, abs=1e-15), \
+                (a, b, band)
+    # leave-one-out 1-NN: all six right, as the C++ tool says
     predicted = [baselines.dtw_1nn_predict(seqs[:i] + seqs[i + 1:], labels[:i] + labels[i + 1:], [seqs[i]])[0]
                  for i in range(len(seqs))]
     assert predicted == labels
     assert baselines.dtw_1nn_leave_one_out(seqs, labels) == predicted
+    assert [cpp_dtw_baseline(TINY)[1][f] for f in files] == predicted
+    # with two labels swapped 1-NN is wrong for some examples: the same ones, with the same answers, on both sides
+    relabelled = tmp_path / 'relabelled'
+    shutil.copytree(TINY, relabelled)
+    wrong = {'hit_000.yaml': 'hug', 'hug_001.yaml': 'hit'}
+    swapped = [wrong.get(f, label) for f, label in zip(files, labels)]
+    (relabelled / 'labels.csv').write_text('file,label\n' + ''.join(f'{f},{l}\n' for f, l in zip(files, swapped)))
+    python = baselines.dtw_1nn_leave_one_out(*baselines.load_sequences(str(relabelled)))
+    assert python != swapped
+    assert [cpp_dtw_baseline(relabelled)[1][f] for f in files] == python
 
 
 def test_nearest_neighbour_can_be_wrong():
