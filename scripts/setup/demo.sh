@@ -16,7 +16,9 @@ echo "[demo] the hit/hug experiment: the demonstrator shows anger (hit) or happi
 echo "[demo] through its camera, reacts (evade, block, hug back) and learns from green/red lights only."
 echo "[demo] $interactions interactions, seed $seed, simulated time $([ "$rtf" = 0 ] && echo "as fast as the machine allows" || echo "at ${rtf}x"), $([ "$gui" = true ] && echo rviz || echo headless); full log: $log"
 port=$((21000 + RANDOM % 20000))
-ROS_MASTER_URI=http://127.0.0.1:$port roslaunch -p "$port" gesture_learning experiment.launch gesture_set:=two \
+# headless, the run has a loopback of its own (loopback_only.sh says why); rviz needs the host's display
+isolate=$([ "$gui" = true ] && echo env || echo "bash $GL_ROOT/scripts/setup/loopback_only.sh")
+ROS_MASTER_URI=http://127.0.0.1:$port $isolate roslaunch -p "$port" gesture_learning experiment.launch gesture_set:=two \
   interactions:="$interactions" seed:="$seed" real_time_factor:="$rtf" gui:="$gui" run:="$run" \
   results_dir:="$GL_ROOT/results" > "$log" 2>&1 &
 launch=$!

@@ -19,7 +19,7 @@ DEBIAN_PACKAGES=(
   libgtest-dev libgmock-dev
   python3-numpy python3-scipy python3-matplotlib python3-yaml python3-opencv python3-sklearn
   python3-dask python3-distributed python3-tqdm python3-hypothesis python3-pytest python3-pip
-  rviz xvfb imagemagick x11-apps
+  rviz xvfb imagemagick x11-apps iproute2
 )
 NEAT_PYTHON_VERSION=${NEAT_PYTHON_VERSION:-2.0.0}
 

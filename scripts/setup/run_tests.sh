@@ -5,6 +5,8 @@
 # that ended with anything but 0 or 1 are recorded as failed cases, and every result file the tree promises (one per
 # gtest file, per .test, and pytest's) that is missing counts as a failure (summarise_tests.py --expect-from).
 set -o pipefail
+# the whole suite on a loopback of its own: nothing outside can reach its ROS nodes (loopback_only.sh says why)
+[ -z "${GL_IN_LOOPBACK_NS:-}" ] && exec bash "$(dirname "$0")/loopback_only.sh" bash "$0" "$@"
 source "$(dirname "$0")/env.sh"
 results="$GL_WS/build/test_results"
 rm -rf "$results"
