@@ -21,7 +21,9 @@ add_executable(synthetic_dataset src/tools/synthetic_dataset.cpp)
 target_link_libraries(synthetic_dataset gesture_learning_recognition)
 add_executable(classify_dataset src/tools/classify_dataset.cpp)
 target_link_libraries(classify_dataset gesture_learning_recognition)
-install(TARGETS gesture_learning_recognition dtw_baseline recognition_bench synthetic_dataset classify_dataset
+add_executable(check_files src/tools/check_files.cpp)
+target_link_libraries(check_files gesture_learning_recognition)
+install(TARGETS gesture_learning_recognition dtw_baseline recognition_bench synthetic_dataset classify_dataset check_files
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
