@@ -2,9 +2,15 @@
 """rostest: each primitive of config/primitives.yaml runs through the simulator's ExecutePrimitive action and
 succeeds; its PrimitiveEvent STARTED/ENDED pair brackets the action's [start, end]; a second goal while one runs,
 an unknown primitive and a bad LED colour get clear refusals; a goal with a start_at ahead starts then; the
-simulator keeps running throughout."""
+simulator keeps running throughout.
+
+Nothing here depends on how fast the machine is: every wait is for an observable condition (a connection, a goal
+state, an event on the topic) under a wall-clock deadline, and what is asserted is a simulated-time fact (the
+step a goal started at, what the simulator said when it refused a goal), never that something happened within a
+wall-clock window."""
 import os
 import threading
+import time
 import unittest
 
 import actionlib
@@ -17,6 +23,25 @@ from gesture_learning.srv import SetLeds
 from rosgraph_msgs.msg import Clock
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+HALF_STEP = 0.5 / 120 + 1e-6   # s (simulated): a scheduled goal starts at the physics step nearest its start_at
+# A primitive that outlasts the test (1000 s simulated, over 4 min of wall time at the test's real-time factor 4):
+# while it runs the robot is busy whatever the machine's load, so a goal sent meanwhile must be refused.
+LONG_PRIMITIVE = ('  statue:\n    role: gesture\n    tracks:\n      - effector: LArm\n        waypoints:\n'
+                  '          - {t: 1000.0, xyz: [0.0, 0.0, 0.02]}\n')
+
+
+def wait_until(condition, wall_s, what):
+    """Polls condition() until it returns something true; returns that, or fails naming `what`. Wall time: the
+    conditions are about messages arriving, which is what a loaded machine delays."""
+    deadline = time.monotonic() + wall_s
+    while not rospy.is_shutdown():
+        found = condition()
+        if found:
+            return found
+        if time.monotonic() > deadline:
+            raise AssertionError(f'{what}: not within {wall_s:.0f} s (wall)')
+        time.sleep(0.01)
+    raise AssertionError(f'{what}: shut down while waiting')
 
 
 class SimPrimitives(unittest.TestCase):
@@ -43,6 +68,22 @@ class SimPrimitives(unittest.TestCase):
         with self.lock:
             return [e for e in self.events if e.robot == robot and e.execution_id == execution_id]
 
+    def wait_for_event(self, robot, primitive, seed, phase):
+        """The first event of that execution, once it has arrived on /primitive_events. The simulator publishes the
+        events of a step before it sets the goal's result, but on another topic, so the result may come first."""
+        def found():
+            with self.lock:
+                return next((e for e in self.events if e.robot == robot and e.primitive == primitive and
+                             e.seed == seed and e.phase == phase), None)
+        return wait_until(found, 10, f'{robot} {primitive} seed {seed}: event {phase}')
+
+    def client(self, robot):
+        """A new action client, returned once it is connected to the simulator's server: a goal sent before that
+        may be lost or arrive late."""
+        c = actionlib.SimpleActionClient(f'/{robot}/execute_primitive', ExecutePrimitiveAction)
+        self.assertTrue(c.wait_for_server(rospy.Duration(10)), f'second client for {robot}: no server')
+        return c
+
     def run_goal(self, robot, name, seed=1, perturb=True):
         c = self.clients[robot]
         c.send_goal(ExecutePrimitiveGoal(name=name, seed=seed, perturb=perturb))
@@ -56,7 +97,7 @@ class SimPrimitives(unittest.TestCase):
             self.assertEqual(state, GoalStatus.SUCCEEDED, f'{name}: {result.message if result else None}')
             self.assertTrue(result.success, result.message)
             self.assertGreater(result.duration.to_sec(), 0.5, name)
-            rospy.sleep(0.2)  # events are published right after the step that ended the primitive
+            self.wait_for_event(robot, name, i, PrimitiveEvent.ENDED)
             with self.lock:
                 mine = [e for e in self.events if e.robot == robot and e.primitive == name]
             started = [e for e in mine if e.phase == PrimitiveEvent.STARTED]
@@ -71,20 +112,50 @@ class SimPrimitives(unittest.TestCase):
             self.assertGreaterEqual(ended[0].header.stamp, result.end)
             self.assertAlmostEqual((ended[0].header.stamp - started[0].header.stamp).to_sec(),
                                    result.duration.to_sec(), delta=0.02)
+        # One publisher, one connection: events arrive in order, so once the last primitive's ENDED is in, a
+        # duplicate event of any earlier execution would be in too.
+        with self.lock:
+            counts = {}
+            for e in self.events:
+                if e.primitive in self.primitives:
+                    key = (e.robot, e.primitive, e.phase)
+                    counts[key] = counts.get(key, 0) + 1
+        self.assertEqual(set(counts.values()), {1}, counts)
 
     def test_2_second_goal_while_running_is_rejected(self):
+        """A goal while another runs is refused, and the running one goes on. The running one is a primitive that
+        outlasts the test (written into the private primitives copy, which the simulator re-reads), so the second
+        goal arrives while it runs however long it takes to get there; it is cancelled at the end."""
+        path = rospy.get_param('~primitives_file')
+        with open(path) as f:
+            good = f.read()
         first = self.clients['demonstrator']
-        first.send_goal(ExecutePrimitiveGoal(name='hug', seed=3, perturb=False))
-        first.wait_for_server()
-        rospy.sleep(0.1)
-        second = actionlib.SimpleActionClient('/demonstrator/execute_primitive', ExecutePrimitiveAction)
-        self.assertTrue(second.wait_for_server(rospy.Duration(10)))
-        second.send_goal(ExecutePrimitiveGoal(name='hit', seed=4, perturb=False))
-        self.assertTrue(second.wait_for_result(rospy.Duration(10)))
-        self.assertEqual(second.get_state(), GoalStatus.REJECTED)
-        self.assertIn("already executing 'hug'", second.get_result().message)
-        self.assertTrue(first.wait_for_result(rospy.Duration(30)))
-        self.assertEqual(first.get_state(), GoalStatus.SUCCEEDED, 'the running goal is not disturbed')
+        second = self.client('demonstrator')   # connected before anything is sent
+        progress = []
+        try:
+            with open(path, 'w') as f:
+                f.write(good + LONG_PRIMITIVE)
+            first.send_goal(ExecutePrimitiveGoal(name='statue', seed=3, perturb=False),
+                            feedback_cb=lambda fb: progress.append(fb.progress))
+            wait_until(lambda: first.get_state() == GoalStatus.ACTIVE, 10, 'statue goal active')
+            second.send_goal(ExecutePrimitiveGoal(name='hit', seed=4, perturb=False))
+            self.assertTrue(second.wait_for_result(rospy.Duration(10)))
+            self.assertEqual(second.get_state(), GoalStatus.REJECTED)
+            self.assertIn("already executing 'statue'", second.get_result().message)
+            # the running goal is not disturbed: still active, and its feedback keeps coming
+            seen = len(progress)
+            wait_until(lambda: len(progress) > seen + 2, 10, 'statue feedback after the rejection')
+            self.assertEqual(first.get_state(), GoalStatus.ACTIVE, 'the running goal is not disturbed')
+            first.cancel_goal()
+            self.assertTrue(first.wait_for_result(rospy.Duration(10)))
+            self.assertEqual(first.get_state(), GoalStatus.PREEMPTED)
+            self.assertEqual(first.get_result().message, 'canceled by the client')
+        finally:
+            with open(path, 'w') as f:
+                f.write(good)
+        # the robot takes the next goal at once
+        state, result = self.run_goal('demonstrator', 'hug', seed=9, perturb=False)
+        self.assertEqual(state, GoalStatus.SUCCEEDED, result.message)
 
     def test_3_unknown_primitive_and_bad_led_colour(self):
         state, result = self.run_goal('learner', 'moonwalk')
@@ -127,37 +198,52 @@ class SimPrimitives(unittest.TestCase):
         """start_at ahead: accepted at once, started at the physics step nearest start_at (1/120 s), whatever the
         wall-clock delay of the goal; a second goal meanwhile is refused, a cancel before the start stops it."""
         c = self.clients['learner']
-        other = actionlib.SimpleActionClient('/learner/execute_primitive', ExecutePrimitiveAction)
-        self.assertTrue(other.wait_for_server(rospy.Duration(10)))
-        now = rospy.wait_for_message('/clock', Clock, timeout=10).clock
-        start_at = now + rospy.Duration(4.0)   # 1 s of wall time at the test's real-time factor 4
-        c.send_goal(ExecutePrimitiveGoal(name='evade', seed=5, perturb=False, start_at=start_at))
-        rospy.sleep(0.1)
-        other.send_goal(ExecutePrimitiveGoal(name='block', seed=6, perturb=False))
+        # The start: what the simulator says when it accepts the goal tells whether it arrived before its start_at
+        # ("scheduled ...") or after it ("executing ...", started at once: nothing about scheduling shown). A
+        # loaded machine may deliver it late; the head start then doubles, up to 64 s simulated.
+        lead, seed = 2.0, 1050   # seeds above test_1's (one per primitive) and the others'
+        while True:
+            accepted = []   # the simulator's text when it accepted the goal (replaced by the result's at the end)
+            start_at = rospy.wait_for_message('/clock', Clock, timeout=10).clock + rospy.Duration(lead)
+            c.send_goal(ExecutePrimitiveGoal(name='evade', seed=seed, perturb=False, start_at=start_at),
+                        active_cb=lambda: accepted.append(c.get_goal_status_text()))
+            self.assertTrue(c.wait_for_result(rospy.Duration(60)))
+            self.assertEqual(c.get_state(), GoalStatus.SUCCEEDED, c.get_result().message)
+            if (accepted and accepted[0].startswith('scheduled')) or lead >= 64:
+                break
+            lead, seed = 2 * lead, seed + 1
+        self.assertTrue(accepted and accepted[0].startswith('scheduled evade at t='),
+                        f'the goal reached the simulator after its start_at at every head start up to {lead:.0f} s '
+                        f'simulated ({accepted})')
+        self.assertAlmostEqual(c.get_result().start.to_sec(), start_at.to_sec(), delta=HALF_STEP)
+        started = self.wait_for_event('learner', 'evade', seed, PrimitiveEvent.STARTED)
+        self.assertAlmostEqual(started.header.stamp.to_sec(), start_at.to_sec(), delta=HALF_STEP)
+        self.wait_for_event('learner', 'evade', seed, PrimitiveEvent.ENDED)
+        with self.lock:
+            self.assertEqual(len([e for e in self.events if e.robot == 'learner' and e.seed == seed]), 2)
+
+        # Refused meanwhile, and canceled before its start: the start is far beyond the test (1000 s simulated), so
+        # the goal is still waiting when the other goal and the cancel arrive, however late they are.
+        other = self.client('learner')
+        later = rospy.wait_for_message('/clock', Clock, timeout=10).clock + rospy.Duration(1000.0)
+        c.send_goal(ExecutePrimitiveGoal(name='block', seed=1007, perturb=False, start_at=later))
+        wait_until(lambda: c.get_state() == GoalStatus.ACTIVE, 10, 'scheduled block goal accepted')
+        self.assertTrue(c.get_goal_status_text().startswith('scheduled block at t='), c.get_goal_status_text())
+        other.send_goal(ExecutePrimitiveGoal(name='evade', seed=1006, perturb=False))
         self.assertTrue(other.wait_for_result(rospy.Duration(10)))
         self.assertEqual(other.get_state(), GoalStatus.REJECTED)
-        self.assertIn("'evade' scheduled at t=", other.get_result().message)
-        self.assertTrue(c.wait_for_result(rospy.Duration(30)))
-        self.assertEqual(c.get_state(), GoalStatus.SUCCEEDED, c.get_result().message)
-        self.assertAlmostEqual(c.get_result().start.to_sec(), start_at.to_sec(), delta=0.5 / 120 + 1e-6)
-        rospy.sleep(0.2)
-        with self.lock:
-            started = [e for e in self.events if e.robot == 'learner' and e.primitive == 'evade' and e.seed == 5
-                       and e.phase == PrimitiveEvent.STARTED]
-        self.assertEqual(len(started), 1)
-        self.assertAlmostEqual(started[0].header.stamp.to_sec(), start_at.to_sec(), delta=0.5 / 120 + 1e-6)
-        # canceled before its start: never starts, and the robot takes the next goal
-        later = rospy.wait_for_message('/clock', Clock, timeout=10).clock + rospy.Duration(8.0)
-        c.send_goal(ExecutePrimitiveGoal(name='block', seed=7, perturb=False, start_at=later))
-        rospy.sleep(0.2)
+        self.assertIn("'block' scheduled at t=", other.get_result().message)
         c.cancel_goal()
         self.assertTrue(c.wait_for_result(rospy.Duration(10)))
         self.assertEqual(c.get_state(), GoalStatus.PREEMPTED)
         self.assertIn('before its start', c.get_result().message)
-        state, result = self.run_goal('learner', 'block', seed=8, perturb=False)
+        state, result = self.run_goal('learner', 'block', seed=1008, perturb=False)
         self.assertEqual(state, GoalStatus.SUCCEEDED, result.message)
+        # neither the refused nor the canceled goal ever started: events arrive in order, so once seed 1008's ENDED
+        # is in, any event of theirs would be too
+        self.wait_for_event('learner', 'block', 1008, PrimitiveEvent.ENDED)
         with self.lock:
-            self.assertFalse([e for e in self.events if e.robot == 'learner' and e.seed == 7])
+            self.assertFalse([e for e in self.events if e.robot == 'learner' and e.seed in (1006, 1007)])
 
 
 if __name__ == '__main__':
