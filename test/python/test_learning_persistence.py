@@ -112,17 +112,21 @@ def test_shipped_config_loads_and_bad_configs_name_the_field(tmp_path):
 def test_kill_at_random_points_loses_at_most_the_last_update(tmp_path):
     """A writer saves after every update and is SIGKILLed at random instants, 20 times; it resumes each time.
     After every kill the file loads, and it holds either the last update the writer reported as saved or the
-    one after it (saved, but killed before it could report): at most the last update is lost, none twice."""
+    one after it (saved, but killed before it could report): at most the last update is lost, none twice.
+
+    Load-independent: each kill comes after the writer has reported two saves in this run, at a random instant
+    within three of its own save periods as measured in this run (the time between those two reports), so the
+    kills land at random points of the save cycle however slow the disk or the machine is, and every run must
+    have moved the file on by at least those two saves."""
     path = str(tmp_path / 'state.json')
     env = dict(os.environ)
     env['PYTHONPATH'] = os.pathsep.join([os.path.join(ROOT, 'src'), env.get('PYTHONPATH', '')])
     rng = np.random.default_rng(2016)
     saved_before = 0
-    kills = 0
     for trial in range(20):
         proc = subprocess.Popen([sys.executable, os.path.join(HERE, 'learning_state_writer.py'), path],
                                 stdout=subprocess.PIPE, text=True, env=env)
-        acked = {'start': None, 'last': None}
+        acked = {'start': None, 'last': None, 'times': []}
 
         def read():
             for line in proc.stdout:
@@ -130,24 +134,30 @@ def test_kill_at_random_points_loses_at_most_the_last_update(tmp_path):
                     acked['start'] = int(line.split()[1])
                 else:
                     acked['last'] = int(line)
+                    if len(acked['times']) < 2:
+                        acked['times'].append(time.monotonic())
         reader = threading.Thread(target=read, daemon=True)
         reader.start()
-        deadline = time.time() + 20
-        while acked['last'] is None and time.time() < deadline:  # running and saving
+        deadline = time.monotonic() + 60   # the writer's start-up (numpy import) on a loaded machine
+        while len(acked['times']) < 2 and time.monotonic() < deadline and proc.poll() is None:
             time.sleep(0.005)
-        assert acked['last'] is not None, 'writer never saved'
-        time.sleep(rng.uniform(0.0, 0.15))
+        if len(acked['times']) < 2:
+            proc.kill()
+            proc.wait()
+            pytest.fail(f'trial {trial}: the writer reported {len(acked["times"])} saves in 60 s (exit {proc.returncode})')
+        period = acked['times'][1] - acked['times'][0]
+        time.sleep(rng.uniform(0.0, 3.0 * period))
         proc.send_signal(signal.SIGKILL)
         proc.wait()
-        reader.join(5)
-        kills += 1
+        reader.join(30)   # the pipe is closed: the reader ends once it has read what the writer printed
+        assert not reader.is_alive(), 'the reader did not see the end of the writer\'s output'
         assert acked['start'] == saved_before, 'the writer resumed from the last saved update'
         payload = load_state(path)   # must never raise
         got = payload['learner']['updates']
         assert acked['last'] <= got <= acked['last'] + 1, (trial, acked, got)
+        assert got >= saved_before + 2, (trial, saved_before, got)   # the two reported saves are in the file
         saved_before = got
         assert not [n for n in os.listdir(tmp_path) if 'corrupt' in n]
-    assert kills == 20 and saved_before > 20
 
 
 @pytest.mark.parametrize('kind', ['confidence_table', 'thompson', 'elimination', 'bayes'])
