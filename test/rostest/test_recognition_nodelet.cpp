@@ -149,11 +149,14 @@ TEST(RecognitionNodelet, ClassifiesEndedSegmentsAndReportsWhatItCannot) {
   EXPECT_TRUE(n.label.empty());
 
   // A one-frame segment and an empty one (no feature graphs in its time range): valid = false with the reason.
+  // The segments are sent first: each waits for a graph at or after its end (segment_wait_s is beyond the test in
+  // recognition_nodelet.test), so which connection delivers first does not matter. The graph at t1 + 12 closes
+  // the empty segment [t1 + 10, t1 + 11].
   const double t1 = end + 1.0;
-  lf.publish(toMsg(rec::syntheticGesture("hug", 1, 0.0, 1, t1)[0]));
-  ros::WallDuration(0.05).sleep();
   ls.publish(segment(2, GestureSegment::ENDED, t1, t1, 1));
   ls.publish(segment(3, GestureSegment::ENDED, t1 + 10.0, t1 + 11.0, 0));
+  lf.publish(toMsg(rec::syntheticGesture("hug", 1, 0.0, 1, t1)[0]));
+  lf.publish(toMsg(rec::syntheticGesture("hug", 1, 0.0, 1, t1 + 12.0)[0]));
   ASSERT_TRUE(waitFor([] { return g_learner.size() >= 3; }, 10.0));
   EXPECT_FALSE(g_learner[1].valid);
   EXPECT_NE(g_learner[1].error.find("min_frames"), std::string::npos) << g_learner[1].error;
