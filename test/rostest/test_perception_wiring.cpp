@@ -36,7 +36,8 @@ TEST(PerceptionWiring, ZeroCopyAndOneGraphPerFrame) {
   pnh.param("min_subject_fraction", min_subject_fraction, 0.0);
   pnh.param("max_graph_gap", max_graph_gap, 0.0);
   ros::Subscriber a = nh.subscribe("copy_stats", 100, onStats);
-  ros::Subscriber b = nh.subscribe("features", 100, onGraph);
+  // 0 = unbounded queue: a test starved of CPU must not drop the graphs it checks for gaps itself
+  ros::Subscriber b = nh.subscribe("features", 0, onGraph);
   ros::Subscriber c = nh.subscribe("feedback_light", 100, onLight);
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(40.0);
   // Wait for all three: each subscription connects on its own, so one may start a few frames after another.
