@@ -1,84 +1,164 @@
 #!/usr/bin/python3
 """rostest of faults in a running experiment. A killed learner node comes back (respawned by roslaunch) with the
 table it persisted, the monitor reports the restart, and the learner goes on updating that table. A dead perception
-nodelet is reported by the monitor as silent perception, and simulated time goes on."""
+nodelet is reported by the monitor as silent perception, and simulated time goes on.
+
+What the respawned learner must publish is read from the state file the killed one left (~state_file), with the
+learner's own loader, once the killed process is gone: not from the tables this test happened to receive, since a
+light can land between the test's last table and the kill. Every wait is for an observable condition under a
+wall-clock deadline; the deadlines add up to less than the test's time limit (experiment_faults.test)."""
+import os
+import shutil
+import tempfile
 import threading
 import time
 import unittest
+import xmlrpc.client
 
+import rosgraph
 import rosnode
 import rospy
 import rostest
 from rosgraph_msgs.msg import Log
 
+from gesture_learning.learning.session import LearnerSession
 from gesture_learning.msg import ConfidenceTable
 
 PKG = 'gesture_learning'
+LEARNER = '/learner/learner'
+TABLE_TOPIC = '/learner/confidence_table'
+# s (wall) each step may take; experiment_faults.test's time-limit covers their sum (435 s) plus start-up
+DEADLINES = {'first updates': 150, 'learner exit': 15, 'respawned table': 60, 'restart reported': 30,
+             'learning goes on': 120, 'silence reported': 60}
 
 
-class Watch:
+def wait_until(what, condition, wall_s, describe=lambda: ''):
+    """Polls condition() until it is true; fails naming `what` and describe() after `wall_s` wall seconds."""
+    deadline = time.monotonic() + wall_s
+    while not rospy.is_shutdown():
+        if condition():
+            return
+        if time.monotonic() > deadline:
+            raise AssertionError(f'{what}: not within {wall_s:.0f} s wall ({describe()})')
+        time.sleep(0.05)
+    raise AssertionError(f'{what}: shut down while waiting')
+
+
+class Tables:
+    """Every ConfidenceTable one subscription received. The topic is latched: a new subscription first gets the
+    table each publisher published last."""
+
     def __init__(self):
         self.lock = threading.Lock()
-        self.tables, self.warnings = [], []
-        rospy.Subscriber('/learner/confidence_table', ConfidenceTable, self.on_table, queue_size=50)
-        # /rosout itself: every node publishes there (the aggregating rosout node need not run under rostest)
-        rospy.Subscriber('/rosout', Log, self.on_log, queue_size=200)
+        self.tables = []
+        self.sub = rospy.Subscriber(TABLE_TOPIC, ConfidenceTable, self.on_table, queue_size=50)
 
     def on_table(self, msg):
         with self.lock:
             self.tables.append(msg)
 
+    def snapshot(self):
+        with self.lock:
+            return list(self.tables)
+
+    def updates(self):
+        return [t.updates for t in self.snapshot()]
+
+
+class Warnings:
+    """The experiment monitor's warnings, from /rosout itself (every node publishes there; the aggregating rosout
+    node need not run under rostest)."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.messages = []
+        rospy.Subscriber('/rosout', Log, self.on_log, queue_size=200)
+
     def on_log(self, msg):
         if msg.name == '/experiment_monitor' and msg.level >= Log.WARN:
             with self.lock:
-                self.warnings.append(msg.msg)
+                self.messages.append(msg.msg)
 
-    def wait_for(self, what, condition, wall_s):
-        deadline = time.time() + wall_s
-        while not rospy.is_shutdown() and time.time() < deadline:
-            with self.lock:
-                if condition():
-                    return
-            time.sleep(0.2)
+    def any(self, text):
         with self.lock:
-            tables = [t.updates for t in self.tables]
-            warnings = list(self.warnings)
-        raise AssertionError(f'{what}: not within {wall_s:.0f} s wall (table updates seen {tables}; monitor '
-                             f'warnings {warnings})')
+            return any(text in m for m in self.messages)
+
+    def snapshot(self):
+        with self.lock:
+            return list(self.messages)
+
+
+def node_pid(name):
+    uri = rosgraph.Master(rospy.get_name()).lookupNode(name)
+    code, msg, pid = xmlrpc.client.ServerProxy(uri).getPid(rospy.get_name())
+    if code != 1:
+        raise AssertionError(f'{name}: getPid failed: {msg}')
+    return int(pid)
+
+
+def process_gone(pid):
+    """True once `pid` has exited (a zombie not yet reaped by roslaunch counts as exited)."""
+    try:
+        with open(f'/proc/{pid}/stat') as f:
+            return f.read().rsplit(')', 1)[1].split()[0] in ('Z', 'X')
+    except FileNotFoundError:
+        return True
+
+
+def persisted_table(state_file):
+    """(updates, values, best) the learner node resumes from `state_file`: its own loader (LearnerSession.resume,
+    with the node's parameters) run on a copy, so that nothing this test does can touch the file itself."""
+    cfg = rospy.get_param(LEARNER)
+    folder = tempfile.mkdtemp(prefix='experiment_faults_')
+    try:
+        copy = os.path.join(folder, 'state.json')
+        shutil.copyfile(state_file, copy)
+        session = LearnerSession(cfg, f'ROS parameters under {LEARNER}', state_path=copy)
+        if not session.resume():
+            raise AssertionError(f'the killed learner left no state the learner can resume: {session.messages}')
+        values, best, updates = session.table()
+        return int(updates), [float(v) for v in values.ravel()], [int(b) for b in best]
+    finally:
+        shutil.rmtree(folder)
 
 
 class ExperimentFaults(unittest.TestCase):
     def test_a_killed_learner_resumes_and_dead_perception_is_reported(self):
-        w = Watch()
-        w.wait_for('two table updates', lambda: w.tables and w.tables[-1].updates >= 2, 150)
-        with w.lock:
-            before = w.tables[-1]
-            seen = len(w.tables)
-        self.assertEqual(rosnode.kill_nodes(['/learner/learner'])[1], [], 'could not kill /learner/learner')
-        # the respawned learner publishes its resumed table (same update count); the monitor names the restart
-        w.wait_for('the monitor reports the restart',
-                   lambda: any('learner restarted; it resumed its table' in m for m in w.warnings), 60)
-        with w.lock:
-            after_restart = [t for t in w.tables[seen:] if t.updates <= before.updates]
-        self.assertTrue(after_restart, 'no table from the respawned learner')
-        resumed = after_restart[-1]
-        # a light may have come between `before` and the kill: the resumed table is the last one persisted
-        self.assertGreaterEqual(resumed.updates, before.updates)
-        with w.lock:
-            persisted = [t for t in w.tables[:seen + 1] if t.updates == resumed.updates]
-        if persisted:
-            self.assertEqual(list(resumed.values), list(persisted[-1].values), 'the resumed table lost values')
-        w.wait_for('the learner goes on learning after its restart',
-                   lambda: w.tables[-1].updates > resumed.updates, 120)
+        state_file = rospy.get_param('~state_file')
+        warnings, tables = Warnings(), Tables()
+        wait_until('two table updates', lambda: any(u >= 2 for u in tables.updates()), DEADLINES['first updates'],
+                   lambda: f'table updates seen {tables.updates()}')
+
+        pid = node_pid(LEARNER)
+        self.assertEqual(rosnode.kill_nodes([LEARNER])[1], [], f'could not kill {LEARNER}')
+        wait_until(f'{LEARNER} (pid {pid}) exits', lambda: process_gone(pid), DEADLINES['learner exit'])
+        # The killed learner saves nothing more, and the respawned one saves only after its first update (a whole
+        # interaction later): the file now holds what the respawned learner resumes.
+        updates, values, best = persisted_table(state_file)
+        self.assertGreaterEqual(updates, 2)
+
+        # A subscription made now can only connect to the respawned learner; its first table is the one the learner
+        # latches when it starts, before it can take any gesture.
+        fresh = Tables()
+        wait_until('a table from the respawned learner', lambda: fresh.snapshot(), DEADLINES['respawned table'],
+                   lambda: f'monitor warnings {warnings.snapshot()}')
+        resumed = fresh.snapshot()[0]
+        self.assertEqual(resumed.updates, updates, 'the respawned learner did not resume the persisted update count')
+        self.assertEqual(list(resumed.values), values, 'the respawned learner lost values of its persisted table')
+        self.assertEqual(list(resumed.best), best)
+        wait_until('the monitor reports the restart',
+                   lambda: warnings.any(f'learner restarted; it resumed its table ({updates} updates)'),
+                   DEADLINES['restart reported'], lambda: f'monitor warnings {warnings.snapshot()}')
+        wait_until('the learner goes on learning after its restart',
+                   lambda: any(u > updates for u in fresh.updates()), DEADLINES['learning goes on'],
+                   lambda: f'updates since the restart {fresh.updates()}')
 
         self.assertEqual(rosnode.kill_nodes(['/learner/perception'])[1], [], 'could not kill /learner/perception')
         t_killed = rospy.get_time()
-        w.wait_for('the monitor reports the silent perception',
-                   lambda: any('perception of learner silent' in m for m in w.warnings), 60)
+        wait_until('the monitor reports the silent perception', lambda: warnings.any('perception of learner silent'),
+                   DEADLINES['silence reported'], lambda: f'monitor warnings {warnings.snapshot()}')
         self.assertGreater(rospy.get_time(), t_killed, 'simulated time stopped with the perception nodelet')
-        with w.lock:
-            self.assertFalse(any('the run ends here' in m for m in w.warnings),
-                             'a dead perception nodelet was taken for a dead simulator')
+        self.assertFalse(warnings.any('the run ends here'), 'a dead perception nodelet was taken for a dead simulator')
 
 
 if __name__ == '__main__':
