@@ -22,6 +22,8 @@
   <!-- the learner's persisted state: it resumes from this file when restarted (delete it for a fresh table) -->
   <arg name="state_file" default="$(env ROS_HOME)/gesture_learning/learner_state_$(arg gesture_set)_seed$(arg seed).json"/>
   <arg name="randomise" default="true"/>               <!-- domain randomisation of the rendering -->
+  <!-- what the simulator runs; the demonstrator and the monitor check it has the set's gestures and reactions -->
+  <arg name="primitives_file" default="$(find gesture_learning)/config/primitives.yaml"/>
   <arg name="required" default="true"/>               <!-- the run ends when the demonstrator and monitor end -->
   <arg name="manager" default="experiment_manager"/>
   <arg name="demonstrator_manager" default="$(arg manager)"/>
@@ -36,6 +38,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="randomise" value="$(arg randomise)"/>
+    <arg name="primitives_file" value="$(arg primitives_file)"/>
   </include>
   <node if="$(eval demonstrator_manager != manager)" machine="demonstrator_host" pkg="nodelet" type="nodelet"
         name="$(arg demonstrator_manager)" args="manager" output="screen">
@@ -96,6 +99,7 @@
       <param name="experiment/interactions" value="$(arg interactions)"/>
       <param name="experiment/seed" value="$(arg seed)"/>
       <param name="experiment/reaction_perception" value="$(arg reaction_perception)"/>
+      <param name="primitives_file" value="$(arg primitives_file)"/>
     </node>
   </group>
 
@@ -110,6 +114,7 @@
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="results_dir" value="$(arg results_dir)"/>
     <param name="run" value="$(arg run)"/>
+    <param name="primitives_file" value="$(arg primitives_file)"/>
   </node>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder"

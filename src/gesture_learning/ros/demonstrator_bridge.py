@@ -2,11 +2,17 @@
 through its own recogniser (or an oracle), sets its LEDs through SetLeds, and publishes an Interaction per round.
 
 The logic (states, judging, perception modes) is gesture_learning.experiment.demonstrator; this file only waits
-for messages, calls services and actions, and publishes."""
+for messages, calls services and actions, and publishes. It also refuses a run that cannot work before it starts:
+a simulator that does not come up within experiment/simulator_timeout_s, a primitives file without the gesture
+set's gestures and reactions or with one longer than an interaction; and it cancels a gesture that runs past its
+deadline (expected duration + experiment/primitive_overrun_s). The experiment monitor reports each in the run's
+report (it checks the same things: see experiment_monitor.py)."""
 import threading
+import time
 
 import actionlib
 import rospy
+import yaml
 from actionlib_msgs.msg import GoalStatus
 
 from gesture_learning.experiment.demonstrator import Demonstrator, ExperimentConfigError, read_states
@@ -14,6 +20,96 @@ from gesture_learning.experiment.startup import StartupTimeout, wait_for_first
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeatureGraph, FeedbackLight,
                                   GestureClassification, Interaction, PrimitiveEvent)
 from gesture_learning.srv import SetLeds, SetLedsRequest
+from gesture_learning.vision.renders import primitive_duration
+
+
+def positive_setting(params, name, default):
+    """Setting `name` of `params` (a dict), a number > 0; ExperimentConfigError naming it otherwise."""
+    value = params.get(name, default)
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ExperimentConfigError(f'{name}: {value!r} is not a number') from None
+    if not value > 0:
+        raise ExperimentConfigError(f'{name}: must be > 0, got {value}')
+    return value
+
+
+def repertoire(spec, states):
+    """(gestures, reactions) a gesture set needs from the simulator: the gestures its states show, and the
+    reactions the learner may try (the set's 'reactions' list; without one, every state's reactions)."""
+    gestures = sorted({s.gesture for s in states})
+    listed = spec.get('reactions') if isinstance(spec, dict) else None
+    reactions = sorted(set(listed) if isinstance(listed, list) else {r for s in states for r in s.reactions})
+    return gestures, reactions
+
+
+def check_primitives(path, gestures, reactions, longest_s):
+    """'' if the primitives file `path` has every gesture and reaction, none taking longer than longest_s
+    (simulated s, from start to rest: last waypoint + return); else what is wrong, in one line. The simulator
+    refuses a goal for a primitive it does not have, so without this check a run whose file lacks the reactions
+    refuses every reaction and still reports 'problems: none'."""
+    try:
+        with open(path) as f:
+            primitives = yaml.safe_load(f)['primitives']
+        if not isinstance(primitives, dict):
+            raise TypeError("'primitives' is not a mapping")
+    except (OSError, yaml.YAMLError, KeyError, TypeError) as e:
+        return f'primitives file {path}: cannot read its primitives ({e})'
+    wrong = []
+    for role, names in (('gesture', gestures), ('reaction', reactions)):
+        missing = [n for n in names if n not in primitives]
+        if missing:
+            wrong.append(f'has no {role} {", ".join(missing)} (the simulator refuses every goal for it)')
+        for name in names:
+            if name in missing:
+                continue
+            try:
+                took = primitive_duration(name, path)
+            except (KeyError, TypeError, ValueError) as e:
+                wrong.append(f'{role} {name}: cannot read its waypoint times ({e})')
+                continue
+            if took > longest_s:
+                wrong.append(f'{role} {name} takes {took:g} s (simulated), longer than gesture_timeout '
+                             f'({longest_s:g} s): the robot would stay busy past its interaction')
+    return f'primitives file {path} ' + '; '.join(wrong) if wrong else ''
+
+
+class PrimitiveDeadlines:
+    """How long a primitive may run: its expected duration (what the simulator takes: last waypoint + return,
+    times time_scale, read from the primitives file once per name) plus overrun_s (simulated s)."""
+
+    def __init__(self, path, overrun_s):
+        self.path, self.overrun_s = path, float(overrun_s)
+        self._expected = {}
+
+    def expected_s(self, name):
+        """Expected duration (simulated s), None for a primitive the file does not have (or cannot be read)."""
+        if name not in self._expected:
+            try:
+                self._expected[name] = primitive_duration(name, self.path)
+            except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError):
+                self._expected[name] = None
+        return self._expected[name]
+
+    def deadline_s(self, name):
+        expected = self.expected_s(name)
+        return None if expected is None else expected + self.overrun_s
+
+
+def wait_for_action_server(client, timeout_s):
+    """SimpleActionClient.wait_for_server with a deadline in wall seconds. Its own timeout is in ROS time, and
+    on simulated time without a simulator the clock stands at 0, so that wait never ends. True once connected."""
+    connected = threading.Event()
+
+    def wait():
+        if client.wait_for_server():
+            connected.set()
+    threading.Thread(target=wait, daemon=True).start()
+    deadline = time.monotonic() + timeout_s
+    while not connected.is_set() and not rospy.is_shutdown() and time.monotonic() < deadline:
+        connected.wait(0.1)
+    return connected.is_set()
 
 
 class DemonstratorBridge:
@@ -35,6 +131,16 @@ class DemonstratorBridge:
         self.start_settle = float(exp.get('start_settle', 2.0))
         self.startup_retry = float(exp.get('startup_retry_s', 5.0))
         self.startup_timeout = float(exp.get('startup_timeout_s', 120.0))
+        try:
+            self.simulator_timeout = positive_setting(exp, 'simulator_timeout_s', 20.0)
+            overrun = positive_setting(exp, 'primitive_overrun_s', 5.0)
+        except ExperimentConfigError as e:
+            rospy.logfatal(f'demonstrator: {e} (parameters under {rospy.resolve_name("~")})')
+            raise SystemExit(2)
+        # the file the simulator runs (experiment.launch passes the same one to both)
+        self.primitives_file = str(p.get('primitives_file', ''))
+        self.repertoire = repertoire(p.get('gesture_set_spec', {}), self.states)
+        self.deadlines = PrimitiveDeadlines(self.primitives_file, overrun) if self.primitives_file else None
         self.learner_robot = str(p.get('learner_robot', 'learner'))
         self.ready_topic = str(p.get('learner_ready_topic', '/learner/confidence_table'))
         # Both robots' perception must be up too: until a nodelet registers as a consumer of the camera images the
@@ -86,10 +192,36 @@ class DemonstratorBridge:
             return None, 0.0
         return self.demonstrator.perceived_reaction(ended.primitive, None), 1.0
 
+    def give_up(self, why, code):
+        """Ends this node over a run that cannot work. The experiment monitor checks the same and ends the run
+        with `why` in its report; this node waits (wall time, up to simulator_timeout_s) for that shutdown first,
+        so that with required nodes its own exit does not end the run before the report is written."""
+        rospy.logfatal(f'demonstrator: {why}; giving up')
+        deadline = time.monotonic() + self.simulator_timeout
+        while not rospy.is_shutdown() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        raise SystemExit(code)
+
     def run(self):
-        rospy.loginfo('demonstrator: waiting for the simulator (execute_primitive, set_leds)')
-        self.client.wait_for_server()
-        self.set_leds.wait_for_service()
+        if self.primitives_file:
+            bad = check_primitives(self.primitives_file, *self.repertoire, self.timeout)
+            if bad:
+                self.give_up(bad, 2)
+        else:
+            rospy.logwarn('demonstrator: no ~primitives_file: primitives are not checked, gestures not timed')
+        rospy.loginfo(f'demonstrator: waiting for the simulator (execute_primitive, set_leds; at most '
+                      f'{self.simulator_timeout:.0f} s wall)')
+        started = time.monotonic()
+        if not wait_for_action_server(self.client, self.simulator_timeout):
+            if rospy.is_shutdown():
+                return
+            self.give_up(f'the simulator did not start: no {rospy.resolve_name("execute_primitive")} action server '
+                         f'after {self.simulator_timeout:.0f} s (wall, experiment/simulator_timeout_s)', 1)
+        try:
+            self.set_leds.wait_for_service(max(0.1, self.simulator_timeout - (time.monotonic() - started)))
+        except rospy.ROSException:
+            self.give_up(f'the simulator did not start: no {rospy.resolve_name("set_leds")} service after '
+                         f'{self.simulator_timeout:.0f} s (wall, experiment/simulator_timeout_s)', 1)
         # Start the run only once the learner is up (it latches its table at start); otherwise the first
         # gestures are shown to nobody while its node is still starting.
         waits = ([('the learner', self.ready_topic, ConfidenceTable)] if self.ready_topic else []) + \
@@ -116,9 +248,18 @@ class DemonstratorBridge:
                 return
             state = self.demonstrator.next_state()
             goal = ExecutePrimitiveGoal(name=state.gesture, seed=self.seed * 100003 + index, perturb=True)
+            # A gesture that runs past its deadline keeps the robot busy (every next goal refused): cancel it.
+            deadline = self.deadlines.deadline_s(state.gesture) if self.deadlines else None
+            deadline = self.timeout * 2 if deadline is None else deadline
             self.client.send_goal(goal)
-            if not self.client.wait_for_result(rospy.Duration(self.timeout * 2)) or \
-                    self.client.get_state() != GoalStatus.SUCCEEDED:
+            if not self.client.wait_for_result(rospy.Duration(deadline)):
+                self.client.cancel_goal()
+                rospy.logerr(f'demonstrator: gesture {state.gesture} still running after its deadline of '
+                             f'{deadline:.1f} s (simulated; expected duration + experiment/primitive_overrun_s); '
+                             f'cancelled it')
+                self.client.wait_for_result(rospy.Duration(self.timeout))
+                continue
+            if self.client.get_state() != GoalStatus.SUCCEEDED:
                 rospy.logerr(f'demonstrator: gesture {state.gesture} did not finish ({self.client.get_goal_status_text()})')
                 continue
             result = self.client.get_result()

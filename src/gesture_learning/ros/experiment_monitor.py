@@ -1,15 +1,23 @@
 """The experiment monitor: joins what the demonstrator, the learner and the simulator's ground truth say about
 each interaction, prints one line per interaction, and writes results/<run>/ (report.md with pictures) at the end.
 
-It observes only; nothing in the loop waits for it."""
+It observes only; nothing in the loop waits for it. Besides what RunHealth tells apart, it ends a run that cannot
+work: a simulator that never came up (no simulated clock within experiment/simulator_timeout_s), one whose process
+is gone (perception silent, and nothing answers at the /clock publisher's address), and a primitives file that
+lacks or cannot run the gesture set's primitives; and it reports a primitive that runs past its deadline."""
 import os
+import socket
 import threading
 import time
+import xmlrpc.client
 
+import rosgraph
 import rospy
 
 from gesture_learning.experiment.demonstrator import ExperimentConfigError, read_states
-from gesture_learning.experiment.health import RunHealth
+from gesture_learning.experiment.health import Problem, RunHealth
+from gesture_learning.ros.demonstrator_bridge import (PrimitiveDeadlines, check_primitives, positive_setting,
+                                                      repertoire)
 from gesture_learning.experiment.report import Interaction as Record
 from gesture_learning.experiment.report import summarise, write_report
 from gesture_learning.msg import ConfidenceTable, FeatureGraph, GestureClassification, Interaction, PrimitiveEvent
@@ -20,6 +28,40 @@ def best_per_gesture(table):
         return {}
     return {g: (table.reactions[b] if 0 <= b < len(table.reactions) else None)
             for g, b in zip(table.gestures, table.best)}
+
+
+class _TimeoutTransport(xmlrpc.client.Transport):
+    """XML-RPC over HTTP with a socket timeout: a stopped process must not block the monitor's watch."""
+
+    def __init__(self, timeout_s):
+        super().__init__()
+        self.timeout_s = timeout_s
+
+    def make_connection(self, host):
+        connection = super().make_connection(host)
+        connection.timeout = self.timeout_s
+        return connection
+
+
+def publisher_alive(caller_id, topic, timeout_s=5.0):
+    """Is a process that publishes `topic` still running? True if one answers at its XML-RPC address; False if
+    the master lists none or every one's address refuses the connection (nothing listens there: the process is
+    gone, whether it unregistered or not); None if one did not answer within timeout_s (a slow or stopped
+    process: not known)."""
+    master = rosgraph.Master(caller_id)
+    publishers, _, _ = master.getSystemState()
+    nodes = next((nodes for t, nodes in publishers if t == topic), [])
+    unknown = False
+    for node in nodes:
+        try:
+            uri = master.lookupNode(node)
+            xmlrpc.client.ServerProxy(uri, transport=_TimeoutTransport(timeout_s)).getPid(caller_id)
+            return True
+        except (rosgraph.MasterError, ConnectionRefusedError):
+            continue
+        except (OSError, socket.timeout, xmlrpc.client.Error):
+            unknown = True
+    return None if unknown else False
 
 
 class ExperimentMonitor:
@@ -53,8 +95,31 @@ class ExperimentMonitor:
         self.done = threading.Event()
         self.health = RunHealth([self.learner_robot, self.demonstrator_robot], float(p.get('silence_s', 2.0)),
                                 float(p.get('interaction_timeout_s', 120.0)))
-        self.stall_wall_s = float(p.get('stall_wall_s', 30.0))
+        try:
+            self.stall_wall_s = positive_setting(p, 'stall_wall_s', 5.0)
+            self.simulator_timeout_s = positive_setting(exp, 'simulator_timeout_s', 20.0)
+            self.gesture_timeout_s = positive_setting(exp, 'gesture_timeout', 15.0)
+            overrun_s = positive_setting(exp, 'primitive_overrun_s', 5.0)
+        except ExperimentConfigError as e:
+            rospy.logfatal(f'experiment_monitor: {e} (parameters under {rospy.resolve_name("~")})')
+            raise SystemExit(2)
         self.last_output_wall = None    # wall time of the last feature graph of any robot
+        self.running = {}               # (robot, execution_id) -> STARTED PrimitiveEvent, until its ENDED
+        self.overrun_reported = set()
+        # The primitives the simulator runs, checked before anything moves: a file that lacks the set's gestures or
+        # reactions, or has one longer than an interaction allows, makes every interaction fail (the simulator
+        # refuses each goal for them, or the robot stays busy), and the run would end with "problems: none".
+        self.deadlines = None
+        primitives_file = p.get('primitives_file', '')
+        gestures, reactions = repertoire(p.get('gesture_set_spec', {}), states)
+        if primitives_file:
+            bad = check_primitives(primitives_file, gestures, reactions, self.gesture_timeout_s)
+            if bad:
+                self.abort(0.0, f'{bad}; the run ends here')
+            else:
+                self.deadlines = PrimitiveDeadlines(primitives_file, overrun_s)
+        else:
+            rospy.logwarn('experiment_monitor: no ~primitives_file: primitives are neither checked nor timed')
         threading.Thread(target=self.watch_wall_clock, daemon=True).start()
         for robot in (self.learner_robot, self.demonstrator_robot):
             rospy.Subscriber(f'/{robot}/features', FeatureGraph, self.on_features, callback_args=robot, queue_size=5)
@@ -73,15 +138,56 @@ class ExperimentMonitor:
             rospy.logwarn(f'experiment: {p.what}')
             print(f'[experiment] PROBLEM at {p.sim_time:.2f} s: {p.what}', flush=True)
 
+    def abort(self, t, what):
+        """A problem that ends the run (RunHealth has no method for these: the simulator missing, the primitives
+        file unusable). Lock held, or before the callbacks start."""
+        p = Problem(t, what)
+        self.health.problems.append(p)
+        self.health.aborted = True
+        self.problem(p)
+        self.done.set()
+
+    def simulator_never_started(self, wall_s, ended=False):
+        why = ('the roslaunch output has its reason: "Simulator: cannot start: ..."' +
+               (', or the FATAL line of the node that ended the run' if ended else ''))
+        return (f'the simulator did not start: no simulated clock in {wall_s:.0f} s (wall) '
+                f'(experiment/simulator_timeout_s: {self.simulator_timeout_s:.0f} s; {why}); the run ends here')
+
     def watch_wall_clock(self):
-        """When the simulator dies, simulated time stops and no sim-time timer fires: watch the wall clock."""
+        """When the simulator dies, simulated time stops and no sim-time timer fires: watch the wall clock.
+
+        Silence on the wall clock alone does not tell a dead simulator from a loaded machine (a frame may take
+        seconds), so after stall_wall_s without feature graphs the monitor asks whether the process publishing
+        /clock still runs, and ends the run only when it does not. Before the first simulated clock message the
+        simulator has experiment/simulator_timeout_s to come up."""
+        waiting_said = False
         while not rospy.is_shutdown() and not self.done.is_set():
             time.sleep(1.0)
             with self.lock:
                 last = self.last_output_wall
-                if last is not None and time.time() - last > self.stall_wall_s:
-                    self.problem(self.health.stalled(rospy.Time.now().to_sec(), time.time() - last))
+            if rospy.get_rostime().is_zero():
+                waited = time.time() - self.wall0
+                if waited > self.simulator_timeout_s:
+                    with self.lock:
+                        if not self.done.is_set():
+                            self.abort(0.0, self.simulator_never_started(waited))
+                continue
+            if last is None or time.time() - last <= self.stall_wall_s:
+                waiting_said = False
+                continue
+            alive = publisher_alive(rospy.get_name(), '/clock')   # outside the lock: it asks other processes
+            with self.lock:
+                silent = time.time() - last
+                if self.last_output_wall != last or self.done.is_set():
+                    continue   # graphs came meanwhile, or the run ended
+                if alive is False:
+                    self.problem(self.health.stalled(rospy.Time.now().to_sec(), silent))
                     self.done.set()
+                elif not waiting_said:
+                    rospy.loginfo(f'experiment_monitor: no perception output for {silent:.0f} s (wall), but the '
+                                  f'simulator {"runs" if alive else "did not answer in time"}: a loaded machine; '
+                                  f'waiting')
+                    waiting_said = True
 
     def on_features(self, msg, robot):
         with self.lock:
@@ -107,6 +213,11 @@ class ExperimentMonitor:
         with self.lock:
             if self.sim0 is None:
                 self.sim0 = msg.header.stamp.to_sec()
+            key = (msg.robot, msg.execution_id)
+            if msg.phase == PrimitiveEvent.STARTED:
+                self.running[key] = msg
+            else:
+                self.running.pop(key, None)
             if msg.robot == self.learner_robot and msg.phase == PrimitiveEvent.STARTED:
                 self.reactions.append(msg)
             if msg.robot == self.demonstrator_robot and msg.phase == PrimitiveEvent.STARTED and self.pending:
@@ -123,6 +234,7 @@ class ExperimentMonitor:
         with self.lock:
             for p in self.health.tick(rospy.Time.now().to_sec()):
                 self.problem(p)
+            self.check_overruns(rospy.Time.now().to_sec())
             # the last interaction: give the learner a moment (simulated) to publish its updated table
             if self.pending and rospy.Time.now() - self.pending[1] > rospy.Duration(1.5):
                 self.finalise()
@@ -133,6 +245,26 @@ class ExperimentMonitor:
                 if overdue:
                     self.problem(overdue)
                     self.done.set()
+
+    def check_overruns(self, now):
+        """A primitive still running past its deadline (its expected duration from the primitives file plus
+        experiment/primitive_overrun_s) is reported once: the robot is stuck in it. Its sender cancels it (the
+        demonstrator its gestures at that deadline; the learner its reactions after its node/action_timeout)."""
+        if self.deadlines is None:
+            return
+        for key, started in self.running.items():
+            if key in self.overrun_reported:
+                continue
+            deadline = self.deadlines.deadline_s(started.primitive)
+            ran = now - started.header.stamp.to_sec()
+            if deadline is not None and ran > deadline:
+                self.overrun_reported.add(key)
+                p = Problem(now, f"{started.robot}'s primitive {started.primitive!r} (execution {started.execution_id}) "
+                                 f'has run {ran:.1f} s, past its deadline of {deadline:.1f} s (expected duration '
+                                 f'{self.deadlines.expected_s(started.primitive):.1f} s + primitive_overrun_s): the '
+                                 f'robot is stuck in it')
+                self.health.problems.append(p)
+                self.problem(p)
 
     def finalise(self):
         msg, _ = self.pending
@@ -172,6 +304,8 @@ class ExperimentMonitor:
         with self.lock:
             if self.pending:
                 self.finalise()
+            if rospy.get_rostime().is_zero() and not self.health.aborted:   # ended before the deadline did
+                self.abort(0.0, self.simulator_never_started(time.time() - self.wall0, ended=True))
             records = list(self.records)
             if len(records) < self.interactions:
                 self.problem(self.health.ended_early(rospy.Time.now().to_sec(), len(records), self.interactions))
