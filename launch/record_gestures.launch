@@ -16,6 +16,13 @@
   <!-- s (simulated): when the first execution starts, if the recorder listens by then; a fixed start makes a
        recording of the same seed repeat frame for frame -->
   <arg name="first_start" default="8.0"/>
+  <arg name="primitives_file" default="$(find gesture_learning)/config/primitives.yaml"/>  <!-- what the simulator runs -->
+  <!-- s (wall), > 0: the simulator's action server must be up this long after start-up, else the recording ends -->
+  <arg name="server_timeout_s" default="20.0"/>
+  <!-- s (simulated), > 0: a primitive of the set taking longer (last waypoint + return) is refused at start -->
+  <arg name="longest_primitive_s" default="15.0"/>
+  <!-- s (simulated), > 0: an execution still running this long past its expected duration is cancelled (failed) -->
+  <arg name="primitive_overrun_s" default="5.0"/>
   <arg name="performer" value="$(eval 'demonstrator' if perform == 'gestures' else 'learner')"/>
   <arg name="observer" value="$(eval 'learner' if perform == 'gestures' else 'demonstrator')"/>
 
@@ -23,6 +30,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="randomise" value="$(arg randomise)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="primitives_file" value="$(arg primitives_file)"/>
   </include>
   <node pkg="gesture_learning" type="perform_gestures" name="performer" ns="$(arg performer)" output="screen" required="true">
     <param name="gesture_set_file" value="$(find gesture_learning)/config/gesture_sets/$(arg set).yaml"/>
@@ -32,6 +40,10 @@
     <param name="pause" value="$(arg pause)"/>
     <param name="first_start" value="$(arg first_start)"/>
     <param name="wait_for_subscriber" value="/$(arg observer)/camera/image_raw"/>
+    <param name="primitives_file" value="$(arg primitives_file)"/>
+    <param name="server_timeout_s" value="$(arg server_timeout_s)"/>
+    <param name="longest_primitive_s" value="$(arg longest_primitive_s)"/>
+    <param name="primitive_overrun_s" value="$(arg primitive_overrun_s)"/>
   </node>
   <node pkg="rosbag" type="record" name="recorder" output="log"
         args="--lz4 -O $(arg bag) /$(arg observer)/camera/image_raw /$(arg observer)/camera/camera_info /primitive_events /clock /demonstrator/leds /learner/leds"/>

@@ -1,7 +1,12 @@
 """Makes one simulated robot perform every gesture of a gesture set, trial after trial, for recording datasets.
 
 The order is shuffled per round from the seed, so classes interleave in the recording; every execution gets its own
-perturbation seed (thesis: uniform +-2 cm per waypoint coordinate)."""
+perturbation seed (thesis: uniform +-2 cm per waypoint coordinate).
+
+A recording that cannot work ends at once with a FATAL line (required in record_gestures.launch, so the launch
+ends): no simulator within ~server_timeout_s, or a primitives file without the set's primitives or with one
+longer than ~longest_primitive_s. An execution still running ~primitive_overrun_s past its expected duration is
+cancelled and counted as failed, so one stuck primitive does not stall the recording."""
 import random
 import time
 
@@ -11,6 +16,8 @@ from actionlib_msgs.msg import GoalStatus
 
 from gesture_learning.experiment.demonstrator import ExperimentConfigError, load_gesture_set
 from gesture_learning.msg import ExecutePrimitiveAction, ExecutePrimitiveGoal
+from gesture_learning.ros.demonstrator_bridge import (PrimitiveDeadlines, check_primitives, positive_setting,
+                                                      wait_for_action_server)
 
 
 def schedule(primitives, trials, seed):
@@ -40,9 +47,32 @@ def run():
         raise SystemExit(2)
     trials, seed = int(p.get('trials', 20)), int(p.get('seed', 1))
     pause, perturb = float(p.get('pause', 1.5)), bool(p.get('perturb', True))
+    try:
+        server_timeout = positive_setting(p, 'server_timeout_s', 20.0)
+        longest = positive_setting(p, 'longest_primitive_s', 15.0)
+        overrun = positive_setting(p, 'primitive_overrun_s', 5.0)
+    except ExperimentConfigError as e:
+        rospy.logfatal(f'performer: {e} (parameters under {rospy.resolve_name("~")})')
+        raise SystemExit(2)
+    primitives_file = str(p.get('primitives_file', ''))
+    deadlines = None
+    if primitives_file:
+        bad = check_primitives(primitives_file, spec[what] if what == 'gestures' else [],
+                               spec[what] if what == 'reactions' else [], longest)
+        if bad:
+            rospy.logfatal(f'performer: {bad}')
+            raise SystemExit(2)
+        deadlines = PrimitiveDeadlines(primitives_file, overrun)
+    else:
+        rospy.logwarn('performer: no ~primitives_file: primitives are not checked, executions not timed')
     client = actionlib.SimpleActionClient('execute_primitive', ExecutePrimitiveAction)
-    rospy.loginfo(f'performer: waiting for {rospy.resolve_name("execute_primitive")}')
-    client.wait_for_server()
+    rospy.loginfo(f'performer: waiting for {rospy.resolve_name("execute_primitive")} (at most {server_timeout:.0f} s wall)')
+    if not wait_for_action_server(client, server_timeout):
+        if rospy.is_shutdown():
+            return
+        rospy.logfatal(f'performer: the simulator did not start: no {rospy.resolve_name("execute_primitive")} action '
+                       f'server after {server_timeout:.0f} s (wall, ~server_timeout_s)')
+        raise SystemExit(1)
     watched = p.get('wait_for_subscriber')  # e.g. the recorded camera: start only once the recorder listens
     if watched:
         import rosgraph
@@ -69,9 +99,17 @@ def run():
             return
         client.send_goal(ExecutePrimitiveGoal(name=name, seed=seed * 100003 + k, perturb=perturb,
                                               start_at=rospy.Time(start)))
-        client.wait_for_result()
+        # from its start_at, the execution may take its expected duration + ~primitive_overrun_s; then cancelled
+        deadline = deadlines.deadline_s(name) if deadlines else None
+        if deadline is None:
+            client.wait_for_result()
+        elif not client.wait_for_result(rospy.Duration(max(0.0, start - rospy.Time.now().to_sec()) + deadline)):
+            client.cancel_goal()
+            rospy.logerr(f'performer: {name} still running {deadline:.1f} s (simulated) after its start_at, past its '
+                         f'expected duration + ~primitive_overrun_s: cancelled it')
+            client.wait_for_result(rospy.Duration(overrun))
         result = client.get_result()
-        ok = client.get_state() == GoalStatus.SUCCEEDED and result.success
+        ok = client.get_state() == GoalStatus.SUCCEEDED and result is not None and result.success
         failures += not ok
         rospy.loginfo(f'performer: [{k}/{len(order)}] trial {t + 1} {name}: {"ok" if ok else "FAILED " + client.get_goal_status_text()}')
         if ok and result.start.to_sec() > start + 0.01:
