@@ -217,7 +217,7 @@ class ExperimentMonitor:
             if msg.phase == PrimitiveEvent.STARTED:
                 self.running[key] = msg
             else:
-                self.running.pop(key, None)
+                self.stopped_late(self.running.pop(key, None), msg)
             if msg.robot == self.learner_robot and msg.phase == PrimitiveEvent.STARTED:
                 self.reactions.append(msg)
             if msg.robot == self.demonstrator_robot and msg.phase == PrimitiveEvent.STARTED and self.pending:
@@ -265,6 +265,25 @@ class ExperimentMonitor:
                                  f'robot is stuck in it')
                 self.health.problems.append(p)
                 self.problem(p)
+
+    def stopped_late(self, started, ended):
+        """A primitive that failed after its expected duration was stopped (cancelled by its sender at its
+        deadline, or aborted): reported, unless check_overruns already saw it running past its deadline (the
+        cancel and the monitor's timer race for the same instant)."""
+        if started is None or ended.success or self.deadlines is None:
+            return
+        key = (started.robot, started.execution_id)
+        expected = self.deadlines.expected_s(started.primitive)
+        ran = (ended.header.stamp - started.header.stamp).to_sec()
+        if key in self.overrun_reported or expected is None or ran <= expected:
+            return
+        self.overrun_reported.add(key)
+        p = Problem(ended.header.stamp.to_sec(),
+                    f"{started.robot}'s primitive {started.primitive!r} (execution {started.execution_id}) ran past its "
+                    f'expected duration of {expected:.1f} s and was stopped after {ran:.1f} s (cancelled at its '
+                    f'deadline, or aborted)')
+        self.health.problems.append(p)
+        self.problem(p)
 
     def finalise(self):
         msg, _ = self.pending
