@@ -13,7 +13,7 @@ import rostest
 from rosgraph_msgs.msg import Log
 
 from gesture_learning.msg import PrimitiveEvent
-from gesture_learning.vision.renders import primitive_duration
+from gesture_learning.ros.demonstrator_bridge import read_primitives
 
 PKG = 'gesture_learning'
 
@@ -42,7 +42,7 @@ class GestureOverrun(unittest.TestCase):
         started, ended = first_demonstrator(PrimitiveEvent.STARTED), first_demonstrator(PrimitiveEvent.ENDED)
         self.assertIsNotNone(ended, 'no gesture of the demonstrator ended within 150 s (wall)')
         self.assertIsNotNone(started, 'its STARTED event is missing')
-        expected = primitive_duration(started.primitive, rospy.get_param('~primitives_file'))
+        expected = read_primitives(rospy.get_param("~primitives_file"))[started.primitive]
         allowed = expected + float(rospy.get_param('~overrun_s'))
         ran = (ended.header.stamp - started.header.stamp).to_sec()
         self.assertFalse(ended.success, 'the gesture was not stopped')

@@ -20,7 +20,6 @@ from gesture_learning.experiment.startup import StartupTimeout, wait_for_first
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeatureGraph, FeedbackLight,
                                   GestureClassification, Interaction, PrimitiveEvent)
 from gesture_learning.srv import SetLeds, SetLedsRequest
-from gesture_learning.vision.renders import primitive_duration
 
 
 def positive_setting(params, name, default):
@@ -44,53 +43,65 @@ def repertoire(spec, states):
     return gestures, reactions
 
 
-def check_primitives(path, gestures, reactions, longest_s):
+def read_primitives(path):
+    """The primitives file as {name: expected duration in simulated s}: what the simulator takes from start to rest,
+    (last waypoint t + return (default 1 s)) x time_scale. Numbers go through float(): the simulator's YAML reader
+    takes 1e9 as a number, PyYAML as a string. Raises OSError, yaml.YAMLError, or ValueError naming the field."""
+    with open(path) as f:
+        doc = yaml.safe_load(f)
+    primitives = doc.get('primitives') if isinstance(doc, dict) else None
+    if not isinstance(primitives, dict):
+        raise ValueError("needs a mapping 'primitives'")
+    try:
+        scale = float(doc.get('time_scale', 1.0))
+    except (TypeError, ValueError):
+        raise ValueError(f'time_scale {doc.get("time_scale")!r} is not a number') from None
+    out = {}
+    for name, spec in primitives.items():
+        try:
+            peak = max(float(w['t']) for track in spec['tracks'] for w in track['waypoints'])
+            out[name] = (peak + float(spec.get('return', 1.0))) * scale
+        except (KeyError, TypeError, ValueError, AttributeError) as e:
+            raise ValueError(f'primitive {name!r}: cannot read its waypoint times ({e!r})') from None
+    return out
+
+
+def check_primitives(path, gestures, reactions, longest_s, longest_name='gesture_timeout'):
     """'' if the primitives file `path` has every gesture and reaction, none taking longer than longest_s
-    (simulated s, from start to rest: last waypoint + return); else what is wrong, in one line. The simulator
+    (simulated s, from start to rest: last waypoint + return; the setting longest_name); else what is wrong, in one
+    line. The simulator
     refuses a goal for a primitive it does not have, so without this check a run whose file lacks the reactions
     refuses every reaction and still reports 'problems: none'."""
     try:
-        with open(path) as f:
-            primitives = yaml.safe_load(f)['primitives']
-        if not isinstance(primitives, dict):
-            raise TypeError("'primitives' is not a mapping")
-    except (OSError, yaml.YAMLError, KeyError, TypeError) as e:
+        durations = read_primitives(path)
+    except (OSError, yaml.YAMLError, ValueError) as e:
         return f'primitives file {path}: cannot read its primitives ({e})'
     wrong = []
     for role, names in (('gesture', gestures), ('reaction', reactions)):
-        missing = [n for n in names if n not in primitives]
+        missing = [n for n in names if n not in durations]
         if missing:
             wrong.append(f'has no {role} {", ".join(missing)} (the simulator refuses every goal for it)')
         for name in names:
-            if name in missing:
-                continue
-            try:
-                took = primitive_duration(name, path)
-            except (KeyError, TypeError, ValueError) as e:
-                wrong.append(f'{role} {name}: cannot read its waypoint times ({e})')
-                continue
-            if took > longest_s:
-                wrong.append(f'{role} {name} takes {took:g} s (simulated), longer than gesture_timeout '
-                             f'({longest_s:g} s): the robot would stay busy past its interaction')
+            if name not in missing and durations[name] > longest_s:
+                wrong.append(f'{role} {name} takes {durations[name]:g} s (simulated), longer than {longest_name} '
+                             f'({longest_s:g} s): the robot would stay busy for that long')
     return f'primitives file {path} ' + '; '.join(wrong) if wrong else ''
 
 
 class PrimitiveDeadlines:
     """How long a primitive may run: its expected duration (what the simulator takes: last waypoint + return,
-    times time_scale, read from the primitives file once per name) plus overrun_s (simulated s)."""
+    times time_scale, as the file read at start says) plus overrun_s (simulated s)."""
 
     def __init__(self, path, overrun_s):
         self.path, self.overrun_s = path, float(overrun_s)
-        self._expected = {}
+        try:
+            self._expected = read_primitives(path)
+        except (OSError, yaml.YAMLError, ValueError):
+            self._expected = {}   # reported by check_primitives; nothing is timed then
 
     def expected_s(self, name):
         """Expected duration (simulated s), None for a primitive the file does not have (or cannot be read)."""
-        if name not in self._expected:
-            try:
-                self._expected[name] = primitive_duration(name, self.path)
-            except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError):
-                self._expected[name] = None
-        return self._expected[name]
+        return self._expected.get(name)
 
     def deadline_s(self, name):
         expected = self.expected_s(name)
@@ -219,6 +230,8 @@ class DemonstratorBridge:
                          f'after {self.simulator_timeout:.0f} s (wall, experiment/simulator_timeout_s)', 1)
         try:
             self.set_leds.wait_for_service(max(0.1, self.simulator_timeout - (time.monotonic() - started)))
+        except rospy.ROSInterruptException:
+            raise   # shut down while waiting (a ROSException too): not a simulator that failed to start
         except rospy.ROSException:
             self.give_up(f'the simulator did not start: no {rospy.resolve_name("set_leds")} service after '
                          f'{self.simulator_timeout:.0f} s (wall, experiment/simulator_timeout_s)', 1)

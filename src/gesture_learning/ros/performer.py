@@ -58,7 +58,7 @@ def run():
     deadlines = None
     if primitives_file:
         bad = check_primitives(primitives_file, spec[what] if what == 'gestures' else [],
-                               spec[what] if what == 'reactions' else [], longest)
+                               spec[what] if what == 'reactions' else [], longest, '~longest_primitive_s')
         if bad:
             rospy.logfatal(f'performer: {bad}')
             raise SystemExit(2)
