@@ -14,6 +14,11 @@
 
   <!-- The simulator owns the clock: everything runs on simulated time. -->
   <param name="/use_sim_time" value="true"/>
+  <!-- A stall is not a death: bondcpp breaks a nodelet's bond after 4 s without a heartbeat, and then the loader
+       exits and the manager unloads the nodelet, so a 5 s stop of the manager (a loaded machine, a debugger) used to
+       remove perception for the rest of the run. Without the timeout a loader that is shut down still unloads its
+       nodelet, and the experiment monitor notices a manager that really died (test/rostest/experiment_stall.test). -->
+  <param name="/bond_disable_heartbeat_timeout" value="true"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <param name="num_worker_threads" value="2"/>

@@ -18,7 +18,7 @@ import xmlrpc.client
 import rosgraph
 import rosnode
 import rospy
-import rostest
+from gesture_learning.ros import rostest_runner
 from rosgraph_msgs.msg import Log
 
 from gesture_learning.learning.session import LearnerSession
@@ -163,4 +163,4 @@ class ExperimentFaults(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('test_experiment_faults')
-    rostest.rosrun(PKG, 'experiment_faults', ExperimentFaults)
+    rostest_runner.rosrun(PKG, 'experiment_faults', ExperimentFaults)

@@ -9,7 +9,7 @@ import time
 import unittest
 
 import rospy
-import rostest
+from gesture_learning.ros import rostest_runner
 from rosgraph_msgs.msg import Log
 
 from gesture_learning.msg import PrimitiveEvent
@@ -63,4 +63,4 @@ class GestureOverrun(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('test_experiment_overrun')
-    rostest.rosrun(PKG, 'gesture_overrun', GestureOverrun)
+    rostest_runner.rosrun(PKG, 'gesture_overrun', GestureOverrun)

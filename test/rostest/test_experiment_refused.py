@@ -14,7 +14,7 @@ import xmlrpc.client
 
 import rosgraph
 import rospy
-import rostest
+from gesture_learning.ros import rostest_runner
 
 PKG = 'gesture_learning'
 
@@ -56,4 +56,4 @@ class RefusedRun(unittest.TestCase):
 
 if __name__ == '__main__':
     rospy.init_node('test_experiment_refused')
-    rostest.rosrun(PKG, 'experiment_refused', RefusedRun)
+    rostest_runner.rosrun(PKG, 'experiment_refused', RefusedRun)

@@ -9,7 +9,6 @@ import os
 import shutil
 import signal
 import subprocess
-import sys
 import tempfile
 import threading
 import time
@@ -19,7 +18,7 @@ import actionlib
 import roslib.packages
 import rospkg
 import rospy
-import rostest
+from gesture_learning.ros import rostest_runner
 import yaml
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -208,4 +207,4 @@ class TestLearnerNode(unittest.TestCase):
 
 
 if __name__ == '__main__':
-    rostest.rosrun(PKG, 'test_learner_node', TestLearnerNode, sys.argv)
+    rostest_runner.rosrun(PKG, 'test_learner_node', TestLearnerNode)

@@ -15,7 +15,7 @@ import unittest
 
 import actionlib
 import rospy
-import rostest
+from gesture_learning.ros import rostest_runner
 import yaml
 from actionlib_msgs.msg import GoalStatus
 from gesture_learning.msg import ExecutePrimitiveAction, ExecutePrimitiveGoal, PrimitiveEvent
@@ -247,4 +247,4 @@ class SimPrimitives(unittest.TestCase):
 
 
 if __name__ == '__main__':
-    rostest.rosrun('gesture_learning', 'sim_primitives', SimPrimitives)
+    rostest_runner.rosrun('gesture_learning', 'sim_primitives', SimPrimitives)
