@@ -4,9 +4,10 @@ add_library(gesture_learning_common
   src/common/dataset.cpp
   src/common/legacy_yaml.cpp
   src/common/text_file.cpp
+  src/common/yaml_file.cpp
   src/common/image_provenance.cpp
   src/common/feature_graph.cpp)
-target_link_libraries(gesture_learning_common ${OpenCV_LIBRARIES})
+target_link_libraries(gesture_learning_common ${OpenCV_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
 list(APPEND GL_NODELET_SOURCES
   src/nodelets/test_pattern_nodelet.cpp

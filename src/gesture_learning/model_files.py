@@ -4,13 +4,14 @@ import os
 from typing import Dict
 
 import yaml
+from gesture_learning import yaml_text
 
 
 def read_versioned(path: str, fmt: str, version: int = 1) -> Dict:
     """safe_load of `path`; ValueError naming the file and field unless it is `fmt`, version `version`."""
     try:
         with open(path, 'rb') as f:
-            doc = yaml.safe_load(f.read().decode('utf-8'))
+            doc = yaml_text.load(f.read().decode('utf-8'))
     except OSError as e:
         raise ValueError(f'{path}: cannot open: {e.strerror}') from None
     except UnicodeDecodeError as e:

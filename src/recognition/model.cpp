@@ -41,7 +41,8 @@ struct Reader {
 
   long integer(const YAML::Node& n, const std::string& field) const {
     const double v = real(n, field);
-    if (std::floor(v) != v) fail(field, "expected an integer, got " + n.Scalar());
+    if (std::floor(v) != v || std::abs(v) > 2147483647.0)  // a cast of 1e308 to long is undefined
+      fail(field, "expected an integer in the int range, got " + n.Scalar());
     return static_cast<long>(v);
   }
 

@@ -1,6 +1,7 @@
 #include "gesture_learning/sim/config.h"
 
 #include "gesture_learning/common/text_file.h"
+#include "gesture_learning/common/yaml_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -33,13 +34,10 @@ SimConfig loadSimConfig(const std::string& path) {
 SimConfig simConfigFromYaml(const std::string& text, const std::string& src) {
   SimConfig c;
   YAML::Node n;
-  // checked before yaml-cpp parses it by recursion (text_file.h)
-  const std::string nesting = common::nestingProblem(text);
-  if (!nesting.empty()) throw std::runtime_error("sim config " + src + ": " + nesting);
-  try {
-    n = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("sim config " + src + ": " + e.what());
+  try {  // nesting, syntax and duplicate keys checked as the Python readers check them (yaml_file.h)
+    n = common::parseYaml(text, src);
+  } catch (const common::TextFileError& e) {
+    throw std::runtime_error(std::string("sim config ") + e.what());
   }
   if (!n.IsMap()) throw std::runtime_error("sim config " + src + ": top level must be a map");
   auto get = [&](const char* key, auto& field) {

@@ -1,6 +1,7 @@
 #include "gesture_learning/sim/primitives.h"
 
 #include "gesture_learning/common/text_file.h"
+#include "gesture_learning/common/yaml_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -30,13 +31,10 @@ PrimitiveLibrary PrimitiveLibrary::fromFile(const std::string& path) {
 
 PrimitiveLibrary PrimitiveLibrary::fromYaml(const std::string& text, const std::string& src) {
   YAML::Node root;
-  // checked before yaml-cpp parses it by recursion (text_file.h)
-  const std::string nesting = common::nestingProblem(text);
-  if (!nesting.empty()) throw std::runtime_error("primitives file " + src + ": " + nesting);
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("primitives file " + src + ": " + e.what());
+  try {  // nesting, syntax and duplicate keys checked as the Python readers check them (yaml_file.h)
+    root = common::parseYaml(text, src);
+  } catch (const common::TextFileError& e) {
+    throw std::runtime_error(std::string("primitives file ") + e.what());
   }
   auto fail = [&](const std::string& where, const std::string& what) {
     throw std::runtime_error("primitives file " + src + ": " + where + ": " + what);

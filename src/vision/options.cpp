@@ -1,6 +1,7 @@
 #include "gesture_learning/vision/options.h"
 
 #include "gesture_learning/common/text_file.h"
+#include "gesture_learning/common/yaml_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -46,11 +47,8 @@ void validate(const PerceptionOptions& o) {
 PerceptionOptions loadOptionsFile(const std::string& path) {
   YAML::Node root;
   try {
-    const std::string text = common::readTextFile(path);
-    // checked before yaml-cpp parses it by recursion (text_file.h)
-    const std::string nesting = common::nestingProblem(text);
-    if (!nesting.empty()) throw std::runtime_error(nesting);
-    root = YAML::Load(text);
+    // nesting, syntax and duplicate keys checked as the Python readers check them (yaml_file.h)
+    root = common::parseYaml(common::readTextFile(path), "the file");
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot read perception options (" + e.what() + ")");
   }

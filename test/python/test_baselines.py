@@ -11,6 +11,7 @@ import pytest
 
 from gesture_learning import baselines
 from gesture_learning.datasets import DatasetError
+from package_tools import built_tool
 
 TINY = os.path.join(os.path.dirname(__file__), '..', 'data', 'recognition', 'tiny_dataset')
 
@@ -58,23 +59,6 @@ def test_dtw_batched_equals_one_pair_at_a_time(monkeypatch):
     assert baselines.dtw_distances(seqs[0], seqs, 0.2).tolist() == [_dtw_textbook(seqs[0], b, 0.2) for b in seqs]
     with pytest.raises(ValueError, match='widths'):
         baselines.dtw_distances(seqs[0], [seqs[1], np.zeros((3, 2))])
-
-
-def built_tool(name):
-    """The package's built executable `name`, found as rosrun finds it (roslib.packages.find_node: the libexec folders
-    of the sourced workspaces, i.e. devel/lib/gesture_learning); the test is skipped when it is not built."""
-    try:
-        import roslib.packages
-        import rospkg
-    except ImportError as e:
-        pytest.skip(f'{name}: ROS Python packages missing ({e})')
-    try:
-        found = roslib.packages.find_node('gesture_learning', name)
-    except rospkg.ResourceNotFound:
-        found = []
-    if not found:
-        pytest.skip(f'{name} is not built or its workspace is not sourced (make build; source scripts/setup/env.sh)')
-    return found[0]
 
 
 def cpp_dtw_baseline(folder, *args):

@@ -8,6 +8,7 @@ import yaml
 
 from gesture_learning import datasets
 from gesture_learning.datasets import DatasetError
+from package_tools import built_tool
 
 LEGACY = ("%YAML:1.0\n"
           "mat: !!opencv-matrix\n"
@@ -29,23 +30,6 @@ def test_reads_legacy_opencv3_file_with_keys_in_any_order(tmp_path):
     assert m.shape == (2, 3)
     assert m.dtype == np.float32
     np.testing.assert_allclose(m, [[1, 2.5, -3], [4, 0.525, 6]], rtol=1e-6)
-
-
-def built_tool(name):
-    """The package's built executable `name`, found as rosrun finds it (roslib.packages.find_node: the libexec folders
-    of the sourced workspaces, i.e. devel/lib/gesture_learning); the test is skipped when it is not built."""
-    try:
-        import roslib.packages
-        import rospkg
-    except ImportError as e:
-        pytest.skip(f'{name}: ROS Python packages missing ({e})')
-    try:
-        found = roslib.packages.find_node('gesture_learning', name)
-    except rospkg.ResourceNotFound:
-        found = []
-    if not found:
-        pytest.skip(f'{name} is not built or its workspace is not sourced (make build; source scripts/setup/env.sh)')
-    return found[0]
 
 
 # 3 x 3 matrices as OpenCV 2/3 wrote them and as people edited them: no '---', keys in another order, data over

@@ -16,6 +16,7 @@ from gesture_learning import classifier, datasets, pose_summary, preprocessing
 from gesture_learning.evolution import bank, cppn, evaluate, state
 from gesture_learning.evolution.evolve import EvolutionInterrupted, make_neat_config, private_random
 from gesture_learning.evolution.novelty import NoveltyArchive, fisher_separation, novelty_scores
+from package_tools import built_tool
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(ROOT, 'config', 'evolution.yaml')
@@ -691,10 +692,7 @@ def test_evaluate_reads_opencv3_era_files(tmp_path):
 
 def test_cpp_recogniser_reads_the_model_files_and_agrees(tmp_path):
     """The C++ reader (recognition part's classify_dataset) gives the same probabilities as the Python contract."""
-    ws = os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws'))
-    tool = os.path.join(ws, 'devel', 'lib', 'gesture_learning', 'classify_dataset')
-    if not os.access(tool, os.X_OK):
-        pytest.skip('classify_dataset not built')
+    tool = built_tool('classify_dataset')
     _write_toy_dataset(tmp_path / 'd', classes=3, n=5)
     _write_sequences(tmp_path / 'd', lambda label: float(label[1:]) - 1.0, np.random.default_rng(5))
     env = _tool_env()

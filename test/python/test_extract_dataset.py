@@ -8,14 +8,16 @@ import subprocess
 import numpy as np
 import pytest
 
+from package_tools import find_tool
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-TOOL = os.path.join(os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws')), 'devel', 'lib', 'gesture_learning', 'extract_dataset')
+TOOL = find_tool('extract_dataset')
 rosbag = pytest.importorskip('rosbag')
 rospy = pytest.importorskip('rospy')
 msgs = pytest.importorskip('gesture_learning.msg')
 from sensor_msgs.msg import Image  # noqa: E402
 
-pytestmark = pytest.mark.skipif(not os.path.exists(TOOL), reason='extract_dataset not built (make build)')
+pytestmark = pytest.mark.skipif(TOOL is None, reason='extract_dataset not built (make build)')
 
 FPS = 30.0
 # (label, start s, end s) performed by the demonstrator; the learner does one thing that must not count.

@@ -10,10 +10,11 @@ import pytest
 import yaml
 
 from gesture_learning.datasets import read_dataset
+from package_tools import find_tool
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DATA = os.path.join(ROOT, 'test', 'data', 'recognition')
-TOOL = os.path.join(os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws')), 'devel', 'lib', 'gesture_learning', 'classify_dataset')
+TOOL = find_tool('classify_dataset')
 
 
 def reference_probabilities(matrix, det, clf):
@@ -39,7 +40,7 @@ def reference_probabilities(matrix, det, clf):
     return e / e.sum()
 
 
-@pytest.mark.skipif(not os.path.exists(TOOL), reason='classify_dataset not built (make build)')
+@pytest.mark.skipif(TOOL is None, reason='classify_dataset not built (make build)')
 def test_cpp_recogniser_matches_numpy_reference():
     dataset = os.path.join(DATA, 'tiny_dataset')
     det_path, clf_path = os.path.join(DATA, 'detectors.yaml'), os.path.join(DATA, 'classifier.yaml')
@@ -60,7 +61,7 @@ def test_cpp_recogniser_matches_numpy_reference():
         assert row[2] == clf['class_names'][int(np.argmax(ref))]
 
 
-@pytest.mark.skipif(not os.path.exists(TOOL), reason='classify_dataset not built (make build)')
+@pytest.mark.skipif(TOOL is None, reason='classify_dataset not built (make build)')
 def test_cpp_recogniser_refuses_a_model_of_another_size(tmp_path):
     with open(os.path.join(DATA, 'detectors.yaml')) as f:
         det = yaml.safe_load(f)
@@ -73,7 +74,7 @@ def test_cpp_recogniser_refuses_a_model_of_another_size(tmp_path):
     assert 'another substrate size' in out.stderr and str(bad) in out.stderr
 
 
-@pytest.mark.skipif(not os.path.exists(TOOL), reason='classify_dataset not built (make build)')
+@pytest.mark.skipif(TOOL is None, reason='classify_dataset not built (make build)')
 def test_cpp_recogniser_reads_a_cross_entropy_classifier(tmp_path):
     """The default classifier (linear output layer, t = 1) as trained by gesture_learning.classifier, read by C++."""
     from gesture_learning import classifier

@@ -14,6 +14,7 @@ import yaml
 from .. import model_files, pose_summary, preprocessing
 from . import cppn
 from .evolve import detector_seed, evolve_detector, make_neat_config
+from gesture_learning import yaml_text
 
 DETECTORS_FORMAT = 'gesture_learning/detectors'
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -74,7 +75,7 @@ def load_settings(path: Optional[str] = None, overrides: Optional[Dict] = None) 
     path = path or DEFAULT_CONFIG
     try:
         with open(path, 'rb') as f:
-            given = yaml.safe_load(f.read().decode('utf-8'))
+            given = yaml_text.load(f.read().decode('utf-8'))
     except OSError as e:
         raise SettingsError(f'{path}: cannot open: {e.strerror}') from None
     except UnicodeDecodeError as e:
@@ -338,34 +339,65 @@ class BankError(ValueError):
     """A detectors.yaml that cannot be used; the message names the file and the field."""
 
 
+def _number(v, path: str, field: str, integer: bool = False):
+    """A finite number (and a whole one for `integer`) as the C++ Reader takes it; BankError otherwise."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise BankError(f"{path}: field '{field}': expected a number, got {v!r}")
+    if not math.isfinite(v):
+        raise BankError(f"{path}: field '{field}': is not finite ({v!r})")
+    if integer and (math.floor(v) != v or abs(v) > 2 ** 31 - 1):
+        raise BankError(f"{path}: field '{field}': expected an integer in the int range, got {v!r}")
+    return int(v) if integer else float(v)
+
+
+def _required(d: Dict, key: str, path: str, field: str):
+    if not isinstance(d, dict):
+        raise BankError(f"{path}: field '{field.rsplit('.', 1)[0]}': expected a mapping")
+    if key not in d:
+        raise BankError(f"{path}: field '{field}': missing")
+    return d[key]
+
+
 def read_bank(path: str) -> Dict:
     """Reads detectors.yaml; returns {'size', 'preprocessing', 'W' (D, S*S), 'b' (D,), 'doc'}. BankError (a
-    ValueError) naming the file and field for anything the C++ reader (model.cpp loadDetectorBank) refuses."""
+    ValueError) naming the file and field for exactly what the C++ reader (model.cpp loadDetectorBank) refuses:
+    test_cross_language_readers feeds both the same files."""
     try:
         doc = model_files.read_versioned(path, DETECTORS_FORMAT)
     except ValueError as e:
         raise BankError(str(e)) from None
-    S = doc.get('substrate_size')
-    if isinstance(S, bool) or not isinstance(S, int) or not 1 <= S <= 1024:
-        raise BankError(f"{path}: field 'substrate_size' must be an integer in 1..1024 (as the C++ reader)")
-    if doc.get('activation') != 'tanh':
-        raise BankError(f"{path}: field 'activation' must be 'tanh'")
-    dets = doc.get('detectors')
-    if not isinstance(dets, list) or not dets:
-        raise BankError(f"{path}: field 'detectors' must be a non-empty list")
-    for i, d in enumerate(dets):
-        if not isinstance(d, dict):
-            raise BankError(f"{path}: field 'detectors[{i}]' must be a mapping")
-        w, b = d.get('weights'), d.get('bias')
-        if not isinstance(w, list) or len(w) != S * S:
-            raise BankError(f"{path}: detectors[{i}].weights must hold substrate_size^2 = {S * S} numbers")
-        for field, values in (('weights', w), ('bias', [b])):
-            if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in values):
-                raise BankError(f"{path}: detectors[{i}].{field} must hold finite numbers")
+    S = _number(_required(doc, 'substrate_size', path, 'substrate_size'), path, 'substrate_size', integer=True)
+    if not 1 <= S <= 1024:
+        raise BankError(f"{path}: field 'substrate_size': must be in 1..1024 (as the C++ reader), got {S}")
+    pre_doc = _required(doc, 'preprocessing', path, 'preprocessing')
+    resize = _required(pre_doc, 'resize', path, 'preprocessing.resize')
+    norm = _required(pre_doc, 'normalisation', path, 'preprocessing.normalisation')
+    if resize != 'inter_area':  # the only resize the C++ recogniser implements
+        raise BankError(f"{path}: field 'preprocessing.resize': only 'inter_area' is known, got {resize!r}")
     try:
-        pre = preprocessing.check_settings(doc.get('preprocessing', {}))
+        pre = preprocessing.check_settings({'resize': resize, 'normalisation': norm})
     except preprocessing.PreprocessingError as e:
         raise BankError(f'{path}: field {e}') from None
+    if _required(doc, 'activation', path, 'activation') != 'tanh':
+        raise BankError(f"{path}: field 'activation': only 'tanh' is known")
+    if 'seed' in doc:
+        _number(doc['seed'], path, 'seed', integer=True)
+    dets = _required(doc, 'detectors', path, 'detectors')
+    if not isinstance(dets, list) or not dets:
+        raise BankError(f"{path}: field 'detectors': expected a non-empty list of detectors")
+    ids = set()
+    for i, d in enumerate(dets):
+        field = f'detectors[{i}]'
+        det_id = _number(_required(d, 'id', path, f'{field}.id'), path, f'{field}.id', integer=True)
+        if det_id in ids:
+            raise BankError(f"{path}: field '{field}.id': id {det_id} appears twice")
+        ids.add(det_id)
+        _number(_required(d, 'bias', path, f'{field}.bias'), path, f'{field}.bias')
+        w = _required(d, 'weights', path, f'{field}.weights')
+        if not isinstance(w, list) or len(w) != S * S:
+            raise BankError(f"{path}: field '{field}.weights': must hold substrate_size^2 = {S * S} numbers")
+        for k, v in enumerate(w):
+            _number(v, path, f'{field}.weights[{k}]')
     W = np.array([d['weights'] for d in dets], dtype=np.float64)
     b = np.array([d['bias'] for d in dets], dtype=np.float64)
     return {'size': S, 'preprocessing': pre, 'W': W, 'b': b, 'doc': doc}
@@ -391,7 +423,7 @@ def parse_overrides(items: Sequence[str]) -> Dict:
             if not isinstance(node, dict):
                 raise SettingsError(f"--set '{item}': '{'.'.join(parts[:depth + 1])}' was set to a value before")
         try:
-            node[parts[-1]] = yaml.safe_load(value)
+            node[parts[-1]] = yaml_text.load(value)
         except yaml.YAMLError as e:
             raise SettingsError(f"--set '{item}': the value is not valid YAML ({e})") from None
     return out

@@ -5,6 +5,7 @@ oracle for ablations) and decides the colour of its LEDs. The learner is never t
 import dataclasses
 import random
 from typing import Dict, List, Optional
+from gesture_learning import yaml_text
 
 
 class ExperimentConfigError(ValueError):
@@ -51,7 +52,7 @@ def load_gesture_set(path: str) -> dict:
     import yaml
     try:
         with open(path) as f:
-            spec = yaml.safe_load(f)
+            spec = yaml_text.load(f)
     except (OSError, yaml.YAMLError) as e:
         raise ExperimentConfigError(f'{path}: cannot read gesture set: {e}') from None
     if not isinstance(spec, dict) or not isinstance(spec.get('gestures'), list):

@@ -7,10 +7,10 @@ import sys
 import time
 
 import numpy as np
-import yaml
 
 from .emulator import EmulationConfig, emulate, summarise
 from .learners import LEARNERS, PRESETS
+from gesture_learning import yaml_text
 
 THESIS_ACCURACIES = [1.0, 0.8, 0.6, 0.4, 0.2]
 SWEEP_ACCURACIES = [1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2]
@@ -24,7 +24,7 @@ def _param(text):
     if '=' not in text:
         raise argparse.ArgumentTypeError(f'--param wants key=value, got {text!r}')
     k, v = text.split('=', 1)
-    return k, yaml.safe_load(v)
+    return k, yaml_text.load(v)
 
 
 def parse_args(argv):

@@ -11,6 +11,7 @@ import yaml
 
 from .learners import make_learner
 from .persistence import StateStore
+from gesture_learning import yaml_text
 
 DEFAULT_STATE_PATH = '${ROS_HOME}/gesture_learning/learner_state.json'
 
@@ -69,7 +70,7 @@ def load_config(path):
     """Reads and checks a learning YAML file (safe_load only)."""
     try:
         with open(path, 'rb') as f:
-            cfg = yaml.safe_load(f.read().decode('utf-8'))
+            cfg = yaml_text.load(f.read().decode('utf-8'))
     except OSError as e:
         raise ConfigError(f'{path}: cannot read ({e.strerror})') from None
     except UnicodeDecodeError as e:

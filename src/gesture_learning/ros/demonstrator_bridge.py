@@ -20,6 +20,7 @@ from gesture_learning.experiment.startup import StartupTimeout, wait_for_first
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeatureGraph, FeedbackLight,
                                   GestureClassification, Interaction, PrimitiveEvent)
 from gesture_learning.srv import SetLeds, SetLedsRequest
+from gesture_learning import yaml_text
 
 
 def positive_setting(params, name, default):
@@ -48,7 +49,7 @@ def read_primitives(path):
     (last waypoint t + return (default 1 s)) x time_scale. Numbers go through float(): the simulator's YAML reader
     takes 1e9 as a number, PyYAML as a string. Raises OSError, yaml.YAMLError, or ValueError naming the field."""
     with open(path) as f:
-        doc = yaml.safe_load(f)
+        doc = yaml_text.load(f)
     primitives = doc.get('primitives') if isinstance(doc, dict) else None
     if not isinstance(primitives, dict):
         raise ValueError("needs a mapping 'primitives'")

@@ -3,7 +3,7 @@ training labels and for measuring accuracy, never by perception at run time)."""
 import os
 import subprocess
 
-import yaml
+from gesture_learning import yaml_text
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 
@@ -20,7 +20,7 @@ def tool(name: str) -> str:
 def primitive_duration(name: str, primitives_file: str = os.path.join(ROOT, 'config', 'primitives.yaml')) -> float:
     """Seconds from a primitive's start to its return to rest: last waypoint time + return time, x time_scale."""
     with open(primitives_file) as f:
-        lib = yaml.safe_load(f)
+        lib = yaml_text.load(f)
     try:
         p = lib['primitives'][name]
     except KeyError:

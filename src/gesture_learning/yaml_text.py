@@ -1,0 +1,74 @@
+"""The one YAML loader of the package's Python readers: PyYAML's safe loader, read as the C++ readers (yaml-cpp)
+read the same files, so that both languages accept and refuse the same files (test_cross_language_readers):
+- numbers as YAML 1.2 writes them: PyYAML follows YAML 1.1, where `1e308` and `1.0e9` (no exponent sign) are
+  strings, which yaml-cpp, numpy and people read as numbers;
+- a key twice in one mapping is an error: PyYAML keeps the last value and yaml-cpp the first, so a file with a
+  duplicated key meant two different models in the two languages;
+- integers as YAML 1.2 writes them (PyYAML reads `1:30` as 90 and `1_000` as 1000, yaml-cpp as text);
+- a plain value over several lines is an error (the two parsers fold it differently inside [...] and {...}).
+The C++ side is common/yaml_file.cpp."""
+import re
+
+import yaml
+
+# YAML 1.2 core schema floats (and YAML 1.1's .inf / .nan spellings, which both languages take)
+_FLOAT = re.compile(r'''^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?
+                       |[-+]?\.(?:inf|Inf|INF)
+                       |\.(?:nan|NaN|NAN))$''', re.X)
+
+
+_INT = re.compile(r'^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$')  # YAML 1.2: no 1:30 (base 60), no 1_000
+
+
+class Loader(yaml.SafeLoader):
+    """yaml.SafeLoader with YAML 1.2 numbers, and duplicate keys and plain values over several lines refused."""
+
+    def construct_scalar(self, node):
+        # yaml-cpp and PyYAML fold a plain value over lines differently inside [...] and {...}: refused in both
+        if isinstance(node, yaml.ScalarNode) and node.style is None and node.start_mark.line != node.end_mark.line:
+            raise yaml.constructor.ConstructorError(None, None, 'a plain value spread over lines: quote it',
+                                                    node.start_mark)
+        return super().construct_scalar(node)
+
+    def construct_mapping(self, node, deep=False):
+        if isinstance(node, yaml.MappingNode):
+            seen = set()
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    duplicate = key in seen
+                    seen.add(key)
+                except TypeError:  # an unhashable key: the base class reports it
+                    continue
+                if duplicate:
+                    raise yaml.constructor.ConstructorError(
+                        'while constructing a mapping', node.start_mark, f'found the key {key!r} twice',
+                        key_node.start_mark)
+        return super().construct_mapping(node, deep)
+
+
+def _construct_int(loader, node):
+    """YAML 1.2 integers: 090 is ninety (PyYAML's 1.1 rule read it as octal and raised ValueError), 0o17 octal."""
+    text = loader.construct_scalar(node)
+    sign = -1 if text.startswith('-') else 1
+    digits = text.lstrip('+-')
+    if digits.startswith('0o'):
+        return sign * int(digits[2:], 8)
+    if digits.startswith('0x'):
+        return sign * int(digits[2:], 16)
+    return sign * int(digits, 10)
+
+
+Loader.add_constructor('tag:yaml.org,2002:int', _construct_int)
+# The int and float rules replaced by YAML 1.2's (first characters as PyYAML lists them); bool, null as before.
+_NUMBERS = ('tag:yaml.org,2002:float', 'tag:yaml.org,2002:int')
+Loader.yaml_implicit_resolvers = {
+    ch: [(tag, regexp) for tag, regexp in resolvers if tag not in _NUMBERS]
+    for ch, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+Loader.add_implicit_resolver('tag:yaml.org,2002:int', _INT, list('-+0123456789'))
+Loader.add_implicit_resolver('tag:yaml.org,2002:float', _FLOAT, list('-+0123456789.'))
+
+
+def load(text):
+    """The document in `text` (str or bytes); yaml.YAMLError as PyYAML raises it, RecursionError when too deep."""
+    return yaml.load(text, Loader=Loader)  # noqa: S506 - Loader is a SafeLoader subclass
