@@ -17,3 +17,13 @@ add_rostest(test/rostest/zero_copy_wiring_detects_copies.test DEPENDENCIES test_
 gl_add_gtest(test_fuzz_readers test/cpp/test_fuzz_readers.cpp
   gesture_learning_common gesture_learning_recognition gesture_learning_sim gesture_learning_vision)
 target_compile_definitions(test_fuzz_readers PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Every settings group through its readers: shipped config files, misspelt keys, wrong types, the docs' tables.
+gl_add_gtest(test_settings test/cpp/test_settings.cpp
+  gesture_learning_common gesture_learning_recognition gesture_learning_sim gesture_learning_vision)
+target_compile_definitions(test_settings PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The nodelets' ROS parameter reader, and every launch file's nodelet parameters as roslaunch would set them.
+catkin_add_gtest(test_settings_params test/cpp/test_settings_params.cpp src/nodelets/settings_params.cpp)
+target_link_libraries(test_settings_params gesture_learning_recognition gesture_learning_sim gesture_learning_vision
+  ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+target_compile_definitions(test_settings_params PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

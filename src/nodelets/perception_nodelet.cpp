@@ -3,9 +3,11 @@
 // vision::Perception::process() and publishes the feature graph (`features`), gesture segments (`segment`), the
 // feedback light (`feedback_light`), CopyStats (`copy_stats`, the zero-copy proof) and, only while someone
 // subscribes, the debug image (`debug_image`). Oracle segmentation listens to `primitive_events`.
-// Parameters: every key of config/perception.yaml as a private parameter. Bad frames are logged (throttled) and
-// skipped; the nodelet never dies.
+// Parameters: every key of config/perception.yaml as a private parameter (vision::perceptionSettings); an unknown
+// key, a value of another type or out of range is logged and perception does not start. Bad frames are logged
+// (throttled) and skipped; the nodelet never dies.
 #include "conversions.h"
+#include "settings_params.h"
 #include "gesture_learning/CopyStats.h"
 #include "gesture_learning/PrimitiveEvent.h"
 #include "gesture_learning/common/copy_auditor.h"
@@ -37,7 +39,14 @@ class PerceptionNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     vision::PerceptionOptions options;
-    vision::visitOptions(options, [&](const std::string& key, auto& field) { pnh.param(key, field, field); });
+    try {
+      common::SettingGroup settings = vision::perceptionSettings(options);
+      readSettingsParams(pnh, settings);
+      vision::validate(options);
+    } catch (const std::exception& e) {
+      NODELET_ERROR("Perception: bad settings, perception is off: %s", e.what());
+      return;
+    }
     try {
       perception_ = std::make_unique<vision::Perception>(options);
     } catch (const std::exception& e) {

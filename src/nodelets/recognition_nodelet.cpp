@@ -3,9 +3,12 @@
 // Subscribes  features (FeatureGraph), segment (GestureSegment; ENDED ones are classified)
 // Publishes   gesture (GestureClassification), gesture_marker (visualization_msgs/Marker, text above the
 //             observed robot), affinity_image (mono8 N x N affinity matrix; computed only while subscribed)
-// Parameters  config/recognition.yaml, loaded into the private namespace (affinity/*, min_frames, nodelet/*).
-// Without a usable model it keeps running and answers every segment with valid = false and the reason.
+// Parameters  config/recognition.yaml, loaded into the private namespace (rec::recognitionSettings: affinity/*,
+//             min_frames, dtw/*, nodelet/*).
+// With bad settings or without a usable model it keeps running and answers every segment with valid = false and
+// the reason.
 #include "conversions.h"
+#include "settings_params.h"
 
 #include "gesture_learning/FeatureGraph.h"
 #include "gesture_learning/GestureClassification.h"
@@ -43,51 +46,29 @@ class RecognitionNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    rec::AffinityParams a;
-    pnh.param("affinity/position_weight", a.position_weight, a.position_weight);
-    pnh.param("affinity/length_weight", a.length_weight, a.length_weight);
-    pnh.param("affinity/angle_weight", a.angle_weight, a.angle_weight);
-    pnh.param("affinity/missing_vertex_cost", a.missing_vertex_cost, a.missing_vertex_cost);
-    pnh.param("affinity/missing_edge_cost", a.missing_edge_cost, a.missing_edge_cost);
-    pnh.param("affinity/detail_weight", a.detail_weight, a.detail_weight);
-    pnh.param("affinity/max_details_per_hand", a.max_details_per_hand, a.max_details_per_hand);
-    pnh.param("affinity/sigma", a.sigma, a.sigma);
-    pnh.param("affinity/threshold", a.threshold, a.threshold);
-    int min_frames = 3;
-    pnh.param("min_frames", min_frames, 3);
-    std::string detectors_file, classifier_file;
-    pnh.param<std::string>("nodelet/detectors_file", detectors_file, "");
-    pnh.param<std::string>("nodelet/classifier_file", classifier_file, "");
-    std::vector<std::string> expected_names;
-    pnh.getParam("nodelet/expected_class_names", expected_names);
-    int expected_size = 0;
-    pnh.param("nodelet/expected_substrate_size", expected_size, 0);
-    pnh.param("nodelet/buffer_seconds", buffer_seconds_, 30.0);
-    pnh.param("nodelet/segment_wait_s", segment_wait_s_, 0.5);
-    buffer_ = std::make_unique<rec::SegmentBuffer>(buffer_seconds_);
-    pnh.param<std::string>("nodelet/marker_frame", marker_frame_, "demonstrator/base_footprint");
-    pnh.param("nodelet/marker_height", marker_height_, 0.75);
-    pnh.param("nodelet/marker_lifetime", marker_lifetime_, 5.0);
-    pnh.param("nodelet/text_size", text_size_, 0.08);
-
+    rec::RecognitionConfig c;
     try {
-      rec::validateParams(a, pnh.getNamespace() + "/affinity");
-      if (detectors_file.empty() || classifier_file.empty())
+      common::SettingGroup settings = rec::recognitionSettings(c);
+      readSettingsParams(pnh, settings);
+      options_ = c.nodelet;
+      if (options_.detectors_file.empty() || options_.classifier_file.empty())
         throw rec::ModelError("no model configured: set " + pnh.getNamespace() + "/nodelet/detectors_file and "
                               "nodelet/classifier_file (docs/MODEL_FORMATS.md)");
-      rec::DetectorBank bank = rec::loadDetectorBank(detectors_file);
-      rec::Classifier classifier = rec::loadClassifier(classifier_file);
-      rec::checkModel(bank, classifier, expected_names, expected_size);
+      rec::DetectorBank bank = rec::loadDetectorBank(options_.detectors_file);
+      rec::Classifier classifier = rec::loadClassifier(options_.classifier_file);
+      rec::checkModel(bank, classifier, options_.expected_class_names, options_.expected_substrate_size);
       class_names_ = classifier.class_names;
-      recogniser_ = std::make_unique<rec::Recogniser>(a, std::move(bank), std::move(classifier), min_frames);
-      NODELET_INFO("Recognition: model %s + %s: %d detectors, S = %d, classes %zu", detectors_file.c_str(),
-                   classifier_file.c_str(), recogniser_->bank().size(), recogniser_->bank().substrate_size,
+      recogniser_ = std::make_unique<rec::Recogniser>(c.affinity, std::move(bank), std::move(classifier), c.min_frames);
+      NODELET_INFO("Recognition: model %s + %s: %d detectors, S = %d, classes %zu", options_.detectors_file.c_str(),
+                   options_.classifier_file.c_str(), recogniser_->bank().size(), recogniser_->bank().substrate_size,
                    class_names_.size());
     } catch (const std::exception& e) {
+      // Bad settings or no usable model: no classification, but every segment gets an answer saying why.
       model_error_ = std::string("cannot classify: ") + e.what();
       NODELET_ERROR("Recognition: %s. The nodelet keeps running and reports valid = false for every segment.",
                     model_error_.c_str());
     }
+    buffer_ = std::make_unique<rec::SegmentBuffer>(options_.buffer_seconds);  // defaults when the settings were bad
 
     gesture_pub_ = nh.advertise<GestureClassification>("gesture", 10);
     marker_pub_ = nh.advertise<visualization_msgs::Marker>("gesture_marker", 10);
@@ -123,7 +104,7 @@ class RecognitionNodelet : public nodelet::Nodelet {
     while (!pending_.empty()) {
       const Pending& p = pending_.front();
       const bool complete = buffer_->covers(p.segment.end.toSec());
-      const bool late = (ros::WallTime::now() - p.received).toSec() >= segment_wait_s_;
+      const bool late = (ros::WallTime::now() - p.received).toSec() >= options_.segment_wait_s;
       if (!complete && !(timer && late)) return;
       classify(p);
       pending_.pop_front();
@@ -161,15 +142,15 @@ class RecognitionNodelet : public nodelet::Nodelet {
 
   void publishMarker(const GestureClassification& c) {
     auto m = boost::make_shared<visualization_msgs::Marker>();
-    m->header.frame_id = marker_frame_;
+    m->header.frame_id = options_.marker_frame;
     m->header.stamp = ros::Time(0);  // latest transform: the marker follows the robot
     m->ns = "gesture";
     m->id = 0;
     m->type = visualization_msgs::Marker::TEXT_VIEW_FACING;
     m->action = visualization_msgs::Marker::ADD;
-    m->pose.position.z = marker_height_;
+    m->pose.position.z = options_.marker_height;
     m->pose.orientation.w = 1.0;
-    m->scale.z = text_size_;
+    m->scale.z = options_.text_size;
     m->color.a = 1.0;
     std::ostringstream s;
     if (c.valid) {
@@ -180,7 +161,7 @@ class RecognitionNodelet : public nodelet::Nodelet {
       m->color.r = 1.0f, m->color.g = 0.3f, m->color.b = 0.3f;
     }
     m->text = s.str();
-    m->lifetime = ros::Duration(marker_lifetime_);
+    m->lifetime = ros::Duration(options_.marker_lifetime);
     marker_pub_.publish(m);
   }
 
@@ -200,9 +181,7 @@ class RecognitionNodelet : public nodelet::Nodelet {
   std::vector<std::string> class_names_;
   std::unique_ptr<rec::SegmentBuffer> buffer_;
   std::deque<Pending> pending_;
-  double buffer_seconds_ = 30.0, segment_wait_s_ = 0.5;
-  std::string marker_frame_;
-  double marker_height_ = 0.75, marker_lifetime_ = 5.0, text_size_ = 0.08;
+  rec::RecognitionNodeletOptions options_;  // buffer, wait and marker settings (recognition/config.h)
   ros::Subscriber graph_sub_, segment_sub_;
   ros::Publisher gesture_pub_, marker_pub_, image_pub_;
   ros::WallTimer timer_;

@@ -9,6 +9,7 @@
 // /<r>/set_leds (SetLeds). Bad requests get a clear result; the simulation keeps running. The primitives file is
 // re-read at each goal when it changed on disk.
 #include "conversions.h"
+#include "settings_params.h"
 #include "gesture_learning/ExecutePrimitiveAction.h"
 #include "gesture_learning/SetLeds.h"
 #include "gesture_learning/common/image_provenance.h"
@@ -90,43 +91,18 @@ class SimulatorNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    sim::SimConfig c;
-    pnh.param("distance", c.distance, c.distance);
-    pnh.param("physics_rate", c.physics_rate, c.physics_rate);
-    pnh.param("camera_rate", c.camera_rate, c.camera_rate);
-    pnh.param("image_width", c.image_width, c.image_width);
-    pnh.param("image_height", c.image_height, c.image_height);
-    pnh.param("hfov_deg", c.hfov_deg, c.hfov_deg);
-    pnh.param("vfov_deg", c.vfov_deg, c.vfov_deg);
-    pnh.param("head_pitch", c.head_pitch, c.head_pitch);
-    pnh.param("start_time", c.start_time, 1.0);
-    int seed = static_cast<int>(c.seed);
-    pnh.param("seed", seed, seed);
-    c.seed = static_cast<std::uint32_t>(seed);
-    pnh.param("randomise", c.randomise, c.randomise);
-    pnh.param("light_direction_jitter", c.light_direction_jitter, c.light_direction_jitter);
-    pnh.param("light_intensity_jitter", c.light_intensity_jitter, c.light_intensity_jitter);
-    pnh.param("colour_jitter", c.colour_jitter, c.colour_jitter);
-    pnh.param("pixel_noise", c.pixel_noise, c.pixel_noise);
-    pnh.param("camera_jitter_rotation", c.camera_jitter_rotation, c.camera_jitter_rotation);
-    pnh.param("camera_jitter_translation", c.camera_jitter_translation, c.camera_jitter_translation);
-    pnh.param("ik_tolerance", c.ik_tolerance, c.ik_tolerance);
-    pnh.param("tracking_tolerance", c.tracking_tolerance, c.tracking_tolerance);
-    pnh.param("room_half_size", c.room_half_size, c.room_half_size);
-    pnh.param("room_height", c.room_height, c.room_height);
-    pnh.getParam("rest_posture", c.rest_posture);
-    pnh.param("real_time_factor", real_time_factor_, 1.0);
-    pnh.param("render_unsubscribed", render_unsubscribed_, false);
-    pnh.param("wait_for_consumers", wait_for_consumers_, true);
-    pnh.param("pipelined", pipelined_, true);
-    pnh.param("consumer_timeout", consumer_timeout_, 1.0);
-    std::string urdf_file = sim::packagePath("urdf/nao.urdf"), primitives_file = sim::packagePath("config/primitives.yaml");
-    pnh.param("urdf_file", urdf_file, urdf_file);
-    pnh.param("primitives_file", primitives_file, primitives_file);
+    sim::SimSettings settings;
+    const sim::SimConfig& c = settings.world;
     try {
-      sim::validateSimConfig(c, "simulator parameters (" + pnh.getNamespace() + ")");
-      model_ = std::make_unique<sim::RobotModel>(sim::RobotModel::fromFile(urdf_file));
-      primitives_ = std::make_unique<sim::PrimitiveFile>(primitives_file);
+      common::SettingGroup group = sim::simSettings(settings);
+      readSettingsParams(pnh, group);
+      sim::validateSimConfig(c, "ROS parameters of " + pnh.getNamespace());
+      options_ = settings.nodelet;
+      const std::string& urdf = options_.urdf_file, &primitives = options_.primitives_file;
+      model_ = std::make_unique<sim::RobotModel>(
+          sim::RobotModel::fromFile(urdf.empty() ? sim::packagePath("urdf/nao.urdf") : urdf));
+      primitives_ = std::make_unique<sim::PrimitiveFile>(
+          primitives.empty() ? sim::packagePath("config/primitives.yaml") : primitives);
       world_ = std::make_unique<sim::World>(c, *model_, primitives_->library());
     } catch (const std::exception& e) {
       NODELET_FATAL("Simulator: cannot start: %s", e.what());
@@ -167,7 +143,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     static_tf_.sendTransform(statics);
     NODELET_INFO("Simulator: %s and %s %.2f m apart, physics %.0f Hz, cameras %dx%d at %.0f Hz, real-time factor %.2f%s",
                  robots_[0].name.c_str(), robots_[1].name.c_str(), c.distance, c.physics_rate, c.image_width,
-                 c.image_height, c.camera_rate, real_time_factor_, real_time_factor_ <= 0 ? " (as fast as possible)" : "");
+                 c.image_height, c.camera_rate, options_.real_time_factor, options_.real_time_factor <= 0 ? " (as fast as possible)" : "");
     running_ = true;
     thread_ = std::thread(&SimulatorNodelet::loop, this);
   }
@@ -307,9 +283,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
       // the world steps and renders frame k+1 while the consumers work on frame k (a camera's one frame of
       // latency), which keeps both cores busy; unpipelined, the world also waits for frame k before it moves on.
       if (frame) {
-        if (wait_for_consumers_) waitForConsumers();
+        if (options_.wait_for_consumers) waitForConsumers();
         publishImages();
-        if (wait_for_consumers_ && !pipelined_) waitForConsumers();
+        if (options_.wait_for_consumers && !options_.pipelined) waitForConsumers();
       }
       rosgraph_msgs::Clock clock;
       clock.clock = ros::Time(now);
@@ -319,8 +295,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
         if (f.second.success) f.first.setSucceeded(f.second, f.second.message);
         else f.first.setAborted(f.second, f.second.message);
       }
-      if (real_time_factor_ > 0) {
-        const double wall_due = (now - sim0) / real_time_factor_;
+      if (options_.real_time_factor > 0) {
+        const double wall_due = (now - sim0) / options_.real_time_factor;
         std::this_thread::sleep_until(wall0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wall_due)));
       }
     }
@@ -344,9 +320,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
   void waitForConsumers() {
     for (RobotIo& io : robots_) {
       if (io.published_seq == 0) continue;
-      if (!common::ImageProvenance::instance().waitProcessed(io.image_topic, io.published_seq, consumer_timeout_))
+      if (!common::ImageProvenance::instance().waitProcessed(io.image_topic, io.published_seq, options_.consumer_timeout))
         NODELET_WARN_THROTTLE(5.0, "Simulator: a consumer of %s took over %.1f s for frame %u; moving on",
-                              io.image_topic.c_str(), consumer_timeout_, io.published_seq);
+                              io.image_topic.c_str(), options_.consumer_timeout, io.published_seq);
       io.published_seq = 0;
     }
   }
@@ -376,7 +352,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     std::array<std::uint8_t*, 2> pixels{nullptr, nullptr};
     for (int r = 0; r < 2; ++r) {
       RobotIo& io = robots_[static_cast<std::size_t>(r)];
-      if (!render_unsubscribed_ && io.image.getNumSubscribers() == 0 && io.info.getNumSubscribers() == 0) continue;
+      if (!options_.render_unsubscribed && io.image.getNumSubscribers() == 0 && io.info.getNumSubscribers() == 0) continue;
       const sim::PinholeCamera cam = world_->camera(r);
       auto image = boost::make_shared<sensor_msgs::Image>();
       image->header.stamp = stamp;
@@ -448,11 +424,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::thread thread_;
   std::atomic<bool> running_{false};
-  double real_time_factor_ = 1.0;
-  bool render_unsubscribed_ = false;
-  bool wait_for_consumers_ = true;  // lockstep with in-process image consumers (ImageProvenance)
-  bool pipelined_ = true;           // render frame k+1 while the consumers process frame k
-  double consumer_timeout_ = 1.0;   // wall s a consumer may take for one frame before the world moves on
+  sim::SimNodeletOptions options_;  // pacing and lockstep (sim/config.h, declared in simSettings())
   std::uint64_t frames_ = 0;
   ros::Publisher clock_pub_, events_pub_, markers_pub_;
   tf2_ros::TransformBroadcaster tf_;

@@ -1,74 +1,75 @@
 #include "gesture_learning/recognition/config.h"
 
 #include "gesture_learning/recognition/model.h"
-#include "yaml_file.h"
-
-#include <yaml-cpp/yaml.h>
-
-#include <cmath>
 
 namespace gesture_learning::recognition {
-namespace {
 
-template <typename T>
-void read(const YAML::Node& section, const std::string& key, const std::string& where, T& value) {
-  if (!section || !section[key]) return;
-  try {
-    value = section[key].as<T>();
-  } catch (const YAML::Exception&) {
-    throw ModelError(where + ": key '" + key + "' is not a valid number");
-  }
-}
+using common::Range;
 
-}  // namespace
-
-void validateParams(const AffinityParams& p, const std::string& source) {
-  const auto positive = [&](double v, const char* name, bool strict) {
-    if (!std::isfinite(v) || !(strict ? v > 0 : v >= 0)) throw ModelError(source + ": affinity." + name + " must be " +
-                                                     (strict ? "> 0" : ">= 0") + ", got " + std::to_string(v));
-  };
-  positive(p.position_weight, "position_weight", false);
-  positive(p.length_weight, "length_weight", false);
-  positive(p.angle_weight, "angle_weight", false);
-  positive(p.missing_vertex_cost, "missing_vertex_cost", true);
-  positive(p.missing_edge_cost, "missing_edge_cost", true);
-  positive(p.detail_weight, "detail_weight", false);
-  positive(p.sigma, "sigma", true);
-  positive(p.threshold, "threshold", false);
-  if (p.max_details_per_hand < 0 || p.max_details_per_hand > 8)
-    throw ModelError(source + ": affinity.max_details_per_hand must be in 0..8 (the exact matching is 2^n)");
+common::SettingGroup recognitionSettings(RecognitionConfig& c) {
+  common::SettingGroup g("recognition");
+  // Frame distance = mean cost per compared element (body-part vertices by kind, DETAIL vertices matched per hand,
+  // edges keyed by the kinds of their ends); positions and lengths in head heights.
+  AffinityParams& a = c.affinity;
+  g.add(a.position_weight, {"affinity/position_weight", "per head height", Range::atLeast(0),
+                            "cost of vertex displacement"});
+  g.add(a.length_weight, {"affinity/length_weight", "per head height", Range::atLeast(0),
+                          "cost of edge-length difference"});
+  g.add(a.angle_weight, {"affinity/angle_weight", "per rad", Range::atLeast(0),
+                         "cost of edge-angle difference, wrapped to [0, pi]"});
+  g.add(a.missing_vertex_cost, {"affinity/missing_vertex_cost", "head heights", Range::above(0),
+                                "a vertex kind seen in one frame only"});
+  g.add(a.missing_edge_cost, {"affinity/missing_edge_cost", "head heights", Range::above(0),
+                              "an edge (by its end kinds) seen in one frame only"});
+  g.add(a.detail_weight, {"affinity/detail_weight", "", Range::atLeast(0),
+                          "weight of a DETAIL vertex's cost relative to a body-part vertex"});
+  g.add(a.max_details_per_hand, {"affinity/max_details_per_hand", "", Range::closed(0, 8),
+                                 "most confident details per hand that are matched (the exact matching is 2^n)"});
+  g.add(a.sigma, {"affinity/sigma", "", Range::above(0), "similarity = exp(-distance / sigma)"});
+  g.add(a.threshold, {"affinity/threshold", "", Range::atLeast(0),
+                      "distance above which frames are dissimilar: similarity 0"});
+  g.add(c.min_frames, {"min_frames", "frames", Range::atLeast(1),
+                       "shorter segments are refused with a message (a 1 x 1 matrix carries no temporal pattern)"});
+  g.add(c.dtw_band_fraction, {"dtw/band_fraction", "longer sequence", Range::above(0),
+                              "tools only: Sakoe-Chiba band of the DTW baseline; >= 1 = none"});
+  RecognitionNodeletOptions& n = c.nodelet;
+  g.add(n.detectors_file, {"nodelet/detectors_file", "", Range::any(),
+                           "detectors.yaml (docs/MODEL_FORMATS.md); \"\" = cannot classify (reported)"});
+  g.add(n.classifier_file, {"nodelet/classifier_file", "", Range::any(), "classifier.yaml"});
+  g.add(n.expected_class_names, {"nodelet/expected_class_names", "", Range::any(),
+                                 "[] = accept the model's; else the model must list exactly these, in this order"});
+  g.add(n.expected_substrate_size, {"nodelet/expected_substrate_size", "", Range::atLeast(0),
+                                    "0 = accept the model's S; else the model must have this S"});
+  g.add(n.buffer_seconds, {"nodelet/buffer_seconds", "s", Range::above(0),
+                           "feature graphs older than this (relative to the newest) are dropped"});
+  g.add(n.segment_wait_s, {"nodelet/segment_wait_s", "s wall", Range::atLeast(0),
+                           "wait this long for the segment's last feature graph to arrive"});
+  g.add(n.marker_frame, {"nodelet/marker_frame", "", Range::any(), "tf frame of the text marker: the observed robot"});
+  g.add(n.marker_height, {"nodelet/marker_height", "m", Range::any(), "marker z in marker_frame"});
+  g.add(n.marker_lifetime, {"nodelet/marker_lifetime", "s", Range::atLeast(0), "the marker stays this long in rviz"});
+  g.add(n.text_size, {"nodelet/text_size", "m", Range::above(0), "marker text height"});
+  return g;
 }
 
 RecognitionConfig loadRecognitionConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = loadYamlFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ModelError(path + ": not valid YAML: " + e.what());
-  }
-  if (!root.IsMap() && !root.IsNull()) throw ModelError(path + ": the top level must be a mapping");
   RecognitionConfig c;
-  try {  // a section that is not a mapping makes yaml-cpp throw: named with the file
-  const YAML::Node a = root["affinity"];
-  const std::string where = path + ": affinity";
-  read(a, "position_weight", where, c.affinity.position_weight);
-  read(a, "length_weight", where, c.affinity.length_weight);
-  read(a, "angle_weight", where, c.affinity.angle_weight);
-  read(a, "missing_vertex_cost", where, c.affinity.missing_vertex_cost);
-  read(a, "missing_edge_cost", where, c.affinity.missing_edge_cost);
-  read(a, "detail_weight", where, c.affinity.detail_weight);
-  read(a, "max_details_per_hand", where, c.affinity.max_details_per_hand);
-  read(a, "sigma", where, c.affinity.sigma);
-  read(a, "threshold", where, c.affinity.threshold);
-  read(root, "min_frames", path, c.min_frames);
-  read(root["dtw"], "band_fraction", path + ": dtw", c.dtw_band_fraction);
-  } catch (const YAML::Exception& e) {
-    throw ModelError(path + ": " + e.what());
+  common::SettingGroup g = recognitionSettings(c);
+  try {
+    common::readSettingsFile(path, g);
+  } catch (const common::SettingError& e) {
+    throw ModelError(e.what());
   }
-  validateParams(c.affinity, path);
-  if (c.min_frames < 1) throw ModelError(path + ": min_frames must be >= 1");
-  if (!(c.dtw_band_fraction > 0)) throw ModelError(path + ": dtw.band_fraction must be > 0");
   return c;
+}
+
+void validateParams(const AffinityParams& p, const std::string& source) {
+  RecognitionConfig c;
+  c.affinity = p;
+  try {
+    recognitionSettings(c).validate(source);
+  } catch (const common::SettingError& e) {
+    throw ModelError(e.what());
+  }
 }
 
 }  // namespace gesture_learning::recognition

@@ -1,14 +1,6 @@
 #include "gesture_learning/sim/config.h"
 
-#include "gesture_learning/common/text_file.h"
-#include "gesture_learning/common/yaml_file.h"
-
-#include <yaml-cpp/yaml.h>
-
-#include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #ifndef GL_SOURCE_DIR
@@ -17,92 +9,112 @@
 
 namespace gesture_learning::sim {
 
+using common::Range;
+
 std::string packagePath(const std::string& relative) {
   const char* env = std::getenv("GESTURE_LEARNING_DIR");
   const std::string root = env && *env ? env : GL_SOURCE_DIR;
   return root + "/" + relative;
 }
 
-SimConfig loadSimConfig(const std::string& path) {
-  try {
-    return simConfigFromYaml(common::readTextFile(path), path);
-  } catch (const common::TextFileError& e) {
-    throw std::runtime_error(std::string("sim config ") + e.what());
-  }
+common::SettingGroup simSettings(SimSettings& s) {
+  // Ranges are checked before anything is sized or stepped by them: images up to 4096 px, rates up to 10 kHz.
+  common::SettingGroup g("simulator");
+  SimConfig& c = s.world;
+  g.add(c.distance, {"distance", "m", Range::openClosed(0.2, 20), "between the two robots' torsos at the start"});
+  g.add(c.physics_rate, {"physics_rate", "Hz", Range::closed(1, 10000),
+                         "fixed simulation step: joint control, IK, Bullet collision detection"});
+  g.add(c.camera_rate, {"camera_rate", "Hz", Range::closed(0.1, 1000),
+                        "both top cameras, in simulated time; at most physics_rate"});
+  g.add(c.image_width, {"image_width", "px", Range::closed(16, 4096), "camera image width (NAO's kQVGA: 320)"});
+  g.add(c.image_height, {"image_height", "px", Range::closed(16, 4096), "camera image height"});
+  g.add(c.hfov_deg, {"hfov_deg", "deg", Range::closed(1, 179), "horizontal field of view (NAO top camera)"});
+  g.add(c.vfov_deg, {"vfov_deg", "deg", Range::closed(1, 179), "vertical field of view"});
+  g.add(c.head_pitch, {"head_pitch", "rad", Range::closed(-1.6, 1.6),
+                       "both robots look this much down, so the other robot fills the view"});
+  g.add(c.start_time, {"start_time", "s", Range::closed(0, 1e9), "simulated clock at the start"});
+  g.add(c.seed, {"seed", "", Range::closed(0, 4294967295.0),
+                 "seed of the domain randomisation (lighting, colours, noise, jitter)"});
+  g.add(c.randomise, {"randomise", "", Range::any(), "domain randomisation on/off"});
+  g.add(c.light_direction_jitter, {"light_direction_jitter", "rad", Range::closed(0, 3.2),
+                                   "max rotation of the light direction (randomise only)"});
+  g.add(c.light_intensity_jitter, {"light_intensity_jitter", "", Range::closed(0, 1),
+                                   "max relative change of the light intensity (randomise only)"});
+  g.add(c.colour_jitter, {"colour_jitter", "", Range::closed(0, 1),
+                          "max relative change per colour channel per shape (randomise only)"});
+  g.add(c.pixel_noise, {"pixel_noise", "grey levels", Range::closed(0, 128), "pixel noise std (randomise only)"});
+  g.add(c.camera_jitter_rotation, {"camera_jitter_rotation", "rad", Range::closed(0, 0.5),
+                                   "camera orientation jitter std per frame (randomise only)"});
+  g.add(c.camera_jitter_translation, {"camera_jitter_translation", "m", Range::closed(0, 0.5),
+                                      "camera position jitter std per frame (randomise only)"});
+  g.add(c.ik_tolerance, {"ik_tolerance", "m", Range::closed(1e-6, 1),
+                         "IK error above which a waypoint counts as unreachable"});
+  g.add(c.tracking_tolerance, {"tracking_tolerance", "m", Range::closed(1e-6, 1),
+                               "effector error at a waypoint's time that still counts as reached"});
+  g.add(c.room_half_size, {"room_half_size", "m", Range::closed(0.5, 100),
+                           "the room is a square of twice this side; more than half the distance"});
+  g.add(c.room_height, {"room_height", "m", Range::closed(0.7, 100), "room height"});
+  g.add(c.rest_posture, {"rest_posture", "rad", Range::closed(-6.3, 6.3),
+                         "joint name: angle of the pose every primitive starts and ends in; joints not listed: 0"});
+  SimNodeletOptions& n = s.nodelet;
+  g.add(n.real_time_factor, {"real_time_factor", "", Range::atLeast(0),
+                             "nodelet only: simulated s per wall s; 0 = as fast as possible"});
+  g.add(n.render_unsubscribed, {"render_unsubscribed", "", Range::any(),
+                                "nodelet only: render a camera nobody subscribes to"});
+  g.add(n.wait_for_consumers, {"wait_for_consumers", "", Range::any(),
+                               "nodelet only: lockstep; a frame is published once the in-process image consumers "
+                               "are done with the last one, so load slows the simulation, never drops frames"});
+  g.add(n.pipelined, {"pipelined", "", Range::any(),
+                      "nodelet only, with wait_for_consumers: render frame k+1 while the consumers process frame k "
+                      "(one frame of latency, as a real camera has)"});
+  g.add(n.consumer_timeout, {"consumer_timeout", "s wall", Range::openClosed(0, 3600),
+                             "nodelet only: longest wait for one consumer and frame before the simulator moves on"});
+  g.add(n.urdf_file, {"urdf_file", "", Range::any(),
+                      "nodelet only: the robot model; \"\" = the package's urdf/nao.urdf"});
+  g.add(n.primitives_file, {"primitives_file", "", Range::any(),
+                            "nodelet only: the primitives, re-read when edited; \"\" = the package's "
+                            "config/primitives.yaml"});
+  return g;
 }
 
+namespace {
+
+// Rules between keys, which no single declaration can state.
+void checkRelations(const SimConfig& c, const std::string& source) {
+  if (c.camera_rate > c.physics_rate)
+    throw common::SettingError(source + ": key 'camera_rate' must be <= physics_rate");
+  if (!(c.room_half_size > c.distance / 2))
+    throw common::SettingError(source + ": key 'room_half_size' must be larger than half the distance");
+}
+
+SimSettings settingsFromYaml(const std::string& text, const std::string& source) {
+  SimSettings s;
+  common::SettingGroup g = simSettings(s);
+  common::readSettingsYaml(text, source, g);
+  checkRelations(s.world, source);
+  return s;
+}
+
+}  // namespace
+
+SimSettings loadSimSettings(const std::string& path) {
+  SimSettings s;
+  common::SettingGroup g = simSettings(s);
+  common::readSettingsFile(path, g);
+  checkRelations(s.world, path);
+  return s;
+}
+
+SimConfig loadSimConfig(const std::string& path) { return loadSimSettings(path).world; }
+
 SimConfig simConfigFromYaml(const std::string& text, const std::string& src) {
-  SimConfig c;
-  YAML::Node n;
-  try {  // nesting, syntax and duplicate keys checked as the Python readers check them (yaml_file.h)
-    n = common::parseYaml(text, src);
-  } catch (const common::TextFileError& e) {
-    throw std::runtime_error(std::string("sim config ") + e.what());
-  }
-  if (!n.IsMap()) throw std::runtime_error("sim config " + src + ": top level must be a map");
-  auto get = [&](const char* key, auto& field) {
-    if (!n[key]) return;
-    try {
-      field = n[key].as<std::decay_t<decltype(field)>>();
-    } catch (const YAML::Exception& e) {
-      throw std::runtime_error("sim config " + src + ": key '" + key + "': " + e.what());
-    }
-  };
-  get("distance", c.distance);
-  get("physics_rate", c.physics_rate);
-  get("camera_rate", c.camera_rate);
-  get("image_width", c.image_width);
-  get("image_height", c.image_height);
-  get("hfov_deg", c.hfov_deg);
-  get("vfov_deg", c.vfov_deg);
-  get("head_pitch", c.head_pitch);
-  get("start_time", c.start_time);
-  get("seed", c.seed);
-  get("randomise", c.randomise);
-  get("light_direction_jitter", c.light_direction_jitter);
-  get("light_intensity_jitter", c.light_intensity_jitter);
-  get("colour_jitter", c.colour_jitter);
-  get("pixel_noise", c.pixel_noise);
-  get("camera_jitter_rotation", c.camera_jitter_rotation);
-  get("camera_jitter_translation", c.camera_jitter_translation);
-  get("ik_tolerance", c.ik_tolerance);
-  get("tracking_tolerance", c.tracking_tolerance);
-  get("room_half_size", c.room_half_size);
-  get("room_height", c.room_height);
-  get("rest_posture", c.rest_posture);
-  validateSimConfig(c, "sim config " + src);
-  return c;
+  return settingsFromYaml(text, src).world;
 }
 
 void validateSimConfig(const SimConfig& c, const std::string& source) {
-  // Ranges checked before anything is sized or stepped by them: images up to 4096 px, rates up to 10 kHz.
-  auto require = [&](bool ok, const char* key, const char* range) {
-    if (!ok) throw std::runtime_error(source + ": key '" + key + "' must be " + range);
-  };
-  auto within = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
-  require(c.image_width >= 16 && c.image_width <= 4096, "image_width", "in [16, 4096] px");
-  require(c.image_height >= 16 && c.image_height <= 4096, "image_height", "in [16, 4096] px");
-  require(within(c.physics_rate, 1, 10000), "physics_rate", "in [1, 10000] Hz");
-  require(within(c.camera_rate, 0.1, 1000) && c.camera_rate <= c.physics_rate, "camera_rate",
-          "in [0.1, 1000] Hz and <= physics_rate");
-  require(within(c.distance, 0.2, 20) && c.distance > 0.2, "distance", "in (0.2, 20] m");
-  require(within(c.hfov_deg, 1, 179), "hfov_deg", "in [1, 179] deg");
-  require(within(c.vfov_deg, 1, 179), "vfov_deg", "in [1, 179] deg");
-  require(within(c.head_pitch, -1.6, 1.6), "head_pitch", "in [-1.6, 1.6] rad");
-  require(within(c.start_time, 0, 1e9), "start_time", "in [0, 1e9] s");
-  require(within(c.light_direction_jitter, 0, 3.2), "light_direction_jitter", "in [0, 3.2] rad");
-  require(within(c.light_intensity_jitter, 0, 1), "light_intensity_jitter", "in [0, 1]");
-  require(within(c.colour_jitter, 0, 1), "colour_jitter", "in [0, 1]");
-  require(within(c.pixel_noise, 0, 128), "pixel_noise", "in [0, 128] grey levels");
-  require(within(c.camera_jitter_rotation, 0, 0.5), "camera_jitter_rotation", "in [0, 0.5] rad");
-  require(within(c.camera_jitter_translation, 0, 0.5), "camera_jitter_translation", "in [0, 0.5] m");
-  require(within(c.ik_tolerance, 1e-6, 1), "ik_tolerance", "in [1e-6, 1] m");
-  require(within(c.tracking_tolerance, 1e-6, 1), "tracking_tolerance", "in [1e-6, 1] m");
-  require(within(c.room_half_size, 0.5, 100) && c.room_half_size > c.distance / 2, "room_half_size",
-          "in [0.5, 100] m and larger than half the distance");
-  require(within(c.room_height, 0.7, 100), "room_height", "in [0.7, 100] m");
-  for (const auto& [joint, angle] : c.rest_posture)
-    if (!within(angle, -6.3, 6.3)) throw std::runtime_error(source + ": rest_posture." + joint + " must be in [-6.3, 6.3] rad");
+  SimSettings s{c, {}};
+  simSettings(s).validate(source);
+  checkRelations(c, source);
 }
 
 }  // namespace gesture_learning::sim

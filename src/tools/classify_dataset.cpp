@@ -4,6 +4,7 @@
 // The Python evaluation can compare its own inference with this output for the same model files.
 //   rosrun gesture_learning classify_dataset <dataset_dir> <detectors.yaml> <classifier.yaml> [--split test]
 #include "gesture_learning/common/dataset.h"
+#include "gesture_learning/recognition/config.h"
 #include "gesture_learning/recognition/model.h"
 #include "gesture_learning/recognition/sequences.h"
 
@@ -29,7 +30,10 @@ int main(int argc, char** argv) {
   }
   try {
     const auto ds = gesture_learning::common::readDataset(argv[1]);
-    const rec::Recogniser r(rec::AffinityParams{}, rec::loadDetectorBank(argv[2]), rec::loadClassifier(argv[3]));
+    // Matrices, not sequences: min_frames (a sequence's length) never applies here; the default is passed.
+    const rec::RecognitionConfig defaults;
+    const rec::Recogniser r(defaults.affinity, rec::loadDetectorBank(argv[2]), rec::loadClassifier(argv[3]),
+                            defaults.min_frames);
     const bool needs_sequences = r.classifier().pose_summary.size() > 0;
     std::printf("file,label,predicted");
     for (const auto& n : r.classifier().class_names) std::printf(",p_%s", n.c_str());

@@ -272,7 +272,7 @@ TEST_F(ModelFiles, MismatchedBankAndClassifierAreRefused) {
   c4 = edit(c4, "[[0.4, -0.6, 0.2], [-0.3, 0.8, 0.5]]", "[[0.4, -0.6, 0.2, 0.1], [-0.3, 0.8, 0.5, 0.1]]");
   const rec::Classifier four = rec::loadClassifier(write("classifier4.yaml", c4));
   expectModelError([&] { rec::checkModel(bank, four); }, {"classifier4.yaml", "'inputs'", "4 inputs", "3 detectors"});
-  expectModelError([&] { rec::Recogniser(rec::AffinityParams{}, bank, four); }, {"not trained together"});
+  expectModelError([&] { rec::Recogniser(rec::AffinityParams{}, bank, four, 3); }, {"not trained together"});
   const rec::Classifier clf = rec::loadClassifier(write("classifier.yaml", kClassifier));
   expectModelError([&] { rec::checkModel(bank, clf, {}, 10); }, {"detectors.yaml", "substrate_size", "S = 2", "S = 10"});
   expectModelError([&] { rec::checkModel(bank, clf, {"hug", "hit"}); }, {"class_names", "[hit, hug]", "[hug, hit]"});
@@ -327,12 +327,12 @@ TEST_F(ModelFiles, ShippedConfigLoadsAndMatchesTheDefaults) {
   EXPECT_EQ(c.dtw_band_fraction, rec::RecognitionConfig{}.dtw_band_fraction);
 
   expectModelError([&] { rec::loadRecognitionConfig(write("r.yaml", "affinity: {sigma: 0}\n")); },
-                   {"r.yaml", "affinity.sigma"});
+                   {"r.yaml", "affinity/sigma"});
   expectModelError([&] { rec::loadRecognitionConfig(write("r.yaml", "affinity: {threshold: abc}\n")); },
-                   {"r.yaml", "'threshold'"});
+                   {"r.yaml", "'affinity/threshold'"});
   expectModelError([&] { rec::loadRecognitionConfig(write("r.yaml", "affinity: {max_details_per_hand: 20}\n")); },
                    {"max_details_per_hand"});
   expectModelError([&] { rec::loadRecognitionConfig(write("r.yaml", "dtw: {band_fraction: -1}\n")); },
-                   {"dtw.band_fraction"});
+                   {"dtw/band_fraction"});
   expectModelError([&] { rec::loadRecognitionConfig((dir_ / "none.yaml").string()); }, {"cannot open"});
 }

@@ -81,10 +81,10 @@ void checkModel(const DetectorBank& bank, const Classifier& classifier,
                 const std::vector<std::string>& expected_class_names = {}, int expected_substrate_size = 0);
 
 // The whole chain. min_frames: segments shorter than this are refused (InputError) because their matrix carries no
-// temporal pattern (a 1 x 1 matrix normalises to all zeros).
+// temporal pattern (a 1 x 1 matrix normalises to all zeros); its default is RecognitionConfig's (config.h).
 class Recogniser {
  public:
-  Recogniser(AffinityParams params, DetectorBank bank, Classifier classifier, int min_frames = 2);
+  Recogniser(AffinityParams params, DetectorBank bank, Classifier classifier, int min_frames);
   Classification classify(const common::FeatureGraphSequence& sequence) const;
   // From an N x N affinity matrix and, when the model has a pose summary, the encoded sequence (encodeSequence);
   // InputError when the model needs the sequence and `encoded` is empty.

@@ -21,27 +21,29 @@ namespace gesture_learning::sim {
 enum class LedColour : std::uint8_t { Off = 0, Red = 1, Green = 2, Blue = 3, White = 4 };  // = LedState.msg
 Eigen::Vector3f ledRgb(LedColour c);
 
+// The world's settings. Each initializer is the default; key, unit, range and meaning are declared once, in
+// simSettings() (src/sim/config.cpp), which every reader and docs/SIMULATOR.md's table go through.
 struct SimConfig {
-  double distance = 1.0;              // m between the two torsos
-  double physics_rate = 120.0;        // Hz, fixed step of control and collision detection
-  double camera_rate = 30.0;          // Hz of simulated time
+  double distance = 1.0;
+  double physics_rate = 120.0;
+  double camera_rate = 30.0;
   int image_width = 320, image_height = 240;
   double hfov_deg = 60.9, vfov_deg = 47.6;   // NAO top camera
-  double head_pitch = 0.20;           // rad, each robot looks slightly down at the other
-  double start_time = 0.0;            // s, simulated clock at reset
-  std::uint32_t seed = 1;             // randomisation (lighting, colours, noise, camera jitter)
-  bool randomise = false;             // domain randomisation on/off
-  double light_direction_jitter = 0.35;   // rad
-  double light_intensity_jitter = 0.25;   // fraction of the intensity
-  double colour_jitter = 0.05;            // fraction per colour channel per shape
-  double pixel_noise = 3.0;               // grey levels std (only when randomise)
-  double camera_jitter_rotation = 0.004;  // rad std per frame (only when randomise)
-  double camera_jitter_translation = 0.002;  // m std per frame
-  double ik_tolerance = 0.01;         // m, a waypoint farther than this is unreachable
-  double tracking_tolerance = 0.02;   // m, effector error at a waypoint time that still counts as reached
-  double room_half_size = 2.5;        // m
-  double room_height = 2.4;           // m
-  std::map<std::string, double> rest_posture;   // joint name -> rad (StandInit); others 0
+  double head_pitch = 0.20;
+  double start_time = 1.0;            // not 0: ROS time 0 means "unset" to many tools
+  std::uint32_t seed = 1;
+  bool randomise = false;
+  double light_direction_jitter = 0.35;
+  double light_intensity_jitter = 0.25;
+  double colour_jitter = 0.05;
+  double pixel_noise = 3.0;
+  double camera_jitter_rotation = 0.004;
+  double camera_jitter_translation = 0.002;
+  double ik_tolerance = 0.01;
+  double tracking_tolerance = 0.02;
+  double room_half_size = 2.5;
+  double room_height = 2.4;
+  std::map<std::string, double> rest_posture;   // joint name -> rad; joints not listed: 0
 };
 
 struct PrimitiveEventData {

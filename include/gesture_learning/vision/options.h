@@ -1,9 +1,12 @@
 // Options of every perception stage as plain structs (as cartographer's node options): filled from
 // config/perception.yaml by the nodelet (ROS params) or the video tool (yaml-cpp), passed down, never read from a
-// global. visitOptions() is the one list of keys, so both readers stay in step with the structs.
+// global. Each member initializer is the default; perceptionSettings() declares key, unit and range once for
+// every reader (common/settings.h).
 // Sizes are relative to the image or to the detected head height, never fixed pixels, so the same config works
 // at any resolution and distance.
 #pragma once
+
+#include "gesture_learning/common/settings.h"
 
 #include <string>
 
@@ -115,91 +118,17 @@ struct PerceptionOptions {
   FeedbackLightOptions light;
 };
 
-// Calls f(key, field) for every option; key is "section/name" as in config/perception.yaml.
-template <class F>
-void visitOptions(PerceptionOptions& o, F&& f) {
-  f("working_width", o.working_width);
-  f("min_input_size", o.min_input_size);
-  f("subject_faces_camera", o.subject_faces_camera);
-  auto& d = o.detector;
-  f("detector/type", d.type);
-  f("detector/hog_svm_file", d.hog_svm_file);
-  f("detector/face_cascade", d.face_cascade);
-  f("detector/upper_body_cascade", d.upper_body_cascade);
-  f("detector/head_region_top", d.head_region_top);
-  f("detector/head_region_bottom", d.head_region_bottom);
-  f("detector/head_region_left", d.head_region_left);
-  f("detector/head_region_right", d.head_region_right);
-  f("detector/min_head_fraction", d.min_head_fraction);
-  f("detector/max_head_fraction", d.max_head_fraction);
-  f("detector/scale_step", d.scale_step);
-  f("detector/track_margin", d.track_margin);
-  f("detector/redetect_every", d.redetect_every);
-  f("detector/smoothing", d.smoothing);
-  f("detector/max_jump", d.max_jump);
-  f("detector/hold_frames", d.hold_frames);
-  f("detector/torso_width_ratio", d.torso_width_ratio);
-  f("detector/torso_height_ratio", d.torso_height_ratio);
-  f("detector/torso_offset_ratio", d.torso_offset_ratio);
-  f("detector/hough_min_circles", d.hough_min_circles);
-  f("detector/require_torso", d.require_torso);
-  auto& m = o.motion;
-  f("motion/history", m.history);
-  f("motion/var_threshold", m.var_threshold);
-  f("motion/mixtures", m.mixtures);
-  f("motion/warmup_s", m.warmup_s);
-  f("motion/opening_fraction", m.opening_fraction);
-  f("motion/closing_fraction", m.closing_fraction);
-  f("motion/colour", m.colour);
-  f("motion/background_refresh", m.background_refresh);
-  f("motion/energy_opening", m.energy_opening);
-  f("motion/jitter_shift", m.jitter_shift);
-  f("motion/jitter_tolerance", m.jitter_tolerance);
-  f("motion/camera_motion_fraction", m.camera_motion_fraction);
-  f("motion/stabilise_max_shift", m.stabilise_max_shift);
-  f("motion/stabilise_scale", m.stabilise_scale);
-  f("motion/stabilise_body_margin", m.stabilise_body_margin);
-  f("motion/own_robot", m.own_robot);
-  auto& l = o.limbs;
-  f("limbs/min_area", l.min_area);
-  f("limbs/touch_margin", l.touch_margin);
-  f("limbs/max_below_torso", l.max_below_torso);
-  f("limbs/max_reach", l.max_reach);
-  f("limbs/shoulder_drop", l.shoulder_drop);
-  f("limbs/elbow_min_depth", l.elbow_min_depth);
-  f("limbs/detail_zone", l.detail_zone);
-  f("limbs/detail_min_depth", l.detail_min_depth);
-  f("limbs/detail_max_depth", l.detail_max_depth);
-  f("limbs/max_details", l.max_details);
-  f("limbs/ghost_window", l.ghost_window);
-  f("limbs/ghost_ratio", l.ghost_ratio);
-  auto& s = o.segmenter;
-  f("segmenter/mode", s.mode);
-  f("segmenter/oracle_robot", s.oracle_robot);
-  f("segmenter/start_threshold", s.start_threshold);
-  f("segmenter/stop_threshold", s.stop_threshold);
-  f("segmenter/energy_window_s", s.energy_window_s);
-  f("segmenter/energy_statistic", s.energy_statistic);
-  f("segmenter/min_gesture_s", s.min_gesture_s);
-  f("segmenter/min_pause_s", s.min_pause_s);
-  f("segmenter/max_gesture_s", s.max_gesture_s);
-  auto& c = o.light;
-  f("feedback_light/min_saturation", c.min_saturation);
-  f("feedback_light/min_value", c.min_value);
-  f("feedback_light/red_hue_max", c.red_hue_max);
-  f("feedback_light/red_hue_min_wrap", c.red_hue_min_wrap);
-  f("feedback_light/green_hue_min", c.green_hue_min);
-  f("feedback_light/green_hue_max", c.green_hue_max);
-  f("feedback_light/min_lit_fraction", c.min_lit_fraction);
-  f("feedback_light/full_lit_fraction", c.full_lit_fraction);
-  f("feedback_light/region_margin", c.region_margin);
-}
+// The one list of perception's settings (key "section/name" as in config/perception.yaml, unit, range, meaning),
+// bound to `o` (which must outlive the group). Every reader goes through it: loadOptionsFile, the Perception
+// nodelet's parameter reader, docs/PERCEPTION.md's table.
+common::SettingGroup perceptionSettings(PerceptionOptions& o);
 
-// Checks ranges; throws std::invalid_argument naming the offending key.
+// Checks every declared range and the rules between keys; throws common::SettingError (a std::runtime_error)
+// naming the offending key.
 void validate(const PerceptionOptions& o);
 
 // Reads options from a YAML file laid out like config/perception.yaml (missing keys keep their defaults).
-// Throws std::runtime_error naming the file and key on a malformed value.
+// Throws std::runtime_error naming the file and key: unknown keys, values of another type or out of range.
 PerceptionOptions loadOptionsFile(const std::string& path);
 
 }  // namespace gesture_learning::vision

@@ -1,0 +1,197 @@
+// Every settings group (common/settings.h) through its readers: config/*.yaml loads, a misspelt key and a value of
+// the wrong type are refused with the file and the key named, and the settings tables in docs/ are the groups'.
+#include "gesture_learning/common/settings.h"
+#include "gesture_learning/common/text_file.h"
+#include "gesture_learning/recognition/config.h"
+#include "gesture_learning/recognition/model.h"
+#include "gesture_learning/sim/config.h"
+#include "gesture_learning/vision/options.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+
+#ifndef GL_SOURCE_DIR
+#error "GL_SOURCE_DIR must be the package's source folder"
+#endif
+
+namespace fs = std::filesystem;
+namespace common = gesture_learning::common;
+namespace rec = gesture_learning::recognition;
+namespace sim = gesture_learning::sim;
+namespace vision = gesture_learning::vision;
+
+namespace {
+
+const std::string kSource = GL_SOURCE_DIR;
+
+// One C++ settings group: its file, its reader (as the tools call it) and the doc that holds its table.
+struct Group {
+  std::string file;  // under config/
+  std::function<void(const std::string&)> read;
+  std::string doc;   // under docs/
+  std::function<std::string(const std::string&)> table;  // the doc with the group's table put in
+};
+
+std::vector<Group> groups() {
+  return {
+      {"sim.yaml", [](const std::string& p) { sim::loadSimSettings(p); }, "SIMULATOR.md",
+       [](const std::string& doc) {
+         sim::SimSettings s;
+         return common::withSettingsTable(doc, sim::simSettings(s));
+       }},
+      {"perception.yaml", [](const std::string& p) { vision::loadOptionsFile(p); }, "PERCEPTION.md",
+       [](const std::string& doc) {
+         vision::PerceptionOptions o;
+         return common::withSettingsTable(doc, vision::perceptionSettings(o));
+       }},
+      {"recognition.yaml", [](const std::string& p) { rec::loadRecognitionConfig(p); }, "RECOGNITION.md",
+       [](const std::string& doc) {
+         rec::RecognitionConfig c;
+         return common::withSettingsTable(doc, rec::recognitionSettings(c));
+       }},
+  };
+}
+
+class Settings : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("gl_settings_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  // The reader of group `file` refuses `text` with a message holding the file and every one of `parts`.
+  void expectRefused(const std::string& file, const std::string& text, const std::vector<std::string>& parts) {
+    const std::string path = write(file, text);
+    for (const Group& g : groups()) {
+      if (g.file != file) continue;
+      try {
+        g.read(path);
+        ADD_FAILURE() << file << " accepted:\n" << text;
+      } catch (const std::runtime_error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find(path), std::string::npos) << what;
+        for (const auto& p : parts) EXPECT_NE(what.find(p), std::string::npos) << "'" << p << "' not in: " << what;
+      }
+      return;
+    }
+    ADD_FAILURE() << "no group reads " << file;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Settings, ShippedConfigFilesLoad) {
+  // Every config/*.yaml is either a C++ settings group's (read here) or read by another reader, named here, so a new
+  // file must be placed in one or the other.
+  const std::set<std::string> others = {"learning.yaml", "evolution.yaml", "experiment.yaml",  // Python (issue #21)
+                                        "primitives.yaml"};  // a data file (sim/primitives.h), not settings
+  std::set<std::string> read;
+  for (const auto& entry : fs::directory_iterator(kSource + "/config")) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() != ".yaml") continue;
+    bool found = false;
+    for (const Group& g : groups()) {
+      if (g.file != name) continue;
+      found = true;
+      EXPECT_NO_THROW(g.read(entry.path().string())) << name;
+      read.insert(name);
+    }
+    EXPECT_TRUE(found || others.count(name)) << "config/" << name << " belongs to no reader this test knows";
+  }
+  EXPECT_EQ(read.size(), groups().size());
+}
+
+TEST_F(Settings, MisspeltKeysAreRefusedWithTheClosestKey) {
+  expectRefused("sim.yaml", "image_widht: 320\n", {"unknown key 'image_widht'", "did you mean 'image_width'"});
+  expectRefused("sim.yaml", "real_time_factr: 2\n", {"'real_time_factr'", "'real_time_factor'"});  // nodelet key
+  expectRefused("perception.yaml", "detector:\n  tpye: haar\n", {"unknown key 'detector/tpye'", "'detector/type'"});
+  expectRefused("perception.yaml", "detectr:\n  type: haar\n", {"unknown key 'detectr'"});  // a misspelt section
+  expectRefused("recognition.yaml", "affinity:\n  sigmaa: 0.1\n", {"unknown key 'affinity/sigmaa'", "'affinity/sigma'"});
+  expectRefused("recognition.yaml", "nodelet:\n  marker_frme: x\n", {"'nodelet/marker_frme'", "'nodelet/marker_frame'"});
+}
+
+TEST_F(Settings, WrongTypesAreRefused) {
+  // a bool for an int, text for a number, a double for an int, an int for a bool, a number for text, a map for a number
+  expectRefused("sim.yaml", "image_width: true\n", {"'image_width'", "must be an int, got bool true"});
+  expectRefused("sim.yaml", "distance: far\n", {"'distance'", "must be a number, got text 'far'"});
+  expectRefused("sim.yaml", "seed: -1\n", {"'seed'", "must be an int in [0, 4294967295]"});
+  expectRefused("sim.yaml", "rest_posture:\n  LElbowRoll: bent\n", {"'rest_posture'", "LElbowRoll"});
+  expectRefused("perception.yaml", "motion:\n  history: 5.5\n", {"'motion/history'", "must be an int, got double 5.5"});
+  expectRefused("perception.yaml", "detector:\n  require_torso: 1\n", {"'detector/require_torso'", "must be a bool"});
+  expectRefused("perception.yaml", "motion:\n  own_robot: 3\n", {"'motion/own_robot'", "must be text, got int 3"});
+  expectRefused("recognition.yaml", "min_frames: yes\n", {"'min_frames'", "must be an int, got bool true"});
+  expectRefused("recognition.yaml", "affinity:\n  threshold: abc\n", {"'affinity/threshold'", "text 'abc'"});
+  expectRefused("recognition.yaml", "affinity: 3\n", {"'affinity'"});
+  expectRefused("recognition.yaml", "nodelet:\n  expected_class_names: [hit, 3]\n",
+                {"'nodelet/expected_class_names'", "int 3 at index 1"});
+  // rosparam (PyYAML) reads 1e-6 as text, so the YAML reader must too: both refuse it the same way
+  expectRefused("sim.yaml", "ik_tolerance: 1e-6\n", {"'ik_tolerance'", "text '1e-6'"});
+}
+
+TEST_F(Settings, OutOfRangeValuesAreRefused) {
+  expectRefused("sim.yaml", "distance: 0.1\n", {"'distance'", "must be (0.2, 20] m, got 0.1"});
+  expectRefused("sim.yaml", "camera_rate: 200\nphysics_rate: 100\n", {"'camera_rate'", "physics_rate"});
+  expectRefused("perception.yaml", "segmenter:\n  mode: guess\n", {"'segmenter/mode'", "one of motion, oracle"});
+  expectRefused("perception.yaml", "detector:\n  scale_step: 1.0\n", {"'detector/scale_step'", "> 1"});
+  expectRefused("recognition.yaml", "affinity: {sigma: 0}\n", {"'affinity/sigma'", "> 0"});
+  expectRefused("recognition.yaml", "min_frames: 0\n", {"'min_frames'", ">= 1"});
+  expectRefused("recognition.yaml", "dtw: {band_fraction: -1}\n", {"'dtw/band_fraction'"});
+}
+
+TEST_F(Settings, ValuesAreReadAsTyped) {
+  const sim::SimSettings s = sim::loadSimSettings(
+      write("sim.yaml", "distance: 2\nseed: 7\nrandomise: on\nrest_posture: {LElbowRoll: -0.5, RElbowRoll: 1}\n"
+                        "real_time_factor: 0\nprimitives_file: /tmp/p.yaml\n"));
+  EXPECT_EQ(s.world.distance, 2.0);  // an int for a double is a number
+  EXPECT_EQ(s.world.seed, 7u);
+  EXPECT_TRUE(s.world.randomise);  // YAML 1.1, as rosparam reads it
+  EXPECT_EQ(s.world.rest_posture.at("RElbowRoll"), 1.0);
+  EXPECT_EQ(s.nodelet.real_time_factor, 0.0);
+  EXPECT_EQ(s.nodelet.primitives_file, "/tmp/p.yaml");
+  EXPECT_EQ(s.world.image_width, sim::SimConfig{}.image_width);  // missing keys keep their defaults
+  const vision::PerceptionOptions o =
+      vision::loadOptionsFile(write("perception.yaml", "detector:\n  hog_svm_file: \"\"\n  type: haar\n"));
+  EXPECT_EQ(o.detector.type, "haar");
+  EXPECT_EQ(o.detector.hog_svm_file, "");
+  EXPECT_NO_THROW(rec::loadRecognitionConfig(write("recognition.yaml", "")));  // an empty file sets nothing
+}
+
+TEST_F(Settings, DefaultsLieInTheirOwnRanges) {
+  sim::SimSettings s;
+  EXPECT_NO_THROW(sim::simSettings(s).validate("sim defaults"));
+  vision::PerceptionOptions o;
+  EXPECT_NO_THROW(vision::validate(o));
+  rec::RecognitionConfig c;
+  EXPECT_NO_THROW(rec::recognitionSettings(c).validate("recognition defaults"));
+}
+
+// The docs' settings tables are written from the groups: GL_WRITE_SETTINGS_DOCS=1 rewrites them, otherwise any
+// difference fails (the code changed, the docs did not).
+TEST_F(Settings, DocsTablesAreTheGroups) {
+  const bool write_docs = std::getenv("GL_WRITE_SETTINGS_DOCS") != nullptr;
+  for (const Group& g : groups()) {
+    const std::string path = kSource + "/docs/" + g.doc;
+    const std::string doc = common::readTextFile(path);
+    const std::string expected = g.table(doc);
+    if (write_docs && expected != doc) {
+      std::ofstream(path) << expected;
+      continue;
+    }
+    EXPECT_EQ(doc, expected) << path << " has another settings table than the code; rerun with "
+                                        "GL_WRITE_SETTINGS_DOCS=1 to rewrite it";
+  }
+}
+
+}  // namespace
