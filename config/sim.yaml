@@ -1,5 +1,6 @@
-# Simulator settings (gesture_learning/Simulator nodelet, render_views, bench/sim.py). Units in brackets; the value
-# given is the default.
+# Simulator settings (gesture_learning/Simulator nodelet, render_views, bench/sim.py). Units in brackets. Every key
+# with its type, default, unit and range: docs/SIMULATOR.md, Settings (declared in src/sim/config.cpp); a key not
+# declared there is refused.
 distance: 1.0                 # [m] between the two robots' torsos at the start (thesis: robots face each other)
 physics_rate: 120.0           # [Hz] fixed simulation step: joint control, IK, Bullet collision detection
 camera_rate: 30.0             # [Hz] of simulated time, both top cameras
