@@ -110,6 +110,9 @@ TEST(SettingsParams, EveryLaunchFilesNodeletParametersPass) {
   // Arguments a file requires (it has no default for them).
   const std::map<std::string, std::string> required = {{"perception.launch", "manager:=/manager"},
                                                        {"playback.launch", "bag:=/tmp/none.bag"}};
+  // Launches that set a bad value on purpose (fault tests): the reader must refuse exactly that.
+  const std::map<std::string, std::string> refused = {
+      {"experiment_no_simulator.test: node /simulator", "key 'camera_rate' must be [0.1, 1000] Hz, got -30"}};
   std::map<std::string, int> seen;
   std::vector<fs::path> files;
   for (const auto& dir : {"launch", "test/rostest"})
@@ -124,7 +127,11 @@ TEST(SettingsParams, EveryLaunchFilesNodeletParametersPass) {
       const std::string type = nodelets[i][0], node = nodelets[i][1];
       ParamLeaves leaves;
       for (auto& kv : nodelets[i][2]) leaves.emplace_back(kv.first, kv.second);
-      EXPECT_EQ(readAs(type, leaves, f.filename().string() + ": node " + node), "");
+      const std::string where = f.filename().string() + ": node " + node;
+      const auto bad = refused.find(where);
+      const std::string problem = readAs(type, leaves, where);
+      if (bad == refused.end()) EXPECT_EQ(problem, "");
+      else EXPECT_NE(problem.find(bad->second), std::string::npos) << where << ": " << problem;
       ++seen[type];
     }
   }
