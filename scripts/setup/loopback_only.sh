@@ -9,7 +9,9 @@ if [ "${GL_LOOPBACK_ONLY:-1}" != 1 ] || [ -n "${GL_IN_LOOPBACK_NS:-}" ]; then
   GL_IN_LOOPBACK_NS=${GL_IN_LOOPBACK_NS:-off} exec "$@"
 fi
 if unshare --net true 2>/dev/null && command -v ip > /dev/null; then
-  exec unshare --net env GL_IN_LOOPBACK_NS=1 bash -c 'ip link set lo up && exec "$@"' loopback_only "$@"
+  # only lo exists in there: a ROS_IP or ROS_HOSTNAME exported for another machine could not be bound
+  exec unshare --net env -u ROS_HOSTNAME GL_IN_LOOPBACK_NS=1 ROS_IP=127.0.0.1 \
+    bash -c 'ip link set lo up && exec "$@"' loopback_only "$@"
 fi
 echo "[loopback] note: no network namespace could be made (needs root and iproute2): ROS listens on every interface" >&2
 GL_IN_LOOPBACK_NS=none exec "$@"

@@ -96,6 +96,41 @@ std::string structureProblem(const YAML::Node& node, const std::string& text) {
   return "";
 }
 
+// Anchors and aliases (&a, *a) are refused in both languages: yaml-cpp shares the aliased node, so a file of a
+// few lines can make a cycle or expand a billion times in any walk over it; no file of the package uses them.
+// A node starts at a line's first non-space character, after "- ", ": ", "[", "{" or ",".
+std::string aliasProblem(const std::string& text) {
+  char quote = 0, prev = '\n', before = '\n';
+  int line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      quote = 0;
+    } else if (quote) {
+      if (quote == '"' && c == '\\') ++i;
+      else if (c == quote) quote = 0;
+    } else if (c == '#' && (prev == ' ' || prev == '\n')) {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if ((c == '"' || c == '\'') &&
+               (prev == ' ' || prev == '\n' || prev == '[' || prev == '{' || prev == ',' || prev == ':')) {
+      quote = c;
+    } else if (c == '&' || c == '*') {
+      bool lineStart = true;  // only spaces since the newline
+      for (std::size_t k = i; k > 0 && text[k - 1] != '\n'; --k)
+        if (text[k - 1] != ' ') lineStart = false;
+      const bool afterIndicator = prev == '[' || prev == '{' || prev == ',' ||
+                                  (prev == ' ' && (before == ':' || before == '-' || before == ',' || before == '['));
+      if (lineStart || afterIndicator)
+        return std::string(c == '&' ? "an anchor" : "an alias") + " on line " + std::to_string(line) +
+               " (not supported: write the value out)";
+    }
+    if (c != ' ' || prev != ' ') before = prev;  // the character before the current run of spaces
+    prev = c;
+  }
+  return "";
+}
+
 // PyYAML refuses a tab wherever a token could start (indentation, after ':' or ','), yaml-cpp takes it: a tab
 // outside quotes and comments is refused here, with its line.
 std::string tabProblem(const std::string& text) {
@@ -124,11 +159,15 @@ std::string tabProblem(const std::string& text) {
 
 }  // namespace
 
-YAML::Node parseYaml(const std::string& text, const std::string& source) {
+YAML::Node parseYaml(const std::string& file_text, const std::string& source) {
+  // yaml-cpp's marks do not count a UTF-8 byte-order mark: without it, positions match the text
+  const std::string text = file_text.rfind("\xEF\xBB\xBF", 0) == 0 ? file_text.substr(3) : file_text;
   const std::string nesting = nestingProblem(text);
   if (!nesting.empty()) throw TextFileError(source + ": " + nesting);
   const std::string tab = tabProblem(text);
   if (!tab.empty()) throw TextFileError(source + ": " + tab);
+  const std::string alias = aliasProblem(text);
+  if (!alias.empty()) throw TextFileError(source + ": " + alias);
   YAML::Node root;
   try {
     root = YAML::Load(text);

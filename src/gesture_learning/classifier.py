@@ -14,10 +14,10 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import cv2
 import numpy as np
-import yaml
 from scipy.optimize import minimize_scalar
 
 from gesture_learning import model_files, pose_summary
+from gesture_learning import yaml_text
 
 CLASSIFIER_FORMAT = 'gesture_learning/classifier'
 
@@ -349,7 +349,7 @@ def pose_summary_of(model: Dict) -> Dict:
 
 
 def to_yaml(model: Dict) -> str:
-    return yaml.safe_dump(model, sort_keys=False, default_flow_style=None, width=1 << 30)
+    return yaml_text.dump(model, sort_keys=False, default_flow_style=None, width=1 << 30)
 
 
 def write(path: str, model: Dict) -> None:

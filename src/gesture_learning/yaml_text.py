@@ -5,7 +5,8 @@ read the same files, so that both languages accept and refuse the same files (te
 - a key twice in one mapping is an error: PyYAML keeps the last value and yaml-cpp the first, so a file with a
   duplicated key meant two different models in the two languages;
 - integers as YAML 1.2 writes them (PyYAML reads `1:30` as 90 and `1_000` as 1000, yaml-cpp as text);
-- a plain value over several lines is an error (the two parsers fold it differently inside [...] and {...}).
+- a plain value over several lines is an error (the two parsers fold it differently inside [...] and {...});
+- anchors and aliases are errors (yaml-cpp shares an aliased node, so a few lines can make a cycle).
 The C++ side is common/yaml_file.cpp."""
 import re
 
@@ -22,6 +23,14 @@ _INT = re.compile(r'^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$')  # YAML 1.2: no 
 
 class Loader(yaml.SafeLoader):
     """yaml.SafeLoader with YAML 1.2 numbers, and duplicate keys and plain values over several lines refused."""
+
+    def compose_node(self, parent, index):
+        # anchors and aliases are refused, as by the C++ readers (yaml-cpp shares aliased nodes: cycles, blow-ups)
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent) or getattr(event, 'anchor', None) is not None:
+            raise yaml.composer.ComposerError(None, None, 'anchors and aliases are not supported: write the value '
+                                              'out', event.start_mark)
+        return super().compose_node(parent, index)
 
     def construct_scalar(self, node):
         # yaml-cpp and PyYAML fold a plain value over lines differently inside [...] and {...}: refused in both
@@ -72,3 +81,16 @@ Loader.add_implicit_resolver('tag:yaml.org,2002:float', _FLOAT, list('-+01234567
 def load(text):
     """The document in `text` (str or bytes); yaml.YAMLError as PyYAML raises it, RecursionError when too deep."""
     return yaml.load(text, Loader=Loader)  # noqa: S506 - Loader is a SafeLoader subclass
+
+
+class Dumper(yaml.SafeDumper):
+    """yaml.SafeDumper that writes a value shared by two fields twice instead of as an anchor and an alias, which
+    the readers refuse."""
+
+    def ignore_aliases(self, data):
+        return True
+
+
+def dump(data, **kwargs):
+    """yaml.safe_dump(data, **kwargs) without anchors and aliases."""
+    return yaml.dump(data, Dumper=Dumper, **kwargs)

@@ -44,7 +44,7 @@ PrimitiveLibrary PrimitiveLibrary::fromYaml(const std::string& text, const std::
   PrimitiveLibrary lib;
   try {  // every yaml-cpp conversion below: a wrong type is named with the file
     const double time_scale = root["time_scale"] ? root["time_scale"].as<double>() : 1.0;
-    if (!(time_scale > 0 && time_scale <= 10)) fail("time_scale", "must be in (0, 10]");
+    if (!(time_scale > 0 && time_scale <= 100)) fail("time_scale", "must be in (0, 100]");
     if (root["perturbation"]) lib.perturbation_ = root["perturbation"].as<double>();
     if (!(lib.perturbation_ >= 0 && lib.perturbation_ < 0.2)) fail("perturbation", "must be in [0, 0.2) m");
     for (const auto& kv : root["primitives"]) {

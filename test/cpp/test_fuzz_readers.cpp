@@ -7,6 +7,7 @@
 #include "gesture_learning/common/dataset.h"
 #include "gesture_learning/common/legacy_yaml.h"
 #include "gesture_learning/common/text_file.h"
+#include "gesture_learning/common/yaml_file.h"
 #include "gesture_learning/recognition/config.h"
 #include "gesture_learning/recognition/model.h"
 #include "gesture_learning/recognition/sequences.h"
@@ -289,4 +290,20 @@ TEST(TextFile, FoldersMissingFilesAndOversizedFilesAreNamed) {
   EXPECT_NE(message([&] { common::readTextFile((d / "big").string(), 1000); }).find("more than the 1000"),
             std::string::npos);
   fs::remove_all(d);
+}
+
+TEST(YamlFile, AliasesAreRefusedAndAByteOrderMarkIsNot) {
+  // found by review: yaml-cpp shares aliased nodes, so a walk over "a: &a [1, *a]" recursed for ever (SIGSEGV)
+  // and nine lines of ten aliases each expanded a billion times
+  for (const std::string text : {"a: &a [1, *a]\n", "a: &a\n  b: *a\n", "x: &l0 [1]\ny: [*l0, *l0]\n"}) {
+    try {
+      common::parseYaml(text, "t.yaml");
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const common::TextFileError& e) {
+      EXPECT_NE(std::string(e.what()).find("not supported"), std::string::npos) << e.what();
+    }
+  }
+  // '&' and '*' inside a value are text, and a UTF-8 byte-order mark is not a problem
+  EXPECT_EQ(common::parseYaml("a: b & c\nd: 2 * 3\n", "t.yaml")["d"].as<std::string>(), "2 * 3");
+  EXPECT_EQ(common::parseYaml("\xEF\xBB\xBF" "a: 1\nb: [x, y]\n", "t.yaml")["a"].as<int>(), 1);
 }

@@ -8,7 +8,8 @@ from gesture_learning.evolution import parallel
 
 
 def sleepy(shared, spec):
-    print(f'worker {os.getpid()}', flush=True)
+    # one write of the whole line: two workers' print() calls interleaved on the shared pipe ('17591worker')
+    os.write(sys.stdout.fileno(), f'worker {os.getpid()}\n'.encode())
     time.sleep(spec['seconds'])
     return spec['i']
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
+from gesture_learning import yaml_text
 from gesture_learning import datasets
 from gesture_learning.datasets import DatasetError
 from package_tools import built_tool
@@ -72,7 +73,7 @@ def _write_cell_reader_model(folder):
            'output_scale': [[1.0, 0.0]] * 10, 'probabilities': {'method': 'softmax', 'temperature': 1.0}}
     paths = folder / 'detectors.yaml', folder / 'classifier.yaml'
     for path, doc in zip(paths, (det, clf)):
-        path.write_text(yaml.safe_dump(doc, sort_keys=False))
+        path.write_text(yaml_text.dump(doc, sort_keys=False))
     return [str(p) for p in paths]
 
 

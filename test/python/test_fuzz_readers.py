@@ -18,6 +18,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from gesture_learning import yaml_text
 from gesture_learning import baselines, classifier, datasets
 from gesture_learning.evolution import bank
 from gesture_learning.learning import node_settings
@@ -221,7 +222,7 @@ def _mutated(doc, fields):
 
 
 def _dump(doc):
-    return yaml.safe_dump(doc, default_flow_style=None)
+    return yaml_text.dump(doc, default_flow_style=None)
 
 
 @FUZZ

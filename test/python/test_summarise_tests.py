@@ -175,7 +175,7 @@ def test_the_expected_list_is_what_cmake_registers():
     """Every gtest file and .test launch of the tree is registered in cmake/, and nothing registered is unexpected:
     otherwise a test would be expected and never built (a failure every run) or built and never expected."""
     cmake = '\n'.join(p.read_text() for p in (ROOT / 'cmake').glob('*.cmake'))
-    registered = {f'gtest-{m}.xml' for m in re.findall(r'^gl_add_gtest\((\w+) ', cmake, re.M)}
+    registered = {f'gtest-{m}.xml' for m in re.findall(r'^(?:gl|catkin)_add_gtest\((\w+) ', cmake, re.M)}
     registered |= {f'rostest-test_rostest_{m}.xml' for m in re.findall(r'test/rostest/(\w+)\.test', cmake)}
     registered.add('pytest.xml')
     assert set(summarise.expected_results(ROOT)) == registered

@@ -25,8 +25,8 @@ struct Track {
 };
 
 // The longest a primitive's waypoint time or return may be (s, after time_scale): shipped primitives last at
-// most 4 s; a file that says 1e9 would keep the robot busy for ever.
-constexpr double kMaxPrimitiveSeconds = 60.0;
+// most 4 s and the fault tests use up to 1000 s; a file that says 1e9 would keep the robot busy for ever.
+constexpr double kMaxPrimitiveSeconds = 3600.0;
 
 struct Primitive {
   std::string name;

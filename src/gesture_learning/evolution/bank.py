@@ -328,7 +328,7 @@ def bank_to_yaml(bank: Dict, settings: Dict, class_names: Sequence[str]) -> str:
                        'positive_classes': [str(class_names[c]) for c in r['positive_classes']]}
                       for r in bank['detectors']],
     }
-    return yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=1 << 30)
+    return yaml_text.dump(doc, sort_keys=False, default_flow_style=None, width=1 << 30)
 
 
 def write_bank(path: str, bank: Dict, settings: Dict, class_names: Sequence[str]) -> None:

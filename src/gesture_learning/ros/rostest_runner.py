@@ -28,7 +28,8 @@ class _Result(unittest.TestResult):
         self._start = time.time()
 
     def _record(self, test, outcome, text=''):
-        self.cases.append((test, time.time() - self._start, outcome, text))
+        # a setUpClass error is recorded without startTest: its time is 0, not the epoch
+        self.cases.append((test, time.time() - self._start if self._start else 0.0, outcome, text))
 
     def addSuccess(self, test):
         super().addSuccess(test)
@@ -41,6 +42,20 @@ class _Result(unittest.TestResult):
     def addError(self, test, err):
         super().addError(test, err)
         self._record(test, 'error', ''.join(traceback.format_exception(*err)))
+
+    def addSubTest(self, test, subtest, err):
+        super().addSubTest(test, subtest, err)
+        if err is not None:  # a failed subTest fails its case (its outcome is recorded when the case ends)
+            kind = 'failure' if issubclass(err[0], test.failureException) else 'error'
+            self._record(subtest, kind, ''.join(traceback.format_exception(*err)))
+
+    def addUnexpectedSuccess(self, test):
+        super().addUnexpectedSuccess(test)
+        self._record(test, 'failure', 'unexpected success of a case marked expectedFailure')
+
+    def addExpectedFailure(self, test, err):
+        super().addExpectedFailure(test, err)
+        self._record(test, None)
 
     def addSkip(self, test, reason):
         super().addSkip(test, reason)
