@@ -4,8 +4,10 @@
 The test plays both the recogniser and the demonstrator: it publishes a classification, answers the node's
 action goal, lights green when the reaction was the expected one and red otherwise. It starts the node itself
 (so that it can kill it and start it again) and checks that the node reacts, updates, publishes the table and
-the markers, resumes its table after the restart, and sets a corrupt state file aside."""
+the markers, resumes its table after the restart, and sets a corrupt state file aside; and that it starts, runs
+and learns on a state file of random bytes (set aside and reported) instead of crash-looping."""
 import os
+import random
 import shutil
 import signal
 import subprocess
@@ -107,12 +109,12 @@ class TestLearnerNode(unittest.TestCase):
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
     @classmethod
-    def start_node(cls):
+    def start_node(cls, stderr=None):
         cls.stub.table = None
         # find_node prefers the devel-space relay (what roslaunch would run); plain rosrun would also find the
         # copies catkin leaves under the workspace inside the source tree and ask which one to run
         exe = roslib.packages.find_node(PKG, 'learner_node')[0]
-        cls.proc = subprocess.Popen([exe, f'__name:={NODE[1:]}'])
+        cls.proc = subprocess.Popen([exe, f'__name:={NODE[1:]}'], stderr=stderr)
 
     @classmethod
     def stop_node(cls, sig=signal.SIGINT):
@@ -149,6 +151,42 @@ class TestLearnerNode(unittest.TestCase):
         self.assertEqual(stub.table.updates, before + 1)
         stub.light(FeedbackLight.OFF)
         return reaction, green
+
+    def test_a_state_file_of_random_bytes_is_set_aside_and_the_node_runs(self):
+        """Issue #20 (6): the node read the state file as text, so bytes that are not UTF-8 raised
+        UnicodeDecodeError outside the 'not valid JSON' check: a traceback, and under roslaunch's respawn a crash
+        loop. Now the file must be moved aside unchanged, the move reported, and the node must run and learn."""
+        stub = self.stub
+        folder = os.path.join(self.tmp, 'random_bytes')
+        os.makedirs(folder)
+        path = os.path.join(folder, 'state.json')
+        junk = random.Random(20).randbytes(4096)  # seeded: the same bytes every run
+        with self.assertRaises(UnicodeDecodeError):  # what the test is about: not even text
+            junk.decode('utf-8')
+        with open(path, 'wb') as f:
+            f.write(junk)
+        rospy.set_param(f'{NODE}/persistence/path', path)
+        self.addCleanup(rospy.set_param, f'{NODE}/persistence/path', self.state_path)  # for the other case
+        stderr_path = os.path.join(folder, 'learner.stderr')
+        with open(stderr_path, 'wb') as stderr:  # rospy writes logerr to stderr: the report is read there, as a
+            self.start_node(stderr=stderr)       # /rosout subscription could miss what is logged at start-up
+        self.addCleanup(self.stop_node)
+        wait_for(lambda: stub.table is not None or self.proc.poll() is not None, 30,
+                 'the ConfidenceTable on a state file of random bytes')
+        self.assertIsNone(self.proc.poll(), f'the learner node exited ({self.proc.returncode}) on random bytes')
+        self.assertEqual(stub.table.updates, 0)
+        aside = [n for n in os.listdir(folder) if n.startswith('state.json.corrupt-')]
+        self.assertEqual(len(aside), 1, os.listdir(folder))
+        with open(os.path.join(folder, aside[0]), 'rb') as f:
+            self.assertEqual(f.read(), junk, 'the file set aside is not the file as it was')
+        wait_for(lambda: aside[0] in open(stderr_path, errors='replace').read(), 10,
+                 'the node to report where it moved the file')
+        self.assertIn('not UTF-8', open(stderr_path, errors='replace').read())
+        # and it runs: one interaction, learnt and saved to a fresh, readable state file
+        self.interact('hit', [0.8, 0.2])
+        self.assertEqual(stub.table.updates, 1)
+        self.assertIsNone(self.proc.poll())
+        wait_for(lambda: os.path.exists(path), 10, 'the new state file')
 
     def test_reacts_updates_publishes_resumes_and_sets_aside_a_corrupt_state(self):
         stub = self.stub
