@@ -10,3 +10,5 @@ target_link_libraries(test_perception_wiring ${catkin_LIBRARIES})
 gl_add_gtest(test_vision_ego_motion test/cpp/test_vision_ego_motion.cpp gesture_learning_vision)
 add_rostest(test/rostest/sim_perception.test DEPENDENCIES test_perception_wiring)
 add_rostest(test/rostest/sim_lockstep.test DEPENDENCIES test_perception_wiring)  # the simulator never outruns perception
+# Issue #20 (6): mono8, bgra8 and 16UC1 frames in an rgb8 stream; the manager must survive (it used to SIGSEGV)
+add_rostest(test/rostest/perception_mixed_encodings.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
