@@ -7,7 +7,8 @@ in lockstep: the next is published only once the graph of the last one arrived, 
 nodelet's queue and every odd frame is followed by a colour frame (the transition that used to write into a
 freed message). Checks: every supported frame (rgb8, mono8, bgra8) gives a feature graph with its stamp; a 16UC1
 frame gives none but a logged error; the manager keeps its pid and still answers /<manager>/list with perception
-loaded."""
+loaded. (With the code before d81589d the manager died of SIGSEGV at frame 1, the first rgb8 frame after the first
+mono8 one, in 3 runs of 3.)"""
 import threading
 import time
 import unittest
@@ -36,14 +37,26 @@ FRAME_S = 10.0    # wall seconds one frame's graph may take (haar on 320x240 tak
 FRAMES_S = 120.0  # wall seconds for all 300 frames together (about 30 s on a quiet machine)
 
 
-def pid_of(node):
-    """The process id of a running node, asked through its own XML-RPC API."""
-    uri = rosnode.get_api_uri(rosgraph.Master('/test_perception_mixed_encodings'), node)
+def api(node):
+    uri = rosnode.get_api_uri(rosgraph.Master(rospy.get_name()), node)
     if uri is None:
         raise AssertionError(f'{node} is not registered with the master any more')
-    code, _, pid = xmlrpc.client.ServerProxy(uri).getPid('/test_perception_mixed_encodings')
+    return xmlrpc.client.ServerProxy(uri)
+
+
+def pid_of(node):
+    """The process id of a running node, asked through its own XML-RPC API."""
+    code, _, pid = api(node).getPid(rospy.get_name())
     assert code == 1, f'{node}: getPid failed'
     return pid
+
+
+def hears(node, topic):
+    """Whether `node` has an open outbound connection on `topic` to this test node (from its bus info)."""
+    code, _, info = api(node).getBusInfo(rospy.get_name())
+    assert code == 1, f'{node}: getBusInfo failed'
+    # each entry: connection id, destination caller id, direction ('o' = out), transport, topic, connected, ...
+    return any(c[1] == rospy.get_name() and c[2] == 'o' and c[4] == topic and c[5] for c in info)
 
 
 class Scene:
@@ -112,6 +125,11 @@ class MixedEncodings(unittest.TestCase):
         rng = np.random.default_rng(SEED)
         scene = Scene(rng)
         pid = pid_of(MANAGER)
+        # the 16UC1 error is throttled (once per 5 s): the manager's log must reach this node before the first one
+        deadline = time.time() + 10
+        while not hears(MANAGER, '/rosout'):
+            self.assertLess(time.time(), deadline, f'{MANAGER} never connected its /rosout to this test')
+            time.sleep(0.1)
         # the first graph: re-publish until perception has subscribed and answered (start-up takes a while)
         deadline = time.time() + 30
         first = None
