@@ -233,8 +233,9 @@ def with_input_noise(F: np.ndarray, y: np.ndarray, copies: int, relative_std: fl
 
 
 def _input_noise(settings: Dict) -> Tuple[int, float]:
-    """(copies, relative std) of the classifier settings' input noise; (0, 0.0) when it is off or not given."""
-    copies, std = int(settings.get('noise_copies', 0)), float(settings.get('noise_std', 0.0))
+    """(copies, relative std) of the classifier settings' input noise (bank.EVOLUTION declares both); (0, 0.0)
+    when it is off."""
+    copies, std = int(settings['noise_copies']), float(settings['noise_std'])
     return (copies, std) if copies > 0 and std > 0 else (0, 0.0)
 
 
@@ -300,7 +301,8 @@ def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Di
 
     The number of RPROP iterations is chosen by stratified cross-validation *inside the training data*
     (`validation_folds`; 0 = always max_iterations), then the model is trained on all training data for that many
-    iterations. `watch` = (F_test, y_test) adds the test accuracy to the curve, for the picture only."""
+    iterations. `settings` is the `classifier` section of bank.load_settings (every key present: the defaults are
+    declared there only). `watch` = (F_test, y_test) adds the test accuracy to the curve, for the picture only."""
     F = np.asarray(F, dtype=np.float32)
     y = np.asarray(y, dtype=np.int64)
     k = len(class_names)
@@ -309,7 +311,7 @@ def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Di
     if F.ndim != 2 or len(F) != len(y):
         raise ValueError(f'classifier: inputs {F.shape} do not match {len(y)} labels')
     total = int(settings['max_iterations'])
-    folds = int(settings.get('validation_folds', 0))
+    folds = int(settings['validation_folds'])
     chosen = total
     cv_curve = []
     if folds >= 2 and np.bincount(y, minlength=k)[np.unique(y)].min() >= folds:

@@ -94,3 +94,18 @@ class Dumper(yaml.SafeDumper):
 def dump(data, **kwargs):
     """yaml.safe_dump(data, **kwargs) without anchors and aliases."""
     return yaml.dump(data, Dumper=Dumper, **kwargs)
+
+
+class RosparamLoader(Loader):
+    """Loader with the numbers typed as rospy types them (PyYAML's YAML 1.1 resolvers: `1e-6` is text), for the
+    files launch files load with <rosparam>: a Python reader of such a file then sees the values the node receives.
+    Duplicate keys, aliases and plain values over several lines are still refused."""
+
+
+RosparamLoader.yaml_implicit_resolvers = {ch: list(rs) for ch, rs in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+RosparamLoader.add_constructor('tag:yaml.org,2002:int', yaml.SafeLoader.construct_yaml_int)
+
+
+def load_as_rosparam(text):
+    """The document in `text` typed as rosparam types it (see RosparamLoader)."""
+    return yaml.load(text, Loader=RosparamLoader)  # noqa: S506 - a SafeLoader subclass

@@ -290,13 +290,12 @@ def test_json_in_a_missing_folder_is_refused_and_nothing_created(tmp_path):
 
 
 # -- 6. learner node settings -----------------------------------------------------------------------------------
-from gesture_learning.learning.node_settings import read_node_settings   # noqa: E402
-from gesture_learning.learning.session import ConfigError, load_config   # noqa: E402
+from gesture_learning.learning.session import ConfigError, load_config, validate_config   # noqa: E402
 
 
 @pytest.mark.parametrize('node,field', [({'feedback_timeout': 'abc'}, 'node.feedback_timeout'),
                                         ({'table_origin': [0.0, 1.0]}, 'node.table_origin'),
-                                        ({'table_origin': [0.0, 'x', 1.0]}, r'node.table_origin\[1\]'),
+                                        ({'table_origin': [0.0, 'x', 1.0]}, 'node.table_origin'),
                                         ({'light_position': 3}, 'node.light_position'),
                                         ({'feedback_timeout': 0}, 'node.feedback_timeout'),
                                         ({'min_light_confidence': float('nan')}, 'node.min_light_confidence'),
@@ -304,15 +303,14 @@ from gesture_learning.learning.session import ConfigError, load_config   # noqa:
                                         ({'gesture_topic': 3}, 'node.gesture_topic'),
                                         ([1, 2], 'node')])
 def test_bad_node_settings_are_named(node, field):
-    with pytest.raises(ConfigError, match=rf'^params: field "{field}"'):
-        read_node_settings(node, 'params')
+    with pytest.raises(ConfigError, match=rf"^params: field '{field}'"):
+        validate_config(dict(CFG, node=node), 'params')
 
 
 def test_shipped_node_settings_are_read_as_before():
-    cfg = load_config(os.path.join(ROOT, 'config', 'learning.yaml'))
-    opt = read_node_settings(cfg['node'], 'learning.yaml')
+    opt = load_config(os.path.join(ROOT, 'config', 'learning.yaml'))['node']
     assert opt['feedback_timeout'] == 20.0 and opt['table_origin'] == [0.0, -1.5, 1.5] and opt['perturb'] is True
-    assert read_node_settings(None, 'x')['light_position'] == [1.0, 0.0, 0.75]   # defaults without a node section
+    assert validate_config(CFG, 'x')['node']['light_position'] == [1.0, 0.0, 0.75]   # defaults without a node section
 
 
 @pytest.mark.parametrize('seed', ['abc', 1.5, True, -1])

@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 from gesture_learning import yaml_text
 from gesture_learning import baselines, classifier, datasets
 from gesture_learning.evolution import bank
-from gesture_learning.learning import node_settings
+from gesture_learning.learning.settings import LEARNING
 from gesture_learning.learning.persistence import CorruptStateError, load_state, save_state
 from gesture_learning.learning.session import ConfigError, LearnerSession, load_config
 
@@ -377,16 +377,20 @@ def test_learning_config_loads_or_raises_config_error(raw):
         assert str(e).startswith(path)
 
 
+NODE_SETTINGS = [st_.key.split('.', 1)[1] for st_ in LEARNING.settings if st_.key.startswith('node.')]
+
+
 @FUZZ
-@given(st.dictionaries(st.sampled_from(sorted(set(node_settings.NUMBERS) | set(node_settings.POINTS) |
-                                              set(node_settings.NAMES) | set(node_settings.FLAGS))), yaml_values,
-                       max_size=4))
+@given(st.dictionaries(st.sampled_from(NODE_SETTINGS), yaml_values, max_size=4))
 @no_hang
 def test_node_settings_read_or_raise_config_error(node):
     try:
-        opt = node_settings.read_node_settings(node, 'params')
+        opt = LearnerSession({'gestures': ['hit', 'hug'], 'reactions': ['evade', 'hug_back'],
+                              'learner': {'kind': 'confidence_table'}, 'node': node}, 'params',
+                             state_path=os.path.join(tempfile.gettempdir(), 'fuzz_unused_state.json')).settings['node']
     except ConfigError as e:
-        assert str(e).startswith('params: field "node')
+        assert str(e).startswith("params: field 'node")
         return
-    assert all(math.isfinite(v) for k, v in opt.items() if k in node_settings.NUMBERS)
-    assert all(len(opt[k]) == 3 for k in node_settings.POINTS)
+    types = {st_.key.split('.', 1)[1]: st_.type for st_ in LEARNING.settings if st_.key.startswith('node.')}
+    assert all(math.isfinite(v) for k, v in opt.items() if types[k] == 'float')
+    assert all(len(opt[k]) == 3 for k in opt if types[k] == 'point')

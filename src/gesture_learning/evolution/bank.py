@@ -1,9 +1,9 @@
 """The detector bank: settings, one evolution task per detector (local processes or Dask), detectors.yaml.
 
-Settings come from config/evolution.yaml (every tunable with unit and default there); `load_settings` fills in
-defaults and refuses unknown or bad fields with a message naming the field.
+Settings come from config/evolution.yaml, declared once in EVOLUTION (key, type, default, unit, range; the table
+in docs/EVOLUTION.md is EVOLUTION.table()); `load_settings` fills in the defaults and refuses unknown keys, wrong
+types and values out of range with a message naming the file (or --set) and the key.
 """
-import copy
 import math
 import os
 from typing import Dict, List, Optional, Sequence
@@ -14,51 +14,102 @@ import yaml
 from .. import model_files, pose_summary, preprocessing
 from . import cppn
 from .evolve import detector_seed, evolve_detector, make_neat_config
-from gesture_learning import yaml_text
+from gesture_learning import settings, yaml_text
+from gesture_learning.settings import Group, Range, Setting, closed, closed_open, open_closed
 
 DETECTORS_FORMAT = 'gesture_learning/detectors'
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_CONFIG = os.path.normpath(os.path.join(HERE, '..', '..', '..', 'config', 'evolution.yaml'))
 
-DEFAULTS = {
-    'substrate': {'size': 10, 'weight_threshold': 0.2, 'max_weight': 1.0},
-    'preprocessing': {'resize': 'inter_area', 'normalisation': 'minmax'},
-    'neat_config': 'cppn_neat.ini',
-    'bank': {'detectors': 50, 'generations': 60, 'checkpoint_every': 10, 'distinct_correlation': 0.98,
-             'descriptor_examples': 120},
-    'novelty': {'k': 15, 'archive_threshold': 0.05, 'lower_after': 5, 'lower_factor': 0.95, 'raise_above': 4,
-                'raise_factor': 1.2, 'archive_max_size': 300, 'objective_mix': 0.8},
-    'objective': {'targets': 'mixed', 'sample_fraction': 1.0},
-    'classifier': {'hidden_layers': [32], 'max_iterations': 300, 'epsilon': 1e-6, 'rprop_dw0': 0.1,
-                   'curve_every': 10, 'alpha': 1.0, 'beta': 1.0, 'validation_folds': 3, 'noise_copies': 0,
-                   'noise_std': 0.3, 'loss': 'cross_entropy', 'l2_penalty': 1.0},
-    'pose_summary': {'time_bins': 3, 'vertices': ['left_elbow', 'right_elbow', 'left_hand', 'right_hand'],
-                     'spread': True},
-}
+# Upper bounds: substrate.size as the C++ detector reader (model.cpp, substrate_size 1..1024; evolution needs >= 2
+# points per axis); pose_summary.time_bins as pose_summary.MAX_TIME_BINS; rprop_dw0 as RpropSoftmaxMLP.STEP_MAX;
+# the other caps are far beyond any useful value and keep a typo from taking the machine (memory: detectors x S^2
+# weights, archive x descriptor, copies x examples; time: generations, iterations). Checked, and converted to
+# their types, before anything is sized by them (a substrate of 2000 took all memory, 100 000 time bins ran for
+# ever, 'abc' gave a traceback).
+# classifier.validation_folds 3 and noise_std 0.3 are what the shipped models (models/*) were trained with
+# (scripts/train_classifier read config/evolution.yaml); classifier.train no longer has fallbacks of its own.
+MAX_HIDDEN_LAYERS, MAX_LAYER_SIZE = 16, 4096
 TARGETS = ('mixed', 'one_vs_rest', 'random_halves')
+EVOLUTION = Group('evolution', [
+    Setting('substrate.size', 'int', 10, 'cells', closed(2, 1024), 'S: detectors see S x S affinity matrices '
+            '(S*S inputs -> 1 tanh output); 10 as in the thesis'),
+    Setting('substrate.weight_threshold', 'float', 0.2, '', closed_open(0, 1), '|CPPN output| <= this expresses no '
+            'connection (HyperNEAT)'),
+    Setting('substrate.max_weight', 'float', 1.0, '', open_closed(0, 1e6), 'expressed weights are scaled into '
+            '[-max_weight, max_weight]'),
+    Setting('preprocessing.resize', 'text', 'inter_area', choices=preprocessing.RESIZE_METHODS, doc='N x N -> S x S '
+            'with cv2.INTER_AREA, or none (then every matrix must be S x S); written into detectors.yaml'),
+    Setting('preprocessing.normalisation', 'text', 'minmax', choices=preprocessing.NORMALISATIONS,
+            doc='per-matrix (m - min) / (max - min), or none'),
+    Setting('neat_config', 'text', 'cppn_neat.ini', doc='neat-python config of the CPPN genomes, relative to the '
+            'settings file'),
+    Setting('bank.detectors', 'int', 50, 'count', closed(1, 10_000), 'detectors in the bank, one evolution each '
+            '(50 as in the thesis)'),
+    Setting('bank.generations', 'int', 60, 'count', closed(1, 100_000), 'generations per detector evolution'),
+    Setting('bank.checkpoint_every', 'int', 10, 'generations', closed(1, 100_000), 'JSON checkpoint of each '
+            'evolution every this many generations'),
+    Setting('bank.distinct_correlation', 'float', 0.98, '', open_closed(0, 1), 'two detectors are copies when '
+            '|corr| of their training outputs >= this'),
+    Setting('bank.descriptor_examples', 'int', 120, 'count', closed(2, 100_000), 'training examples in the '
+            'behaviour descriptor (class-balanced, seeded)'),
+    Setting('novelty.k', 'int', 15, 'count', closed(1, 10_000), 'nearest neighbours (population + archive) whose '
+            'mean distance is the novelty'),
+    Setting('novelty.archive_threshold', 'float', 0.05, '', open_closed(0, 1e6), 'initial rho_min: RMS descriptor '
+            'distance above which a genome enters the archive'),
+    Setting('novelty.lower_after', 'int', 5, 'generations', closed(1, 100_000), 'rho_min *= lower_factor after this '
+            'many generations without an archive entry'),
+    Setting('novelty.lower_factor', 'float', 0.95, '', Range(0, 1, True, True), 'Lehman & Stanley: -5 %'),
+    Setting('novelty.raise_above', 'int', 4, 'count', closed(0, 100_000), 'rho_min *= raise_factor when more than '
+            'this many enter in one generation'),
+    Setting('novelty.raise_factor', 'float', 1.2, '', open_closed(1, 1e6), 'Lehman & Stanley: +20 %'),
+    Setting('novelty.archive_max_size', 'int', 300, 'descriptors', closed(1, 100_000), 'oldest entries leave beyond '
+            'this'),
+    Setting('novelty.objective_mix', 'float', 0.8, '', closed(0, 1), 'fitness = (1 - mix) * novelty / max novelty + '
+            'mix * objective; 0 = pure novelty'),
+    Setting('objective.targets', 'text', 'mixed', choices=TARGETS, doc="the classes a detector's objective separates "
+            '(Fisher ratio, positive classes vs the rest): mixed = detectors 0..K-1 one class each, then seeded '
+            'random halves'),
+    Setting('objective.sample_fraction', 'float', 1.0, '', open_closed(0, 1), 'fraction of the training rows (per '
+            "class, seeded, at least 2 each) a detector's objective is measured on, its own per detector (bagging); "
+            '1 = all rows'),
+    Setting('classifier.loss', 'text', 'cross_entropy', choices=('cross_entropy', 'squared_error'),
+            doc="cross_entropy: softmax outputs, L2 penalty, gesture_learning's iRprop-; squared_error: OpenCV "
+            "ANN_MLP's RPROP, no penalty"),
+    Setting('classifier.l2_penalty', 'float', 1.0, 'per weight^2', closed(0, 1e12), 'cross_entropy only: loss = sum '
+            'of -log p(class) + l2_penalty / 2 * sum of squared weights (inputs standardised)'),
+    Setting('classifier.hidden_layers', 'ints', [32], 'neurons', closed(1, MAX_LAYER_SIZE), 'hidden layer sizes '
+            f'(at most {MAX_HIDDEN_LAYERS}; may be empty); the thesis 300-300 overfits 20-80 examples/class'),
+    Setting('classifier.max_iterations', 'int', 300, 'iterations', closed(1, 1_000_000), 'RPROP iterations '
+            '(full-batch epochs); the thesis: plateau after ~100'),
+    Setting('classifier.epsilon', 'float', 1.0e-6, '', closed(0, 1), 'stop when the training error changes less '
+            'than this'),
+    Setting('classifier.rprop_dw0', 'float', 0.1, '', open_closed(0, 50), 'initial RPROP step (OpenCV default)'),
+    Setting('classifier.curve_every', 'int', 10, 'iterations', closed(1, 1_000_000), 'training accuracy recorded '
+            'every this many iterations (training curve)'),
+    Setting('classifier.alpha', 'float', 1.0, '', open_closed(0, 1e6), 'SIGMOID_SYM slope of the hidden layers'),
+    Setting('classifier.beta', 'float', 1.0, '', open_closed(0, 1e6), 'SIGMOID_SYM amplitude of the hidden layers'),
+    Setting('classifier.validation_folds', 'int', 3, 'folds', closed(0, 100), 'RPROP iterations chosen by '
+            'stratified CV inside the training data (0 = max_iterations)'),
+    Setting('classifier.noise_copies', 'int', 0, 'copies', closed(0, 1000), 'input noise, the only weight penalty '
+            'squared_error has: also train on this many jittered copies of every example (0 = off)'),
+    Setting('classifier.noise_std', 'float', 0.3, "input's std", closed(0, 1e6), "the jitter's standard deviation, "
+            "in units of each input's std over the training data"),
+    Setting('pose_summary.time_bins', 'int', 3, 'bins', closed(0, pose_summary.MAX_TIME_BINS), 'equal stretches of '
+            'the segment, one mean position per vertex each; 0 = detectors only (the thesis\' classifier inputs; '
+            'also for matrix-only datasets such as digits)'),
+    Setting('pose_summary.vertices', 'texts', ['left_elbow', 'right_elbow', 'left_hand', 'right_hand'],
+            doc='body vertices summarised (x, y in head heights each)'),
+    Setting('pose_summary.spread', 'bool', True, 'head heights', doc="also each coordinate's standard deviation per "
+            'bin (how far the vertex moves there: a quick raise that holds vs a slower, higher one; a wave)'),
+])
+# (section, key, int or float) of every number, for the tests that walk them
+NUMBERS = tuple((st.key.split('.')[0], st.key.split('.')[1], int if st.type == 'int' else float)
+                for st in EVOLUTION.settings if st.type in ('int', 'float'))
+DEFAULTS = EVOLUTION.defaults()
 
 
-class SettingsError(ValueError):
-    """A bad field in the evolution settings; the message names the file and the field."""
-
-
-def _merge(defaults: Dict, given: Dict, source: str, where: str = '') -> Dict:
-    out = copy.deepcopy(defaults)
-    if given is None:
-        return out
-    if not isinstance(given, dict):
-        raise SettingsError(f"{source}: {'field ' + repr(where[:-1]) if where else 'the file'} must be a mapping, "
-                            f"got {type(given).__name__}")
-    for k, v in given.items():
-        if k not in defaults:
-            raise SettingsError(f"{source}: unknown field '{where}{k}' (known: {sorted(defaults)})")
-        if isinstance(defaults[k], dict):
-            if not isinstance(v, dict):
-                raise SettingsError(f"{source}: field '{where}{k}' must be a mapping")
-            out[k] = _merge(defaults[k], v, source, f'{where}{k}.')
-        else:
-            out[k] = v
-    return out
+SettingsError = settings.SettingsError
 
 
 def _fields(tree: Dict, where: str = '') -> set:
@@ -71,27 +122,17 @@ def _fields(tree: Dict, where: str = '') -> set:
 
 def load_settings(path: Optional[str] = None, overrides: Optional[Dict] = None) -> Dict:
     """Settings dict with defaults, plus 'neat_ini' (the NEAT config text) resolved relative to the file.
-    Errors name the file, or '--set' for a field that an override gave."""
+    Errors name the file, or '--set' for a field that an override gave. The file is read as YAML 1.2
+    (yaml_text.load): no launch file loads it as ROS parameters."""
     path = path or DEFAULT_CONFIG
-    try:
-        with open(path, 'rb') as f:
-            given = yaml_text.load(f.read().decode('utf-8'))
-    except OSError as e:
-        raise SettingsError(f'{path}: cannot open: {e.strerror}') from None
-    except UnicodeDecodeError as e:
-        raise SettingsError(f'{path}: not UTF-8 text (byte {e.start})') from None
-    except yaml.YAMLError as e:
-        raise SettingsError(f'{path}: not valid YAML: {e}') from None
-    except RecursionError:   # PyYAML composes nested nodes by recursion
-        raise SettingsError(f'{path}: nested too deeply to be a settings file') from None
-    s = _merge(DEFAULTS, given, path)
+    given = settings.load_yaml(path)
+    if given is not None and not isinstance(given, dict):
+        raise SettingsError(f'{path}: the file must be a mapping, got {type(given).__name__}')
+    s = EVOLUTION.read(given, path)
     overridden = _fields(overrides)
     if overrides:
-        s = _merge(s, overrides, '--set')
+        s = EVOLUTION.read(overrides, '--set', base=s)
     ini = s['neat_config']
-    if not isinstance(ini, str) or not ini:
-        raise SettingsError(f"{'--set' if 'neat_config' in overridden else path}: field 'neat_config' must be a "
-                            f"file name, got {ini!r}")
     ini_path = ini if os.path.isabs(ini) else os.path.join(os.path.dirname(os.path.abspath(path)), ini)
     try:
         with open(ini_path, 'rb') as f:
@@ -104,106 +145,18 @@ def load_settings(path: Optional[str] = None, overrides: Optional[Dict] = None) 
     return s
 
 
-# Every number the settings hold: (section, key, int or float, lowest, highest, highest included). Checked, and
-# converted to its type, before anything is sized by them (a substrate of 2000 took all memory, 100 000 time bins
-# ran for ever, 'abc' gave a traceback). Upper bounds: substrate.size as the C++ detector reader (model.cpp,
-# substrate_size 1..1024; evolution needs >= 2 points per axis); pose_summary.time_bins as
-# pose_summary.MAX_TIME_BINS; the other caps are far beyond any useful value and keep a typo from taking the
-# machine (memory: detectors x S^2 weights, archive x descriptor, copies x examples; time: generations,
-# iterations).
-INF = math.inf
-NUMBERS = (
-    ('substrate', 'size', int, 2, 1024, True),
-    ('substrate', 'weight_threshold', float, 0.0, 1.0, False),
-    ('substrate', 'max_weight', float, 0.0, 1e6, True),
-    ('bank', 'detectors', int, 1, 10_000, True),
-    ('bank', 'generations', int, 1, 100_000, True),
-    ('bank', 'checkpoint_every', int, 1, 100_000, True),
-    ('bank', 'distinct_correlation', float, 0.0, 1.0, True),
-    ('bank', 'descriptor_examples', int, 2, 100_000, True),
-    ('novelty', 'k', int, 1, 10_000, True),
-    ('novelty', 'archive_threshold', float, 0.0, 1e6, True),
-    ('novelty', 'lower_after', int, 1, 100_000, True),
-    ('novelty', 'lower_factor', float, 0.0, 1.0, False),
-    ('novelty', 'raise_above', int, 0, 100_000, True),
-    ('novelty', 'raise_factor', float, 1.0, 1e6, True),
-    ('novelty', 'archive_max_size', int, 1, 100_000, True),
-    ('novelty', 'objective_mix', float, 0.0, 1.0, True),
-    ('objective', 'sample_fraction', float, 0.0, 1.0, True),
-    ('classifier', 'max_iterations', int, 1, 1_000_000, True),
-    ('classifier', 'epsilon', float, 0.0, 1.0, True),
-    ('classifier', 'rprop_dw0', float, 0.0, 50.0, True),       # RpropSoftmaxMLP.STEP_MAX
-    ('classifier', 'curve_every', int, 1, 1_000_000, True),
-    ('classifier', 'alpha', float, 0.0, 1e6, True),
-    ('classifier', 'beta', float, 0.0, 1e6, True),
-    ('classifier', 'validation_folds', int, 0, 100, True),
-    ('classifier', 'noise_copies', int, 0, 1000, True),
-    ('classifier', 'noise_std', float, 0.0, 1e6, True),
-    ('classifier', 'l2_penalty', float, 0.0, 1e12, True),
-)
-# lower bounds that are excluded (the others are included)
-EXCLUSIVE_LOW = {('substrate', 'max_weight'), ('bank', 'distinct_correlation'), ('novelty', 'archive_threshold'),
-                 ('novelty', 'lower_factor'), ('novelty', 'raise_factor'), ('objective', 'sample_fraction'),
-                 ('classifier', 'rprop_dw0'), ('classifier', 'alpha'), ('classifier', 'beta')}
-MAX_HIDDEN_LAYERS, MAX_LAYER_SIZE = 16, 4096
-
-
-def number(value, typ, field: str, source: str, low, high, high_included=True, low_included=True):
-    """`value` as `typ` (int: an integer, also 3.0; float: a finite number, also a YAML string such as '1e-6',
-    which YAML 1.1 does not read as a number), in the range; SettingsError naming the source and field."""
-    def fail(what):
-        raise SettingsError(f"{source}: field '{field}' {what}, got {value!r}")
-    if isinstance(value, bool):
-        fail(f'must be a number, not true/false')
-    if typ is int:
-        if isinstance(value, float) and value.is_integer():
-            value = int(value)
-        if not isinstance(value, int):
-            fail('must be an integer')
-    else:
-        if isinstance(value, str):
-            try:
-                value = float(value)
-            except ValueError:
-                fail('must be a number')
-        if not isinstance(value, (int, float)):
-            fail('must be a number')
-        value = float(value)
-        if not math.isfinite(value):
-            fail('must be a finite number')
-    low_ok = value >= low if low_included else value > low
-    high_ok = value <= high if high_included else value < high
-    if not (low_ok and high_ok):
-        fail(f"must be in {'[' if low_included else '('}{low:g}, {high:g}{']' if high_included else ')'}")
-    return value
-
-
 def validate(s: Dict, source: str, overridden: Sequence[str] = ()) -> None:
-    """Checks (and converts to their types) every field of merged settings; SettingsError names `source`, or
-    '--set' for the fields in `overridden`."""
+    """What the declarations (EVOLUTION) cannot say: the number of hidden layers, the pose summary's vertex names,
+    the NEAT config; SettingsError names `source`, or '--set' for the fields in `overridden`."""
     def origin(field):   # a field, or a section whose fields were checked elsewhere (pose_summary)
         given = any(f == field or f.startswith(field + '.') or field.startswith(f + '.') for f in overridden)
         return '--set' if given else source
 
-    def need(cond, field, what):
-        if not cond:
-            raise SettingsError(f"{origin(field)}: field '{field}' {what}")
-    for section, key, typ, low, high, high_included in NUMBERS:
-        field = f'{section}.{key}'
-        s[section][key] = number(s[section][key], typ, field, origin(field), low, high, high_included,
-                                 (section, key) not in EXCLUSIVE_LOW)
-    need(s['objective']['targets'] in TARGETS, 'objective.targets', f'must be one of {TARGETS}')
     cl = s['classifier']
-    need(isinstance(cl['hidden_layers'], list) and len(cl['hidden_layers']) <= MAX_HIDDEN_LAYERS and
-         all(isinstance(h, int) and not isinstance(h, bool) and 0 < h <= MAX_LAYER_SIZE for h in cl['hidden_layers']),
-         'classifier.hidden_layers', f'must be a list of at most {MAX_HIDDEN_LAYERS} integers in 1..{MAX_LAYER_SIZE} '
-         f"(may be empty), got {cl['hidden_layers']!r}")
-    need(cl['loss'] in ('cross_entropy', 'squared_error'), 'classifier.loss',
-         f"must be cross_entropy or squared_error, got {cl['loss']!r}")
-    try:
-        preprocessing.check_settings(s['preprocessing'])
-    except preprocessing.PreprocessingError as e:
-        raise SettingsError(f"{origin('preprocessing')}: {e}") from None
+    if len(cl['hidden_layers']) > MAX_HIDDEN_LAYERS:
+        raise SettingsError(f"{origin('classifier.hidden_layers')}: field 'classifier.hidden_layers' must be a list "
+                            f"of at most {MAX_HIDDEN_LAYERS} integers in 1..{MAX_LAYER_SIZE} (may be empty), got "
+                            f"{cl['hidden_layers']!r}")
     try:
         s['pose_summary'] = pose_summary.check_settings(s['pose_summary'])
     except pose_summary.PoseSummaryError as e:

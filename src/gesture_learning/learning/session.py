@@ -7,16 +7,15 @@ returns, so a kill between two interactions loses nothing, and a kill during one
 import os
 
 import numpy as np
-import yaml
 
 from .learners import make_learner
 from .persistence import StateStore
-from gesture_learning import yaml_text
+from .settings import LEARNING
+from gesture_learning import settings
+from gesture_learning.settings import SettingsError
 
-DEFAULT_STATE_PATH = '${ROS_HOME}/gesture_learning/learner_state.json'
 
-
-class ConfigError(ValueError):
+class ConfigError(SettingsError):
     """A bad learning configuration; the message names the file (or parameter namespace) and the field."""
 
 
@@ -31,67 +30,53 @@ def expand_path(path):
 
 
 def validate_config(cfg, source):
-    """Checks the learning configuration (config/learning.yaml or the node's ROS parameters)."""
+    """The learning configuration (config/learning.yaml or the node's ROS parameters) with the declared defaults
+    filled in (learning.settings.LEARNING), or ConfigError naming `source` and the field."""
+    try:
+        cfg = LEARNING.read(cfg, source)
+    except SettingsError as e:
+        raise ConfigError(str(e)) from None
+
     def need(cond, field, why):
         if not cond:
-            raise ConfigError(f'{source}: field "{field}" {why}')
-    need(isinstance(cfg, dict), '(root)', 'must be a mapping')
-    g, r = cfg.get('gestures'), cfg.get('reactions')
-    need(isinstance(g, list) and len(g) >= 1 and all(isinstance(x, str) and x for x in g), 'gestures',
-         'must be a non-empty list of names')
-    need(isinstance(r, list) and len(r) >= 2 and all(isinstance(x, str) and x for x in r), 'reactions',
-         'must be a list of >= 2 names')
+            raise ConfigError(f"{source}: field '{field}' {why}")
+    g, r = cfg['gestures'], cfg['reactions']
+    need(len(g) >= 1, 'gestures', 'must be a non-empty list of names')
+    need(len(r) >= 2, 'reactions', 'must be a list of >= 2 names')
     need(len(set(g)) == len(g), 'gestures', 'has duplicate names')
     need(len(set(r)) == len(r), 'reactions', 'has duplicate names')
-    m = cfg.get('expected_mapping', {})
-    need(isinstance(m, dict), 'expected_mapping', 'must map gesture -> reaction')
-    for k, v in m.items():
+    for k, v in cfg['expected_mapping'].items():
         need(k in g, f'expected_mapping.{k}', 'is not one of the gestures')
         need(v in r, f'expected_mapping.{k}', f'is {v!r}, not one of the reactions')
-    lc = cfg.get('learner', {})
-    need(isinstance(lc, dict) and isinstance(lc.get('kind'), str), 'learner.kind', 'is missing')
-    seed = lc.get('seed', 0)   # experiment.launch passes seed:=... here: 'abc' must be named, not a traceback
-    need(isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed < 2 ** 32, 'learner.seed',
-         f'must be an integer in 0..2^32-1, got {seed!r}')
-    pers = cfg.get('persistence', {}) or {}
-    need(isinstance(pers, dict), 'persistence', 'must be a mapping')
-    need(pers.get('path') is None or (isinstance(pers.get('path'), str) and pers.get('path')), 'persistence.path',
-         f"must be a file name, got {pers.get('path')!r}")
-    params = lc.get(lc['kind'], {}) or {}
-    need(isinstance(params, dict), f'learner.{lc["kind"]}', 'must be a mapping of parameters')
+    lc = cfg['learner']
     try:
-        make_learner(lc['kind'], len(g), len(r), batch=1, seed=0, **params)
+        make_learner(lc['kind'], len(g), len(r), batch=1, seed=0, **lc[lc['kind']])
     except ValueError as e:
         raise ConfigError(f'{source}: learner.{lc["kind"]}: {e}') from None
     return cfg
 
 
 def load_config(path):
-    """Reads and checks a learning YAML file (safe_load only)."""
+    """Reads and checks a learning YAML file. Typed as rosparam types it (launch files load it with <rosparam>), so
+    the emulator accepts exactly what the node accepts."""
     try:
-        with open(path, 'rb') as f:
-            cfg = yaml_text.load(f.read().decode('utf-8'))
-    except OSError as e:
-        raise ConfigError(f'{path}: cannot read ({e.strerror})') from None
-    except UnicodeDecodeError as e:
-        raise ConfigError(f'{path}: not UTF-8 text (byte {e.start})') from None
-    except yaml.YAMLError as e:
-        raise ConfigError(f'{path}: not valid YAML ({e})') from None
-    except RecursionError:   # PyYAML composes nested nodes by recursion
-        raise ConfigError(f'{path}: nested too deeply to be a learning configuration') from None
+        cfg = settings.load_yaml(path, rosparam=True)
+    except SettingsError as e:
+        raise ConfigError(str(e)) from None
     return validate_config(cfg, path)
 
 
 class LearnerSession:
     def __init__(self, cfg, source='learning config', state_path=None):
-        validate_config(cfg, source)
+        cfg = validate_config(cfg, source)
+        self.settings = cfg   # every setting of the group, defaults filled in (the node reads node.* here)
         self.gestures = list(cfg['gestures'])
         self.reactions = list(cfg['reactions'])
         lc = cfg['learner']
         self.kind = lc['kind']
-        self.params = dict(lc.get(self.kind, {}) or {})
-        self.seed = int(lc.get('seed', 0))
-        path = state_path or (cfg.get('persistence', {}) or {}).get('path') or DEFAULT_STATE_PATH
+        self.params = dict(lc[self.kind])
+        self.seed = lc['seed']
+        path = state_path or cfg['persistence']['path']
         self.store = StateStore(expand_path(path))
         self.learner = self._fresh()
         self.pending = None   # (row, reaction, probs) of the reaction awaiting its light

@@ -21,6 +21,8 @@ from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, Execu
                                   GestureClassification, Interaction, PrimitiveEvent)
 from gesture_learning.srv import SetLeds, SetLedsRequest
 from gesture_learning import yaml_text
+from gesture_learning.experiment.settings import DEMONSTRATOR_WIRING, EXPERIMENT
+from gesture_learning.settings import SettingsError
 
 
 def positive_setting(params, name, default):
@@ -127,28 +129,24 @@ def wait_for_action_server(client, timeout_s):
 class DemonstratorBridge:
     def __init__(self):
         p = rospy.get_param('~')
-        exp = p.get('experiment', {}) or {}
         try:
+            cfg = EXPERIMENT.read(p, f'ROS parameters under {rospy.resolve_name("~")}', ignore=DEMONSTRATOR_WIRING)
+            exp = cfg['experiment']
             self.states = read_states(p.get('gesture_set_spec', {}), f"gesture set parameters {rospy.resolve_name('~gesture_set_spec')}")
-            self.demonstrator = Demonstrator(self.states, int(exp.get('seed', 1)),
-                                             str(exp.get('reaction_perception', 'vision')))
-        except ExperimentConfigError as e:
+            self.demonstrator = Demonstrator(self.states, exp['seed'], exp['reaction_perception'])
+        except (SettingsError, ExperimentConfigError) as e:
             rospy.logfatal(f'demonstrator: {e} (parameters under {rospy.resolve_name("~")})')
             raise SystemExit(2)
-        self.seed = int(exp.get('seed', 1))
-        self.interactions = int(exp.get('interactions', 20))
-        self.feedback_duration = float(exp.get('feedback_duration', 2.0))
-        self.timeout = float(exp.get('gesture_timeout', 15.0))
-        self.pause = float(exp.get('pause_between', 1.0))
-        self.start_settle = float(exp.get('start_settle', 2.0))
-        self.startup_retry = float(exp.get('startup_retry_s', 5.0))
-        self.startup_timeout = float(exp.get('startup_timeout_s', 120.0))
-        try:
-            self.simulator_timeout = positive_setting(exp, 'simulator_timeout_s', 20.0)
-            overrun = positive_setting(exp, 'primitive_overrun_s', 5.0)
-        except ExperimentConfigError as e:
-            rospy.logfatal(f'demonstrator: {e} (parameters under {rospy.resolve_name("~")})')
-            raise SystemExit(2)
+        self.seed = exp['seed']
+        self.interactions = exp['interactions']
+        self.feedback_duration = exp['feedback_duration']
+        self.timeout = exp['gesture_timeout']
+        self.pause = exp['pause_between']
+        self.start_settle = exp['start_settle']
+        self.startup_retry = exp['startup_retry_s']
+        self.startup_timeout = exp['startup_timeout_s']
+        self.simulator_timeout = exp['simulator_timeout_s']
+        overrun = exp['primitive_overrun_s']
         # the file the simulator runs (experiment.launch passes the same one to both)
         self.primitives_file = str(p.get('primitives_file', ''))
         self.repertoire = repertoire(p.get('gesture_set_spec', {}), self.states)

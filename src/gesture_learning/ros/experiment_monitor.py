@@ -16,7 +16,9 @@ import rospy
 
 from gesture_learning.experiment.demonstrator import ExperimentConfigError, read_states
 from gesture_learning.experiment.health import Problem, RunHealth
-from gesture_learning.ros.demonstrator_bridge import (PrimitiveDeadlines, check_primitives, positive_setting,
+from gesture_learning.experiment.settings import EXPERIMENT, MONITOR_WIRING
+from gesture_learning.settings import SettingsError
+from gesture_learning.ros.demonstrator_bridge import (PrimitiveDeadlines, check_primitives,
                                                       repertoire)
 from gesture_learning.experiment.report import Interaction as Record
 from gesture_learning.experiment.report import summarise, write_report
@@ -67,17 +69,18 @@ def publisher_alive(caller_id, topic, timeout_s=5.0):
 class ExperimentMonitor:
     def __init__(self):
         p = rospy.get_param('~')
-        exp = p.get('experiment', {}) or {}
         try:
+            cfg = EXPERIMENT.read(p, f'ROS parameters under {rospy.resolve_name("~")}', ignore=MONITOR_WIRING)
             states = read_states(p.get('gesture_set_spec', {}), f"gesture set parameters {rospy.resolve_name('~gesture_set_spec')}")
-        except ExperimentConfigError as e:
+        except (SettingsError, ExperimentConfigError) as e:
             rospy.logfatal(f'experiment_monitor: {e}')
             raise SystemExit(2)
+        exp = cfg['experiment']
         self.expected = {s.gesture: s.reactions for s in states}
-        self.interactions = int(exp.get('interactions', 20))
-        self.parameters = {'gesture_set': exp.get('gesture_set', 'two'), 'seed': exp.get('seed', 1),
+        self.interactions = exp['interactions']
+        self.parameters = {'gesture_set': exp['gesture_set'], 'seed': exp['seed'],
                            'interactions': self.interactions, 'learner': p.get('learner_kind', 'unknown'),
-                           'reaction_perception': exp.get('reaction_perception', 'vision'),
+                           'reaction_perception': exp['reaction_perception'],
                            'real_time_factor': p.get('real_time_factor')}
         run = p.get('run') or time.strftime('%Y%m%d-%H%M%S') + f"-{self.parameters['gesture_set']}-seed{self.parameters['seed']}"
         self.parameters['run'] = run
@@ -93,16 +96,12 @@ class ExperimentMonitor:
         self.wall0 = time.time()
         self.sim0 = None
         self.done = threading.Event()
-        self.health = RunHealth([self.learner_robot, self.demonstrator_robot], float(p.get('silence_s', 2.0)),
-                                float(p.get('interaction_timeout_s', 120.0)))
-        try:
-            self.stall_wall_s = positive_setting(p, 'stall_wall_s', 5.0)
-            self.simulator_timeout_s = positive_setting(exp, 'simulator_timeout_s', 20.0)
-            self.gesture_timeout_s = positive_setting(exp, 'gesture_timeout', 15.0)
-            overrun_s = positive_setting(exp, 'primitive_overrun_s', 5.0)
-        except ExperimentConfigError as e:
-            rospy.logfatal(f'experiment_monitor: {e} (parameters under {rospy.resolve_name("~")})')
-            raise SystemExit(2)
+        self.health = RunHealth([self.learner_robot, self.demonstrator_robot], cfg['silence_s'],
+                                cfg['interaction_timeout_s'])
+        self.stall_wall_s = cfg['stall_wall_s']
+        self.simulator_timeout_s = exp['simulator_timeout_s']
+        self.gesture_timeout_s = exp['gesture_timeout']
+        overrun_s = exp['primitive_overrun_s']
         self.last_output_wall = None    # wall time of the last feature graph of any robot
         self.running = {}               # (robot, execution_id) -> STARTED PrimitiveEvent, until its ENDED
         self.overrun_reported = set()

@@ -16,7 +16,6 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from gesture_learning.learning.node_settings import read_node_settings
 from gesture_learning.learning.segment_gate import SegmentGate
 from gesture_learning.learning.session import ConfigError, LearnerSession
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight,
@@ -40,9 +39,9 @@ class LearnerBridge:
         cfg = rospy.get_param('~')
         source = f'ROS parameters under {rospy.resolve_name("~")}'
         try:
+            # every setting checked before anything starts: a bad value is a named error, not a traceback later
             self.session = LearnerSession(cfg, source)
-            # checked before anything starts: a bad value is a named error at start, not a traceback later
-            self.opt = read_node_settings(cfg.get('node'), source)
+            self.opt = self.session.settings['node']
         except ConfigError as e:
             rospy.logfatal(str(e))
             raise SystemExit(2)
