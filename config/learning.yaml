@@ -1,14 +1,8 @@
 # Real-time gesture -> reaction learning (thesis chapter 7): the learner node and the emulator.
 # Each key's type, default, unit and range: the table in docs/LEARNING.md (learning/settings.py LEARNING).
-# Loaded as ROS parameters of the learner node (launch/learner.launch: <rosparam file=... command="load"/>).
-
-# Rows of the confidence table: gesture names exactly as the recogniser's class_names (GestureClassification).
-gestures: [hit, hug]
-# Columns: reaction names, each a primitive of config/primitives.yaml executed through ExecutePrimitive.
-reactions: [evade, hug_back]
-# The demonstrator's mapping (thesis §4.1: hit -> evade/block, hug -> hug back). The learner never reads it:
-# the demonstrator node and the evaluation do.
-expected_mapping: {hit: evade, hug: hug_back}
+# Loaded as ROS parameters of the learner node (launch/learner.launch, experiment.launch: <rosparam load>), with
+# the gesture set's file (config/gesture_sets/<name>.yaml) loaded over it: the set names the table's rows
+# (gestures) and columns (reactions), and may override learner settings; they are written there only.
 
 learner:
   kind: bayes              # confidence_table | thompson | elimination | bayes (bayes: best in emulation)

@@ -66,12 +66,11 @@
     <node machine="learner_host" pkg="gesture_learning" type="learner_node" name="learner" output="screen"
           respawn="true" respawn_delay="1">
       <rosparam command="load" file="$(find gesture_learning)/config/learning.yaml"/>
-      <!-- rows and columns only; the learner node never reads the states (the mapping) -->
+      <!-- rows and columns (and the set's learner settings); the learner node never reads the states (the mapping) -->
       <rosparam command="load" file="$(find gesture_learning)/config/gesture_sets/$(arg gesture_set).yaml"/>
       <param name="learner/kind" value="$(arg learner)"/>
       <param name="learner/seed" value="$(arg seed)"/>
       <param name="persistence/path" value="$(arg state_file)"/>
-      <rosparam param="expected_mapping">{}</rosparam>  <!-- nobody tells the learner the mapping -->
     </node>
   </group>
 

@@ -98,7 +98,6 @@ def test_shipped_config_loads_and_bad_configs_name_the_field(tmp_path):
     assert cfg['learner']['kind'] in ('confidence_table', 'thompson', 'elimination', 'bayes')
     for bad, field in [({**CFG, 'gestures': []}, 'gestures'),
                        ({**CFG, 'reactions': ['a', 'a']}, 'reactions'),
-                       ({**CFG, 'expected_mapping': {'hit': 'dance'}}, 'expected_mapping.hit'),
                        ({**CFG, 'learner': {'kind': 'magic'}}, 'learner.kind'),
                        ({**CFG, 'learner': {'kind': 'thompson', 'thompson': {'discount': 2}}}, 'learner.thompson')]:
         with pytest.raises(ConfigError, match=field.replace('.', r'\.')):

@@ -169,3 +169,12 @@ def test_launch_file_parameters_go_through_the_readers(launch, args):
                 EXPERIMENT.read(tree, ns, ignore=DEMONSTRATOR_WIRING)
             elif typ == 'experiment_monitor':
                 EXPERIMENT.read(tree, ns, ignore=MONITOR_WIRING)
+
+
+def test_the_gesture_set_gives_the_rows_and_columns():
+    # reactions are written once, in the gesture set; learning.yaml names none, and a set over it is what runs
+    assert 'reactions' not in settings.load_yaml(os.path.join(CONFIG, 'learning.yaml'), rosparam=True)
+    for name in ('two', 'five'):
+        gs = os.path.join(CONFIG, 'gesture_sets', f'{name}.yaml')
+        cfg = load_config(os.path.join(CONFIG, 'learning.yaml'), gs)
+        assert cfg['reactions'] == settings.load_yaml(gs)['reactions']

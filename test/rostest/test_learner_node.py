@@ -98,7 +98,10 @@ class TestLearnerNode(unittest.TestCase):
         cfg['node']['feedback_timeout'] = 10.0
         for k in ('gesture_topic', 'light_topic', 'table_topic', 'marker_topic'):
             cfg['node'][k] = '/' + cfg['node'][k]
-        cls.mapping = cfg['expected_mapping']
+        # a 2 x 2 table of its own (config/gesture_sets/two.yaml has three reactions): the scripted lights below
+        # follow this mapping
+        cls.mapping = {'hit': 'evade', 'hug': 'hug_back'}
+        cfg['gestures'], cfg['reactions'] = list(cls.mapping), list(cls.mapping.values())
         rospy.set_param(NODE, cfg)
         cls.stub = StubDemonstrator()
         cls.proc = None

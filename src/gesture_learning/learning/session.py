@@ -45,9 +45,6 @@ def validate_config(cfg, source):
     need(len(r) >= 2, 'reactions', 'must be a list of >= 2 names')
     need(len(set(g)) == len(g), 'gestures', 'has duplicate names')
     need(len(set(r)) == len(r), 'reactions', 'has duplicate names')
-    for k, v in cfg['expected_mapping'].items():
-        need(k in g, f'expected_mapping.{k}', 'is not one of the gestures')
-        need(v in r, f'expected_mapping.{k}', f'is {v!r}, not one of the reactions')
     lc = cfg['learner']
     try:
         make_learner(lc['kind'], len(g), len(r), batch=1, seed=0, **lc[lc['kind']])
@@ -56,14 +53,30 @@ def validate_config(cfg, source):
     return cfg
 
 
-def load_config(path):
-    """Reads and checks a learning YAML file. Typed as rosparam types it (launch files load it with <rosparam>), so
-    the emulator accepts exactly what the node accepts."""
+def _merged(base, over):
+    """`over` loaded over `base` as rosparam loads a second file into the same namespace: mappings merge, other
+    values replace."""
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = _merged(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def load_config(path, gesture_set=None):
+    """Reads and checks a learning YAML file, with the gesture set's file `gesture_set` (a path) loaded over it as
+    the launch files do; the result is what the node would run with. Without a gesture set, only the settings are
+    checked (the rows and columns are the set's). Typed as rosparam types them (launch files load both with
+    <rosparam>), so the emulator accepts exactly what the node accepts."""
     try:
         cfg = settings.load_yaml(path, rosparam=True)
+        if gesture_set is None:
+            return LEARNING.read(cfg, path)
+        spec = settings.load_yaml(gesture_set, rosparam=True)
     except SettingsError as e:
         raise ConfigError(str(e)) from None
-    return validate_config(cfg, path)
+    if not isinstance(cfg, dict) or not isinstance(spec, dict):
+        raise ConfigError(f'{path if not isinstance(cfg, dict) else gesture_set}: the file must be a mapping')
+    return validate_config(_merged(cfg, spec), f'{path} with {gesture_set}')
 
 
 class LearnerSession:

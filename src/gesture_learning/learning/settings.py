@@ -12,14 +12,13 @@ KINDS = ('confidence_table', 'thompson', 'elimination', 'bayes')
 DAY = 86400.0   # s; caps far beyond any useful timeout, so a typo does not wait for ever
 
 LEARNING = Group('learning', [
-    Setting('gestures', 'texts', [], '', doc='rows of the confidence table: gesture names exactly as '
-            "the recogniser's class names; the gesture set's file (config/gesture_sets/) gives them"),
-    Setting('reactions', 'texts', [], '', doc='columns: reaction names, each a primitive of '
-            'config/primitives.yaml; the gesture set\'s file gives them'),
-    Setting('states', 'mapping', {}, doc="the gesture set's emotional states, loaded with it; the learner never "
-            'reads them'),
-    Setting('expected_mapping', 'mapping', {}, doc='gesture -> reaction the demonstrator wants, for the emulator and '
-            'the evaluation; the learner never reads it (experiment.launch sets it to {})'),
+    # the gesture set's keys (config/gesture_sets/<name>.yaml, loaded over learning.yaml): no default here
+    Setting('gestures', 'texts', [], '', doc="the gesture set's: rows of the confidence table, gesture names exactly "
+            "as the recogniser's class names"),
+    Setting('reactions', 'texts', [], '', doc="the gesture set's: columns, reaction names, each a primitive of "
+            'config/primitives.yaml'),
+    Setting('states', 'mapping', {}, doc="the gesture set's emotional states (the mapping), loaded with it; the "
+            'learner never reads them'),
     Setting('learner.kind', 'text', 'bayes', choices=KINDS, doc='the learning rule (bayes: best in emulation)'),
     Setting('learner.seed', 'int', 0, range=closed_open(0, 2 ** 32), doc="seed of the learner's own random "
             'choices (tie-breaks, posterior samples)'),
