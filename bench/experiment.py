@@ -17,6 +17,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ros_launch import free_port  # noqa: E402
 from results_file import merge, metric  # noqa: E402
 
+from gesture_learning import gesture_sets  # noqa: E402
+
 
 def run(gesture_set, seed, interactions, folder):
     port = free_port()
@@ -47,7 +49,8 @@ def run(gesture_set, seed, interactions, folder):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument('--set', default='two', help='gesture set (config/gesture_sets)')
+    ap.add_argument('--gesture-set', default='two', choices=gesture_sets.names(),
+                    help='gesture set (config/gesture_sets/<name>.yaml)')
     ap.add_argument('--seeds', type=int, default=10, help='simulator seeds 1..N')
     ap.add_argument('--interactions', type=int, default=14)
     ap.add_argument('--within', type=int, default=10, help='learnt (and kept) within this many interactions')
@@ -57,11 +60,11 @@ def main():
     folder = os.path.abspath(a.out) if a.out else tempfile.mkdtemp(prefix='gl_bench_experiment_')
     runs = []
     for seed in range(1, a.seeds + 1):
-        s = run(a.set, seed, a.interactions, folder)
+        s = run(a.gesture_set, seed, a.interactions, folder)
         learnt = s['first_stable_full_mapping']
         runs.append(s)
         read_right = s['reaction_perception_accuracy']  # None: no reaction was shown
-        print(f'[experiment] {a.set} seed {seed}: learnt from {learnt or "never"}, greens {s["green_rate"]:.2f}, '
+        print(f'[experiment] {a.gesture_set} seed {seed}: learnt from {learnt or "never"}, greens {s["green_rate"]:.2f}, '
               f'recognition {s["recognition_accuracy"]:.2f}, reactions read right '
               f'{"n/a" if read_right is None else format(read_right, ".2f")}, RTF {s["real_time_factor"]:.2f}, '
               f'latency {s["reaction_latency_ms_median"]:.0f} ms, {s["wall_s"]:.0f} s wall'
@@ -73,26 +76,26 @@ def main():
     rtf, latency = median_of('real_time_factor'), median_of('reaction_latency_ms_median')
     recognition = median_of('recognition_accuracy')
     reading = median_of('reaction_perception_accuracy')
-    print(f'[experiment] {a.set}: learnt within {a.within} in {ok}/{len(runs)} seeds; median RTF {rtf:.2f}; '
+    print(f'[experiment] {a.gesture_set}: learnt within {a.within} in {ok}/{len(runs)} seeds; median RTF {rtf:.2f}; '
           f'median reaction latency {latency:.0f} ms; median in-loop recognition {recognition:.2f}; '
           f'median reactions read right by the demonstrator {reading:.2f}')
     targets = {'two': '>= 9 of 10 seeds within 10 interactions', 'five': '>= 8 of 10 seeds within 40 interactions'}
     # the whole-loop speed and latency are headline figures of the two-gesture experiment; other sets get their own
-    prefix = 'experiment.' if a.set == 'two' else f'experiment.{a.set}.'
+    prefix = 'experiment.' if a.gesture_set == 'two' else f'experiment.{a.gesture_set}.'
     merge({
-        f'experiment.{a.set}.seeds_learnt_within_{a.within}': metric(
-            ok, f'seeds of {len(runs)}', f'target {targets.get(a.set, "none set")}; thesis never closed the loop',
+        f'experiment.{a.gesture_set}.seeds_learnt_within_{a.within}': metric(
+            ok, f'seeds of {len(runs)}', f'target {targets.get(a.gesture_set, "none set")}; thesis never closed the loop',
             first_stable_full_mapping=[s['first_stable_full_mapping'] for s in runs], interactions=a.interactions),
         f'{prefix}real_time_factor': metric(
             rtf, 'simulated s per wall s (median over runs)', 'target >= 2 (whole loop, two cameras at 30 Hz, 2 cores)',
-            per_run=[round(s['real_time_factor'], 3) for s in runs], gesture_set=a.set),
+            per_run=[round(s['real_time_factor'], 3) for s in runs], gesture_set=a.gesture_set),
         f'{prefix}reaction_latency_ms': metric(
             latency, 'ms simulated (median of per-run medians)', 'target <= 100 ms: end of gesture to start of reaction',
-            per_run=[round(s['reaction_latency_ms_median'], 1) for s in runs], gesture_set=a.set),
-        f'experiment.{a.set}.in_loop_recognition_accuracy': metric(
+            per_run=[round(s['reaction_latency_ms_median'], 1) for s in runs], gesture_set=a.gesture_set),
+        f'experiment.{a.gesture_set}.in_loop_recognition_accuracy': metric(
             recognition, 'fraction of gestures recognised right (median over runs)', 'offline kfold accuracy of the model',
             per_run=[s['recognition_accuracy'] for s in runs]),
-        f'experiment.{a.set}.reaction_perception_accuracy': metric(
+        f'experiment.{a.gesture_set}.reaction_perception_accuracy': metric(
             reading, "fraction of reactions the demonstrator read right (median over runs)",
             'its misreadings are wrong lights, the learner\'s only teacher',
             per_run=[s['reaction_perception_accuracy'] for s in runs]),

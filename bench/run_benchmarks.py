@@ -16,7 +16,7 @@ BENCHMARKS = [
     ('learning.py', []),
     ('experiment.py', ['--seeds', '10']),
     # the 5-gesture loop: too long for CI (about 25 minutes)
-    ('experiment.py', ['--set', 'five', '--seeds', '10', '--interactions', '40', '--within', '40']),
+    ('experiment.py', ['--gesture-set', 'five', '--seeds', '10', '--interactions', '40', '--within', '40']),
 ]
 
 

@@ -1,15 +1,17 @@
 <!-- Records a gesture dataset from the simulator: one robot performs every gesture of a set, the other robot's
      camera and the ground-truth events are recorded into a bag (input of extract_dataset).
-     roslaunch gesture_learning record_gestures.launch set:=two trials:=20 seed:=1 randomise:=true bag:=/tmp/two.bag
+     roslaunch gesture_learning record_gestures.launch gesture_set:=two trials:=20 seed:=1 randomise:=true bag:=/tmp/two.bag
      perform:=reactions records the learner performing the set's reactions, seen by the demonstrator (the
      demonstrator's reaction recogniser is trained on those). -->
 <launch>
+  <!-- set:= is the old name of gesture_set:=, kept only for scripts/setup/make_datasets.sh until it says gesture_set:= -->
   <arg name="set" default="two"/>
+  <arg name="gesture_set" default="$(arg set)"/>   <!-- config/gesture_sets/<name>.yaml -->
   <arg name="trials" default="20"/>
   <arg name="seed" default="1"/>
   <arg name="randomise" default="true"/>
   <arg name="perform" default="gestures"/>   <!-- gestures: the demonstrator performs; reactions: the learner -->
-  <arg name="bag" default="$(find gesture_learning)/results/record_$(arg set)_$(arg perform)_seed$(arg seed).bag"/>
+  <arg name="bag" default="$(find gesture_learning)/results/record_$(arg gesture_set)_$(arg perform)_seed$(arg seed).bag"/>
   <!-- the recorder is another process: every image is serialised to it, so do not outrun it (2 is safe here) -->
   <arg name="real_time_factor" default="2"/>
   <arg name="pause" default="1.5"/>          <!-- s (simulated) of stillness between executions -->
@@ -33,7 +35,7 @@
     <arg name="primitives_file" value="$(arg primitives_file)"/>
   </include>
   <node pkg="gesture_learning" type="perform_gestures" name="performer" ns="$(arg performer)" output="screen" required="true">
-    <param name="gesture_set_file" value="$(find gesture_learning)/config/gesture_sets/$(arg set).yaml"/>
+    <param name="gesture_set_file" value="$(find gesture_learning)/config/gesture_sets/$(arg gesture_set).yaml"/>
     <param name="perform" value="$(arg perform)"/>
     <param name="trials" value="$(arg trials)"/>
     <param name="seed" value="$(arg seed)"/>

@@ -4,22 +4,20 @@ retrained or hand-edited model that no longer fits its experiment fails here rat
 import os
 
 import pytest
-import yaml
 
-from gesture_learning import classifier, pose_summary
+from gesture_learning import classifier, gesture_sets, pose_summary
 from gesture_learning.evolution import bank
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MODELS = os.path.join(ROOT, 'models')
-# Learner models for the 2-, 4- and 10-gesture sets, demonstrator models for the reactions of the experiments.
-SHIPPED = ['two', 'four', 'ten', 'five', 'two_reactions', 'five_reactions']
+# Learner models for every gesture set, demonstrator models for the reactions of the sets with states.
+SHIPPED = gesture_sets.model_names()
 
 
 def expected_classes(folder: str):
-    set_name, _, what = folder.partition('_')
-    with open(os.path.join(ROOT, 'config', 'gesture_sets', f'{set_name}.yaml')) as f:
-        gesture_set = yaml.safe_load(f)
-    return set(gesture_set['reactions' if what == 'reactions' else 'gestures'])
+    reactions = folder.endswith(gesture_sets.REACTIONS_SUFFIX)
+    gesture_set = gesture_sets.read(folder[:-len(gesture_sets.REACTIONS_SUFFIX)] if reactions else folder)
+    return set(gesture_set['reactions' if reactions else 'gestures'])
 
 
 @pytest.mark.parametrize('folder', SHIPPED)
