@@ -47,10 +47,17 @@ class Range:
         if self.lo is None and self.hi is None:
             return 'any'
         if self.hi is None:
-            return f"{'>' if self.lo_open else '>='} {self.lo:g}"
+            return f"{'>' if self.lo_open else '>='} {_number(self.lo)}"
         if self.lo is None:
-            return f"{'<' if self.hi_open else '<='} {self.hi:g}"
-        return f"{'(' if self.lo_open else '['}{self.lo:g}, {self.hi:g}{')' if self.hi_open else ']'}"
+            return f"{'<' if self.hi_open else '<='} {_number(self.hi)}"
+        return (f"{'(' if self.lo_open else '['}{_number(self.lo)}, {_number(self.hi)}"
+                f"{')' if self.hi_open else ']'}")
+
+
+def _number(v) -> str:
+    """Short (1e6 as 1e+06) unless that rounds: 2^32 as 4294967296, not 4.29497e+09, which is another bound."""
+    short = f'{v:g}'
+    return short if float(short) == v or not float(v).is_integer() else str(int(v))
 
 
 ANY = Range()
