@@ -110,7 +110,8 @@ def test_docs_table_is_the_declared_group(group):
         with open(path, 'w') as f:
             f.write(text[:a] + g.table() + text[b:])
         return
-    assert text[a:b] == g.table(), f'{doc}: the {group} settings table differs from the group (GL_WRITE_SETTINGS_DOCS=1)'
+    assert text[a:b] == g.table(), \
+        f'{doc}: the {group} settings table differs from the group (GL_WRITE_SETTINGS_DOCS=1 rewrites it)'
 
 
 def test_every_python_config_file_goes_through_a_reader():

@@ -106,7 +106,6 @@ EVOLUTION = Group('evolution', [
 # (section, key, int or float) of every number, for the tests that walk them
 NUMBERS = tuple((st.key.split('.')[0], st.key.split('.')[1], int if st.type == 'int' else float)
                 for st in EVOLUTION.settings if st.type in ('int', 'float'))
-DEFAULTS = EVOLUTION.defaults()
 
 
 SettingsError = settings.SettingsError

@@ -34,11 +34,11 @@ EXPERIMENT = Group('experiment', [
     Setting('experiment.startup_retry_s', 'float', 5.0, 's (wall)', open_closed(0, DAY), 'at start-up, subscribe again '
             'to a topic that sent nothing for this long (a connection can close as it opens; rospy does not '
             'reopen it)'),
-    Setting('experiment.startup_timeout_s', 'float', 120.0, 's (wall)', open_closed(0, DAY), "the demonstrator gives up "
-            "(FATAL, exit 1) if the learner's table or a perception's feature graphs have not come by then"),
-    Setting('experiment.simulator_timeout_s', 'float', 20.0, 's (wall)', open_closed(0, DAY), 'the simulator must come up '
-            '(simulated clock, execute_primitive action server) this long after start-up, else the monitor ends '
-            'the run with that problem and the demonstrator gives up'),
+    Setting('experiment.startup_timeout_s', 'float', 120.0, 's (wall)', open_closed(0, DAY), 'the demonstrator gives '
+            "up (FATAL, exit 1) if the learner's table or a perception's feature graphs have not come by then"),
+    Setting('experiment.simulator_timeout_s', 'float', 20.0, 's (wall)', open_closed(0, DAY), 'the simulator must '
+            'come up (simulated clock, execute_primitive action server) this long after start-up, else the monitor '
+            'ends the run with that problem and the demonstrator gives up'),
     Setting('silence_s', 'float', 2.0, 's (simulated)', open_closed(0, DAY), 'monitor: without feature graphs from a '
             'robot this long, its perception is silent'),
     Setting('interaction_timeout_s', 'float', 120.0, 's (simulated)', open_closed(0, DAY), 'monitor: without an '
