@@ -4,9 +4,7 @@
      perform:=reactions records the learner performing the set's reactions, seen by the demonstrator (the
      demonstrator's reaction recogniser is trained on those). -->
 <launch>
-  <!-- set:= is the old name of gesture_set:=, kept only for scripts/setup/make_datasets.sh until it says gesture_set:= -->
-  <arg name="set" default="two"/>
-  <arg name="gesture_set" default="$(arg set)"/>   <!-- config/gesture_sets/<name>.yaml -->
+  <arg name="gesture_set" default="two"/>   <!-- config/gesture_sets/<name>.yaml -->
   <arg name="trials" default="20"/>
   <arg name="seed" default="1"/>
   <arg name="randomise" default="true"/>

@@ -1,6 +1,8 @@
 #!/bin/bash
 # Records and extracts every simulated gesture dataset (used by `make train`); docs/RECOGNITION.md has the timings.
-#   scripts/setup/make_datasets.sh [set:perform ...]     default: two four ten two:reactions five:reactions
+#   scripts/setup/make_datasets.sh [NAME ...]     default: two four ten two_reactions five_reactions
+# NAME is a gesture set (its gestures performed by the demonstrator, seen by the learner) or <set>_reactions (the
+# set's reactions performed by the learner, seen by the demonstrator): the names of the models trained on them.
 # Environment: SEED (1), TRIALS (20), OUT (results/datasets), BAGS (results/bags), KEEP_BAGS (0), RTF (2),
 #              SEGMENTATION (motion), FORCE (0: a dataset folder that already has labels.csv is kept),
 #              SEEDS ("": one recording at SEED; "101 102 103": one recording of TRIALS per seed, i.e. per lighting
@@ -17,7 +19,7 @@ cd "$GL_ROOT"
 SEED=${SEED:-1}; TRIALS=${TRIALS:-20}; OUT=${OUT:-results/datasets}; BAGS=${BAGS:-results/bags}
 KEEP_BAGS=${KEEP_BAGS:-0}; RTF=${RTF:-2}; SEGMENTATION=${SEGMENTATION:-motion}; FORCE=${FORCE:-0}
 FIRST_START=${FIRST_START:-8}; FROM=${FROM:-5}
-SPECS=("$@"); [ ${#SPECS[@]} -eq 0 ] && SPECS=(two four ten two:reactions five:reactions)
+SPECS=("$@"); [ ${#SPECS[@]} -eq 0 ] && SPECS=(two four ten two_reactions five_reactions)
 read -r -a seeds <<< "${SEEDS:-$SEED}"
 suffix="seed${seeds[0]}"; [ ${#seeds[@]} -gt 1 ] && suffix="seeds${seeds[0]}-${seeds[-1]}"
 [ "${PRINT_DIRS:-0}" = 1 ] || mkdir -p "$OUT" "$BAGS"
@@ -28,11 +30,10 @@ port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1
 export ROS_MASTER_URI="http://127.0.0.1:$port"
 t_all=$(date +%s)
 for spec in "${SPECS[@]}"; do
-  set_name=${spec%%:*}; perform=gestures; [[ "$spec" == *:* ]] && perform=${spec#*:}
+  set_name=${spec%_reactions}; perform=gestures; [ "$set_name" != "$spec" ] && perform=reactions
   case "$perform" in
     gestures) performer=demonstrator; observer=learner; name="${set_name}_${suffix}";;
     reactions) performer=learner; observer=demonstrator; name="${set_name}_reactions_${suffix}";;
-    *) echo "[datasets] $spec: perform must be gestures or reactions" >&2; exit 2;;
   esac
   [ -f "config/gesture_sets/$set_name.yaml" ] || { echo "[datasets] no gesture set config/gesture_sets/$set_name.yaml" >&2; exit 2; }
   dir="$OUT/$name"
@@ -45,7 +46,7 @@ for spec in "${SPECS[@]}"; do
   for seed in "${seeds[@]}"; do
     bag="$BAGS/${name}_s${seed}.bag"
     echo "[datasets] $name: recording $set_name $perform, $TRIALS trials, seed $seed (RTF $RTF) -> $bag"
-    roslaunch -p "$port" gesture_learning record_gestures.launch set:="$set_name" perform:="$perform" \
+    roslaunch -p "$port" gesture_learning record_gestures.launch gesture_set:="$set_name" perform:="$perform" \
       trials:="$TRIALS" seed:="$seed" randomise:=true real_time_factor:="$RTF" first_start:="$FIRST_START" \
       bag:="$(realpath -m "$bag")" 2>&1 | grep --line-buffered -E "performer: \[|performer: done|WARN|ERROR|FATAL" || true
     [ -f "$bag" ] || { echo "[datasets] $name: recording wrote no bag ($bag)" >&2; exit 1; }

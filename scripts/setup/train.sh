@@ -27,12 +27,11 @@ rosrun gesture_learning train_nao_detector --out "$GL_ROOT/models/nao_detector.y
 multi_seed_sets=${TRAIN_MULTI_SEED_SETS:-"two two_reactions"}
 multi_seeds=${TRAIN_MULTI_SEEDS:-"101 102 103 104 105 106 107 108 109 110 111 112"}
 multi_seed_trials=${TRAIN_MULTI_SEED_TRIALS:-5}
-spec_of() { echo "$1" | sed 's/_reactions$/:reactions/'; }  # two_reactions -> two:reactions
 is_multi_seed() { [[ " $multi_seed_sets " == *" $1 "* ]]; }
 datasets() {  # make_datasets.sh for one set with its seeds and trials; VAR=value arguments after the set
   local seeds="$seed" trials=${TRIALS:-20}
   is_multi_seed "$1" && { seeds="$multi_seeds"; trials="$multi_seed_trials"; }
-  env "${@:2}" SEEDS="$seeds" TRIALS="$trials" bash "$GL_ROOT/scripts/setup/make_datasets.sh" "$(spec_of "$1")"
+  env "${@:2}" SEEDS="$seeds" TRIALS="$trials" bash "$GL_ROOT/scripts/setup/make_datasets.sh" "$1"
 }
 step "2/4 datasets: $sets"
 for set in $sets; do datasets "$set" FORCE="${TRAIN_FORCE:-1}"; done
