@@ -108,8 +108,9 @@ def theil_sen(x, y):
     """Theil-Sen slope (median of the pairwise slopes) and the least-squares slope of y over x.
     Theil-Sen is the headline: a process's RSS moves in steps (malloc arenas, a vector doubling its capacity, a
     burst of messages in a queue) that a least-squares line follows as if they were growth when they fall near
-    one end; the median of pairwise slopes is not pulled by a minority of such points. Least squares is kept beside
-    it, since a slope of steady small steps shows in both."""
+    one end; the median of pairwise slopes is not pulled by a minority of such points. The other side of that: a
+    few steps early in the fitted span and flat after them read as ~0 to Theil-Sen (most pairs lie on the flat
+    part), so least squares is kept beside it and the target is checked on the larger of the two."""
     from scipy.stats import theilslopes  # python3-scipy is a dependency of the package (package.xml)
     x, y = np.asarray(x, float), np.asarray(y, float)
     if len(x) < 2 or np.ptp(x) == 0:
@@ -142,6 +143,7 @@ def fit(samples, warmup):
             'fd_growth_per_100_least_squares': round(100 * fd_ls, 3) if np.isfinite(fd_ls) else None,
             'rss_mb_first': round(rows[0]['rss_mb'], 1),
             'rss_mb_after_warmup': round(kept[0]['rss_mb'], 2) if kept else None,
+            'rss_mb_change_after_warmup': round(kept[-1]['rss_mb'] - kept[0]['rss_mb'], 2) if kept else None,
             'rss_mb_last': round(rows[-1]['rss_mb'], 1), 'rss_mb_max': round(max(r['rss_mb'] for r in rows), 1),
             'fds_first': rows[0]['fds'], 'fds_after_warmup': kept[0]['fds'] if kept else None,
             'fds_last': rows[-1]['fds'], 'fds_max': max(r['fds'] for r in rows),
@@ -370,13 +372,19 @@ def main():
         print(f'[soak] {n:<28} {d["rss_mb_first"]:>7.1f}/{d["rss_mb_last"]:>6.1f}/{d["rss_mb_max"]:>6.1f} '
               f'{slope:>16} {d["fds_first"]:>7}/{d["fds_last"]:<7} {fd:>8}{restarts}')
     worst_rss = max(fitted, key=lambda n: fitted[n]['rss_growth_mb_per_100'])
+    worst_ls = max(fitted, key=lambda n: fitted[n]['rss_growth_mb_per_100_least_squares'])
     worst_fd = max(fitted, key=lambda n: fitted[n]['fd_growth_per_100'])
     rss_value, fd_value = fitted[worst_rss]['rss_growth_mb_per_100'], fitted[worst_fd]['fd_growth_per_100']
-    over = [n for n, d in fitted.items() if d['rss_growth_mb_per_100'] > TARGET_MB_PER_100]
+    ls_value = fitted[worst_ls]['rss_growth_mb_per_100_least_squares']
+    fd_process = worst_fd if fd_value > 0 else None  # no process gained fds: naming one would mislead
+    over = [n for n, d in fitted.items()
+            if max(d['rss_growth_mb_per_100'], d['rss_growth_mb_per_100_least_squares']) > TARGET_MB_PER_100]
     kept = learnt_from is not None
     print(f'[soak] worst RSS growth: {worst_rss} {rss_value:+.2f} MB per 100 interactions '
-          f'(target <= {TARGET_MB_PER_100}: {"met" if not over else "NOT met by " + ", ".join(over)})')
-    print(f'[soak] worst fd growth: {worst_fd} {fd_value:+.2f} per 100 interactions')
+          f'(least squares: {worst_ls} {ls_value:+.2f}; target <= {TARGET_MB_PER_100} by both fits: '
+          f'{"met" if not over else "NOT met by " + ", ".join(over)})')
+    print(f'[soak] worst fd growth: ' + (f'{worst_fd} {fd_value:+.2f} per 100 interactions' if fd_process else
+                                          f'none (no process gained fds; largest slope {fd_value:+.2f})'))
     print(f'[soak] {interactions} interactions; mapping learnt from {learnt_from or "never"}'
           f'{" and kept to the end" if kept else ", not kept to the end"}; problems: '
           f'{"; ".join(problems) if problems else "none"}')
@@ -401,12 +409,13 @@ def main():
     merge({
         'soak.rss_growth_mb_per_100': metric(
             rss_value, 'MB per 100 interactions (Theil-Sen, worst process)',
-            f'target <= {TARGET_MB_PER_100} for every process', process=worst_rss, run=where,
+            f'target <= {TARGET_MB_PER_100} for every process (by Theil-Sen and by least squares)', process=worst_rss,
+            least_squares_worst={'process': worst_ls, 'value': ls_value}, target_met=not over, run=where,
             per_process={n: d['rss_growth_mb_per_100'] for n, d in details.items()},
             details=os.path.relpath(DETAILS, HERE)),
         'soak.fd_growth_per_100': metric(
             fd_value, 'open fds per 100 interactions (Theil-Sen, worst process)', 'target 0 (no fd leak)',
-            process=worst_fd, run=where, per_process={n: d['fd_growth_per_100'] for n, d in details.items()}),
+            process=fd_process, run=where, per_process={n: d['fd_growth_per_100'] for n, d in details.items()}),
         'soak.interactions': metric(interactions, 'interactions in the report', f'planned {a.interactions}',
                                     wall_s=round(wall_s), run=where),
         'soak.problems': metric(problems, "the experiment monitor's health problems of the run", 'target: none',
