@@ -27,6 +27,7 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 from ros_launch import free_port  # noqa: E402
 from results_file import RESULTS, merge, metric  # noqa: E402
+from gesture_learning import gesture_sets  # noqa: E402
 
 DETAILS = os.path.join(HERE, 'soak_processes.json')
 TARGET_MB_PER_100 = 2.0
@@ -237,7 +238,7 @@ def soak(a, folder, name):
     if os.path.exists(state):
         os.remove(state)  # the learner resumes from its state file: a soak starts from an empty table
     log_path = os.path.join(folder, f'{name}.log')
-    cmd = ['roslaunch', '-p', str(port), 'gesture_learning', 'experiment.launch', f'gesture_set:={a.set}',
+    cmd = ['roslaunch', '-p', str(port), 'gesture_learning', 'experiment.launch', f'gesture_set:={a.gesture_set}',
            f'seed:={a.seed}', f'interactions:={a.interactions}', 'real_time_factor:=0', f'results_dir:={folder}',
            f'run:={name}', f'state_file:={state}']
     samples, seen, last_sampled, partial = [], 0, 0, ''
@@ -294,7 +295,8 @@ def soak(a, folder, name):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('--set', default='two', help='gesture set (config/gesture_sets/<set>.yaml, models/<set>/)')
+    ap.add_argument('--gesture-set', default='two', choices=gesture_sets.names(),
+                    help='gesture set (config/gesture_sets/<name>.yaml, models/<name>/)')
     ap.add_argument('--seed', type=int, default=1, help='simulator seed (it seeds every random choice of the run)')
     ap.add_argument('--interactions', type=int, default=500, help='interactions of the run (default 500)')
     ap.add_argument('--warmup', type=int, default=50, help='first interactions left out of the fit (default 50)')
@@ -313,19 +315,20 @@ def main():
     if a.interactions < a.warmup + 10 * a.every:
         ap.error(f'--interactions {a.interactions} leaves fewer than 10 samples after the warm-up of {a.warmup} '
                  f'(sampling every {a.every}): give at least {a.warmup + 10 * a.every}')
-    for path in (os.path.join(ROOT, 'config', 'gesture_sets', f'{a.set}.yaml'), os.path.join(ROOT, 'models', a.set),
-                 os.path.join(ROOT, 'models', f'{a.set}_reactions')):
+    for path in (os.path.join(ROOT, 'config', 'gesture_sets', f'{a.gesture_set}.yaml'),
+                 os.path.join(ROOT, 'models', a.gesture_set),
+                 os.path.join(ROOT, 'models', f'{a.gesture_set}_reactions')):
         if not os.path.exists(path):
-            ap.error(f'gesture set {a.set!r}: {path} does not exist')
+            ap.error(f'gesture set {a.gesture_set!r}: {path} does not exist')
     if a.out is not None and not os.path.isdir(a.out):
         ap.error(f'--out {a.out}: no such folder (create it first)')
     if shutil.which('roslaunch') is None:
         ap.error('roslaunch is not on PATH: run `source scripts/setup/env.sh` first (after `make build`)')
     # absolute: roslaunch runs the monitor in ROS_HOME, where a relative folder would end up
     folder = os.path.abspath(a.out) if a.out else tempfile.mkdtemp(prefix='gl_bench_soak_')
-    name = f'soak-{a.set}-seed{a.seed}'
+    name = f'soak-{a.gesture_set}-seed{a.seed}'
     started = {'at': time.strftime('%Y-%m-%dT%H:%M:%S'), 'load': load_average(), 'top': busiest_processes()}
-    print(f'[soak] {a.set}, seed {a.seed}, {a.interactions} interactions, warm-up {a.warmup}, in {folder}; '
+    print(f'[soak] {a.gesture_set}, seed {a.seed}, {a.interactions} interactions, warm-up {a.warmup}, in {folder}; '
           f'load average at start {started["load"]} on {os.cpu_count()} cores', flush=True)
     for line in started['top']:
         print(f'[soak]   {line}', flush=True)
@@ -391,7 +394,7 @@ def main():
 
     picture = os.path.join(folder, f'{name}_rss.png')
     draw(samples, details, a.warmup, picture)
-    run = {'gesture_set': a.set, 'seed': a.seed, 'interactions_planned': a.interactions, 'warmup': a.warmup,
+    run = {'gesture_set': a.gesture_set, 'seed': a.seed, 'interactions_planned': a.interactions, 'warmup': a.warmup,
            'every': a.every, 'wall_s': round(wall_s), 'ended': ended, 'folder': folder, 'picture': picture,
            'started': started, 'finished': finished,
            'fit': 'Theil-Sen slope of VmRSS (MB) and open fds over the interaction index, samples after the warm-up, '
@@ -404,7 +407,7 @@ def main():
     with open(DETAILS, 'w') as f:
         json.dump({'run': run, 'processes': details}, f, indent=2)
         f.write('\n')
-    where = f'{a.set} gestures, seed {a.seed}, {interactions} interactions, warm-up {a.warmup}, ' \
+    where = f'{a.gesture_set} gestures, seed {a.seed}, {interactions} interactions, warm-up {a.warmup}, ' \
             f'{wall_s / 60:.0f} min wall, load average {started["load"]} at start and {finished["load"]} at the end'
     merge({
         'soak.rss_growth_mb_per_100': metric(
