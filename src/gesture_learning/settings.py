@@ -16,7 +16,6 @@ import dataclasses
 import math
 from typing import Any, Dict, Iterable, Optional, Sequence, Tuple
 
-import yaml
 
 from gesture_learning import yaml_text
 
@@ -240,15 +239,4 @@ def load_yaml(path: str, rosparam: bool = False):
     rosparam=True for the files launch files load with <rosparam>: rospy types their values with PyYAML's YAML 1.1
     rules (`1e-6` is text there, as in the C++ settings reader), so this reader types them the same way
     (yaml_text.RosparamLoader) and a value the node would refuse as text is refused here too."""
-    try:
-        with open(path, 'rb') as f:
-            text = f.read().decode('utf-8')
-        return yaml_text.load_as_rosparam(text) if rosparam else yaml_text.load(text)
-    except OSError as e:
-        raise SettingsError(f'{path}: cannot read ({e.strerror})') from None
-    except UnicodeDecodeError as e:
-        raise SettingsError(f'{path}: not UTF-8 text (byte {e.start})') from None
-    except yaml.YAMLError as e:
-        raise SettingsError(f'{path}: not valid YAML ({e})') from None
-    except RecursionError:   # PyYAML composes nested nodes by recursion
-        raise SettingsError(f'{path}: nested too deeply to be a settings file') from None
+    return yaml_text.load_file(path, SettingsError, 'a settings file', rosparam)

@@ -109,3 +109,21 @@ RosparamLoader.add_constructor('tag:yaml.org,2002:int', yaml.SafeLoader.construc
 def load_as_rosparam(text):
     """The document in `text` typed as rosparam types it (see RosparamLoader)."""
     return yaml.load(text, Loader=RosparamLoader)  # noqa: S506 - a SafeLoader subclass
+
+
+def load_file(path, error, what, rosparam=False):
+    """The document of the file at `path` (load, or load_as_rosparam); every problem reading it (unreadable, not
+    UTF-8, not YAML, nested too deeply) raised as `error` (an exception type) naming the file; `what` says what
+    the file should have been ('a model file')."""
+    try:
+        with open(path, 'rb') as f:
+            text = f.read().decode('utf-8')
+        return load_as_rosparam(text) if rosparam else load(text)
+    except OSError as e:
+        raise error(f'{path}: cannot read ({e.strerror})') from None
+    except UnicodeDecodeError as e:
+        raise error(f'{path}: not UTF-8 text (byte {e.start})') from None
+    except yaml.YAMLError as e:
+        raise error(f'{path}: not valid YAML ({e})') from None
+    except RecursionError:   # PyYAML composes nested nodes by recursion
+        raise error(f'{path}: nested too deeply to be {what}') from None
