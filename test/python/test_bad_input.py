@@ -339,15 +339,21 @@ def test_kill_9_of_the_parent_ends_its_workers(tmp_path):
     import signal
     import time
     parent = subprocess.Popen([sys.executable, os.path.join(HERE, 'parallel_parent.py')], stdout=subprocess.PIPE,
-                              text=True, env=_tool_env())
+                              env=_tool_env())
     workers = []
     try:
         deadline = time.monotonic() + 120   # two spawned interpreters importing numpy, on a loaded machine
+        # Raw reads of the pipe: select() sees the file descriptor, and a buffered readline() could take both
+        # workers' lines at once and leave the second in Python's buffer, where select() never sees it.
+        pending = b''
         while len(workers) < 2 and time.monotonic() < deadline:
             if select.select([parent.stdout], [], [], 1.0)[0]:
-                line = parent.stdout.readline()
-                if line.startswith('worker '):
-                    workers.append(int(line.split()[1]))
+                chunk = os.read(parent.stdout.fileno(), 4096)
+                if not chunk:
+                    break   # the parent closed its output (it died)
+                pending += chunk
+                *lines, pending = pending.split(b'\n')
+                workers += [int(line.split()[1]) for line in lines if line.startswith(b'worker ')]
         assert len(workers) == 2, 'the workers did not start'
         assert all(_alive(w) for w in workers)
         parent.send_signal(signal.SIGKILL)
