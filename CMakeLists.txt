@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 set(GL_CATKIN_COMPONENTS
   roscpp rospy nodelet pluginlib std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
-  rosgraph_msgs actionlib actionlib_msgs cv_bridge image_transport tf2_ros urdf kdl_parser rosbag)
+  rosgraph_msgs actionlib actionlib_msgs cv_bridge image_transport tf2_ros urdf kdl_parser rosbag roslib)
 find_package(catkin REQUIRED COMPONENTS ${GL_CATKIN_COMPONENTS} message_generation)
 find_package(Bullet REQUIRED)   # CMake's FindBullet: absolute paths (Bullet's own config has relative ones)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect ml video)
@@ -29,7 +29,7 @@ generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs actionlib_msgs
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES gesture_learning_common gesture_learning_sim gesture_learning_vision gesture_learning_recognition
-    gesture_learning_nodelets
+    gesture_learning_ros gesture_learning_nodelets
   CATKIN_DEPENDS ${GL_CATKIN_COMPONENTS} message_runtime
   DEPENDS BULLET OpenCV EIGEN3 YAML_CPP)
 
@@ -44,6 +44,14 @@ include(cmake/common.cmake)
 include(cmake/sim.cmake)
 include(cmake/vision.cmake)
 include(cmake/recognition.cmake)
+
+# The ROS side shared by the nodelets and the offline tools (extract_dataset): message conversions, image views,
+# parameter reading and layering, package paths (include/gesture_learning/ros/). Defined after the parts because
+# it converts all of their core types.
+add_library(gesture_learning_ros src/ros/msg_conversion.cpp src/ros/settings_params.cpp src/ros/wiring_settings.cpp)
+add_dependencies(gesture_learning_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_link_libraries(gesture_learning_ros gesture_learning_common gesture_learning_sim gesture_learning_vision
+  gesture_learning_recognition ${catkin_LIBRARIES})
 
 add_library(gesture_learning_nodelets ${GL_NODELET_SOURCES})
 add_dependencies(gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
@@ -67,7 +75,7 @@ set(GL_PYTHON_SCRIPTS
 include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS gesture_learning_common gesture_learning_nodelets
+install(TARGETS gesture_learning_common gesture_learning_ros gesture_learning_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

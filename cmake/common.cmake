@@ -14,10 +14,8 @@ target_link_libraries(gesture_learning_common ${OpenCV_LIBRARIES} ${YAML_CPP_LIB
 
 list(APPEND GL_NODELET_SOURCES
   src/nodelets/test_pattern_nodelet.cpp
-  src/nodelets/image_copy_check_nodelet.cpp
-  src/nodelets/conversions.cpp
-  src/nodelets/settings_params.cpp)
-list(APPEND GL_NODELET_LIBRARIES gesture_learning_common)
+  src/nodelets/image_copy_check_nodelet.cpp)
+list(APPEND GL_NODELET_LIBRARIES gesture_learning_common gesture_learning_ros)
 
 add_executable(dataset_info src/tools/dataset_info.cpp)
 target_link_libraries(dataset_info gesture_learning_common)

@@ -19,11 +19,14 @@ gl_add_gtest(test_fuzz_readers test/cpp/test_fuzz_readers.cpp
 target_compile_definitions(test_fuzz_readers PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Every settings group through its readers: shipped config files, misspelt keys, wrong types, the docs' tables.
-gl_add_gtest(test_settings test/cpp/test_settings.cpp
+gl_add_gtest(test_settings test/cpp/test_settings.cpp gesture_learning_ros
   gesture_learning_common gesture_learning_recognition gesture_learning_sim gesture_learning_vision)
 target_compile_definitions(test_settings PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The nodelets' ROS parameter reader, and every launch file's nodelet parameters as roslaunch would set them.
-catkin_add_gtest(test_settings_params test/cpp/test_settings_params.cpp src/nodelets/settings_params.cpp)
-target_link_libraries(test_settings_params gesture_learning_recognition gesture_learning_sim gesture_learning_vision
-  ${catkin_LIBRARIES} ${GTEST_MAIN_LIBRARIES})
+gl_add_gtest(test_settings_params test/cpp/test_settings_params.cpp gesture_learning_ros)
 target_compile_definitions(test_settings_params PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The ROS-side library on its own (no master): every message conversion, the image views of every encoding, the
+# layering of a config file and <param>s, the package's paths (as cartographer_ros' msg_conversion_test).
+gl_add_gtest(test_ros_adapters test/cpp/test_ros_adapters.cpp gesture_learning_ros)
+target_compile_definitions(test_ros_adapters PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

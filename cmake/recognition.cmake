@@ -29,10 +29,9 @@ install(TARGETS gesture_learning_recognition dtw_baseline recognition_bench synt
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Recorded gestures (rosbags or a video) -> dataset folder, through the vision core the Perception nodelet runs.
-find_package(roslib REQUIRED)  # ros::package::getPath for the default config and model files
+# Its ROS side (image views, parameter layering, package paths) is gesture_learning_ros, the nodelets' own.
 add_executable(extract_dataset src/tools/extract_dataset.cpp)
 add_dependencies(extract_dataset ${${PROJECT_NAME}_EXPORTED_TARGETS})
-target_include_directories(extract_dataset PRIVATE ${roslib_INCLUDE_DIRS})
-target_link_libraries(extract_dataset gesture_learning_recognition gesture_learning_vision ${catkin_LIBRARIES}
-  ${roslib_LIBRARIES} ${OpenCV_LIBRARIES} opencv_videoio)
+target_link_libraries(extract_dataset gesture_learning_ros gesture_learning_recognition gesture_learning_vision
+  ${catkin_LIBRARIES} ${OpenCV_LIBRARIES} opencv_videoio)
 install(TARGETS extract_dataset RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -1,17 +1,17 @@
 // ImageCopyCheck: receives images as a consumer nodelet should (ConstPtr callback, cv_bridge::toCvShare) and
-// publishes CopyStats after every frame. Parameter `copy_images` (default false) switches to cv_bridge::toCvCopy;
-// it exists so a rostest can show that the check really catches a consumer that copies.
-#include "gesture_learning/CopyStats.h"
+// publishes CopyStats after every frame. Parameter `copy_images` (imageCopyCheckSettings) switches to
+// cv_bridge::toCvCopy; it exists so a rostest can show that the check really catches a consumer that copies.
 #include "gesture_learning/common/copy_auditor.h"
+#include "gesture_learning/ros/msg_conversion.h"
+#include "gesture_learning/ros/settings_params.h"
+#include "gesture_learning/ros/wiring_settings.h"
 using gesture_learning::common::CopyAuditor;
-using gesture_learning::common::CopyCounts;
 
 #include <cv_bridge/cv_bridge.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 
-#include <boost/make_shared.hpp>
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -20,7 +20,15 @@ namespace gesture_learning {
 class ImageCopyCheckNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
-    getPrivateNodeHandle().param("copy_images", copy_images_, false);
+    ImageCopyCheckOptions options;
+    try {
+      common::SettingGroup settings = imageCopyCheckSettings(options);
+      readSettingsParams(getPrivateNodeHandle(), settings);
+    } catch (const std::exception& e) {
+      NODELET_ERROR("ImageCopyCheck: bad settings, the check is off: %s", e.what());
+      return;
+    }
+    copy_images_ = options.copy_images;
     stats_publisher_ = getNodeHandle().advertise<gesture_learning::CopyStats>("copy_stats", 10);
     // the auditor exists before the first frame can arrive
     auditor_ = std::make_unique<CopyAuditor>(getNodeHandle().resolveName("image"));
@@ -37,16 +45,7 @@ class ImageCopyCheckNodelet : public nodelet::Nodelet {
       return;
     }
     auditor_->audit(image->header.seq, image.get(), view->image.data);
-
-    auto stats = boost::make_shared<gesture_learning::CopyStats>();
-    stats->header.stamp = image->header.stamp;
-    stats->topic = auditor_->topic();
-    const CopyCounts& c = auditor_->counts();
-    stats->received = c.received;
-    stats->zero_copy = c.zero_copy;
-    stats->copies = c.copies;
-    stats->unknown = c.unknown;
-    stats_publisher_.publish(stats);
+    stats_publisher_.publish(toMsg(auditor_->counts(), auditor_->topic(), image->header.stamp));
   }
 
   bool copy_images_ = false;

@@ -6,11 +6,11 @@
 // Parameters: every key of config/perception.yaml as a private parameter (vision::perceptionSettings); an unknown
 // key, a value of another type or out of range is logged and perception does not start. Bad frames are logged
 // (throttled) and skipped; the nodelet never dies.
-#include "conversions.h"
-#include "settings_params.h"
 #include "gesture_learning/CopyStats.h"
 #include "gesture_learning/PrimitiveEvent.h"
 #include "gesture_learning/common/copy_auditor.h"
+#include "gesture_learning/ros/msg_conversion.h"
+#include "gesture_learning/ros/settings_params.h"
 #include "gesture_learning/vision/perception.h"
 
 #include <cv_bridge/cv_bridge.h>
@@ -98,30 +98,23 @@ class PerceptionNodelet : public nodelet::Nodelet {
 
   void onImage(const sensor_msgs::ImageConstPtr& image) {
     const FrameDone done{lockstep_topic_, image->header.seq};
-    cv_bridge::CvImageConstPtr view;
-    bool rgb = false;
+    ImageView view;
     try {
-      const std::string& e = image->encoding;
-      if (e == enc::RGB8 || e == enc::BGR8 || e == enc::MONO8 || e == enc::RGBA8 || e == enc::BGRA8) {
-        view = cv_bridge::toCvShare(image);  // the publisher's own buffer
-        rgb = e == enc::RGB8 || e == enc::RGBA8;
-      } else {
-        view = cv_bridge::toCvShare(image, enc::BGR8);  // other encodings: converted (and counted as a copy)
-      }
+      view = viewImage(image);
     } catch (const cv_bridge::Exception& ex) {
       NODELET_ERROR_THROTTLE(5.0, "Perception: cannot use image on %s (encoding '%s', %ux%u): %s",
                              image_sub_.getTopic().c_str(), image->encoding.c_str(), image->width, image->height,
                              ex.what());
       return;
     }
-    auditor_->audit(image->header.seq, image.get(), view->image.data);
-    publishStats(image->header);
+    auditor_->audit(image->header.seq, image.get(), view.image->image.data);
+    stats_pub_.publish(toMsg(auditor_->counts(), auditor_->topic(), image->header.stamp));
 
     vision::PerceptionResult r;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       try {
-        r = perception_->process(view->image, rgb, image->header.stamp.toSec(), image->header.seq);
+        r = perception_->process(view.image->image, view.rgb, image->header.stamp.toSec(), image->header.seq);
       } catch (const std::exception& ex) {
         NODELET_ERROR_THROTTLE(5.0, "Perception: frame %u on %s failed: %s", image->header.seq,
                                image_sub_.getTopic().c_str(), ex.what());
@@ -141,18 +134,6 @@ class PerceptionNodelet : public nodelet::Nodelet {
       auto debug = cv_bridge::CvImage(image->header, enc::BGR8, vision::drawDebug(r)).toImageMsg();
       debug_pub_.publish(debug);
     }
-  }
-
-  void publishStats(const std_msgs::Header& header) {
-    auto stats = boost::make_shared<CopyStats>();
-    stats->header.stamp = header.stamp;
-    stats->topic = auditor_->topic();
-    const common::CopyCounts& c = auditor_->counts();
-    stats->received = c.received;
-    stats->zero_copy = c.zero_copy;
-    stats->copies = c.copies;
-    stats->unknown = c.unknown;
-    stats_pub_.publish(stats);
   }
 
   std::mutex mutex_;

@@ -7,15 +7,14 @@
 //             min_frames, dtw/*, nodelet/*).
 // With bad settings or without a usable model it keeps running and answers every segment with valid = false and
 // the reason.
-#include "conversions.h"
-#include "settings_params.h"
-
 #include "gesture_learning/FeatureGraph.h"
 #include "gesture_learning/GestureClassification.h"
 #include "gesture_learning/GestureSegment.h"
 #include "gesture_learning/recognition/config.h"
 #include "gesture_learning/recognition/model.h"
 #include "gesture_learning/recognition/segment_buffer.h"
+#include "gesture_learning/ros/msg_conversion.h"
+#include "gesture_learning/ros/settings_params.h"
 
 #include <cv_bridge/cv_bridge.h>
 #include <nodelet/nodelet.h>
@@ -141,38 +140,15 @@ class RecognitionNodelet : public nodelet::Nodelet {
   }
 
   void publishMarker(const GestureClassification& c) {
-    auto m = boost::make_shared<visualization_msgs::Marker>();
-    m->header.frame_id = options_.marker_frame;
-    m->header.stamp = ros::Time(0);  // latest transform: the marker follows the robot
-    m->ns = "gesture";
-    m->id = 0;
-    m->type = visualization_msgs::Marker::TEXT_VIEW_FACING;
-    m->action = visualization_msgs::Marker::ADD;
-    m->pose.position.z = options_.marker_height;
-    m->pose.orientation.w = 1.0;
-    m->scale.z = options_.text_size;
-    m->color.a = 1.0;
-    std::ostringstream s;
-    if (c.valid) {
-      s << c.label << " " << std::fixed << std::setprecision(0) << 100.0 * c.confidence << " %";
-      m->color.r = 0.2f, m->color.g = 1.0f, m->color.b = 0.2f;
-    } else {
-      s << "? (cannot classify)";
-      m->color.r = 1.0f, m->color.g = 0.3f, m->color.b = 0.3f;
-    }
-    m->text = s.str();
-    m->lifetime = ros::Duration(options_.marker_lifetime);
-    marker_pub_.publish(m);
+    marker_pub_.publish(toGestureMarker(
+        c, {options_.marker_frame, options_.marker_height, options_.text_size, options_.marker_lifetime}));
   }
 
   void publishImage(const cv::Mat& affinity, const GestureSegment& seg) {
-    cv::Mat mono;
-    affinity.convertTo(mono, CV_8U, 255.0);  // similarities are in [0, 1]
     std_msgs::Header h;
     h.stamp = seg.end;
     h.frame_id = seg.header.frame_id;
-    sensor_msgs::ImagePtr img = cv_bridge::CvImage(h, sensor_msgs::image_encodings::MONO8, mono).toImageMsg();
-    image_pub_.publish(img);
+    image_pub_.publish(toMonoImage(affinity, h));  // similarities are in [0, 1]
   }
 
   std::mutex mutex_;

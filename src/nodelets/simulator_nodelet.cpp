@@ -8,11 +8,11 @@
 // (ExecutePrimitive action: a goal that arrives while one runs is rejected, never queued or preempting) and
 // /<r>/set_leds (SetLeds). Bad requests get a clear result; the simulation keeps running. The primitives file is
 // re-read at each goal when it changed on disk.
-#include "conversions.h"
-#include "settings_params.h"
 #include "gesture_learning/ExecutePrimitiveAction.h"
 #include "gesture_learning/SetLeds.h"
 #include "gesture_learning/common/image_provenance.h"
+#include "gesture_learning/ros/msg_conversion.h"
+#include "gesture_learning/ros/settings_params.h"
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/sim/world.h"
 
@@ -46,18 +46,6 @@ namespace {
 using ActionServer = actionlib::ActionServer<ExecutePrimitiveAction>;
 using GoalHandle = ActionServer::GoalHandle;
 
-geometry_msgs::Transform toTransform(const Eigen::Isometry3d& t) {
-  geometry_msgs::Transform m;
-  m.translation.x = t.translation().x();
-  m.translation.y = t.translation().y();
-  m.translation.z = t.translation().z();
-  const Eigen::Quaterniond q(t.linear());
-  m.rotation.x = q.x();
-  m.rotation.y = q.y();
-  m.rotation.z = q.z();
-  m.rotation.w = q.w();
-  return m;
-}
 
 }  // namespace
 
@@ -100,10 +88,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
       options_ = settings.nodelet;
       const std::string& urdf = options_.urdf_file, &primitives = options_.primitives_file;
       model_ = std::make_unique<sim::RobotModel>(
-          sim::RobotModel::fromFile(urdf.empty() ? sim::packagePath("urdf/nao.urdf") : urdf));
+          sim::RobotModel::fromFile(urdf.empty() ? packagePath("urdf/nao.urdf") : urdf));
       primitives_ = std::make_unique<sim::PrimitiveFile>(
-          primitives.empty() ? sim::packagePath("config/primitives.yaml") : primitives);
+          primitives.empty() ? packagePath("config/primitives.yaml") : primitives);
       world_ = std::make_unique<sim::World>(c, *model_, primitives_->library());
+      for (const auto& joint : model_->joints()) joint_names_.push_back(joint.name);
     } catch (const std::exception& e) {
       NODELET_FATAL("Simulator: cannot start: %s", e.what());
       return;
@@ -371,14 +360,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
     for (int r = 0; r < 2; ++r) {
       RobotIo& io = robots_[static_cast<std::size_t>(r)];
       // joint states and tf (frames "<robot>/<link>", parents before children)
-      auto js = boost::make_shared<sensor_msgs::JointState>();
-      js->header.stamp = stamp;
       const auto& q = world_->jointPositions(r);
-      for (std::size_t j = 0; j < q.size(); ++j) {
-        js->name.push_back(model_->joints()[j].name);
-        js->position.push_back(q[j]);
-      }
-      io.joints.publish(js);
+      io.joints.publish(toJointState(joint_names_, q, stamp));
       for (std::size_t l = 0; l < links.size(); ++l) {
         if (links[l].parent < 0) continue;
         const double qi = links[l].joint >= 0 ? q[static_cast<std::size_t>(links[l].joint)] : 0.0;
@@ -394,18 +377,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
         io.leds.publish(toLedMsg(io.name, led, world_->ledsUntil(r), now));
         io.last_led = static_cast<int>(led);
       }
-      visualization_msgs::Marker m;
-      m.header.stamp = stamp;
-      m.header.frame_id = io.name + "/Head";
-      m.ns = "leds";
-      m.id = r;
-      m.type = visualization_msgs::Marker::SPHERE;
-      m.pose.position.z = 0.16;
-      m.pose.orientation.w = 1;
-      m.scale.x = m.scale.y = m.scale.z = 0.05;
-      const Eigen::Vector3f rgb = led == sim::LedColour::Off ? Eigen::Vector3f(0.3f, 0.3f, 0.3f) : sim::ledRgb(led);
-      m.color.r = rgb.x(), m.color.g = rgb.y(), m.color.b = rgb.z(), m.color.a = 1.0;
-      markers.markers.push_back(m);
+      markers.markers.push_back(toLedMarker(led, io.name + "/Head", r, stamp));
       if (io.goal) {
         ExecutePrimitiveFeedback fb;
         fb.progress = static_cast<float>(world_->status(r).progress);
@@ -421,6 +393,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<sim::PrimitiveFile> primitives_;
   std::unique_ptr<sim::World> world_;
   std::vector<RobotIo> robots_;
+  std::vector<std::string> joint_names_;  // the model's, in the order of World::jointPositions
   std::mutex mutex_;
   std::thread thread_;
   std::atomic<bool> running_{false};

@@ -2,6 +2,8 @@
 // package must (a fresh boost::shared_ptr per frame, never touched after publish), and registers each frame in
 // ImageProvenance so consumers in the same manager can prove they received it without a copy.
 #include "gesture_learning/common/image_provenance.h"
+#include "gesture_learning/ros/settings_params.h"
+#include "gesture_learning/ros/wiring_settings.h"
 
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -16,16 +18,17 @@ namespace gesture_learning {
 class TestPatternNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    pnh.param("width", width_, 320);
-    pnh.param("height", height_, 240);
-    double rate_hz = 30.0;
-    pnh.param("rate", rate_hz, 30.0);
-    if (width_ <= 0 || height_ <= 0 || rate_hz <= 0) {
-      NODELET_ERROR("TestPattern: width, height and rate must be positive (got %d, %d, %.1f); using 320x240 @ 30 Hz",
-                    width_, height_, rate_hz);
-      width_ = 320, height_ = 240, rate_hz = 30.0;
+    TestPatternOptions options;
+    try {
+      common::SettingGroup settings = testPatternSettings(options);
+      readSettingsParams(getPrivateNodeHandle(), settings);
+    } catch (const std::exception& e) {
+      NODELET_ERROR("TestPattern: bad settings, no images: %s", e.what());
+      return;
     }
+    width_ = options.width;
+    height_ = options.height;
+    const double rate_hz = options.rate;
     publisher_ = getNodeHandle().advertise<sensor_msgs::Image>("image", 5);
     topic_ = publisher_.getTopic();
     timer_ = getNodeHandle().createWallTimer(ros::WallDuration(1.0 / rate_hz), &TestPatternNodelet::publishFrame, this);
@@ -54,8 +57,8 @@ class TestPatternNodelet : public nodelet::Nodelet {
     publisher_.publish(image);  // the shared pointer itself: same-process subscribers get this very object
   }
 
-  int width_ = 320;
-  int height_ = 240;
+  int width_ = 0;
+  int height_ = 0;
   std::uint32_t seq_ = 0;
   std::string topic_;
   ros::Publisher publisher_;

@@ -20,10 +20,10 @@
 #include "gesture_learning/recognition/model.h"
 #include "gesture_learning/recognition/segment_buffer.h"
 #include "gesture_learning/recognition/sequences.h"
+#include "gesture_learning/ros/msg_conversion.h"
+#include "gesture_learning/ros/settings_params.h"
 #include "gesture_learning/vision/perception.h"
 
-#include <cv_bridge/cv_bridge.h>
-#include <ros/package.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/Image.h>
@@ -47,8 +47,13 @@
 namespace fs = std::filesystem;
 namespace rec = gesture_learning::recognition;
 namespace vis = gesture_learning::vision;
-namespace enc = sensor_msgs::image_encodings;
+namespace common = gesture_learning::common;
+using gesture_learning::ImageView;
+using gesture_learning::ParamLeaves;
 using gesture_learning::common::FeatureGraphSequence;
+using gesture_learning::packagePath;
+using gesture_learning::readLayeredSettings;
+using gesture_learning::viewImage;
 
 namespace {
 
@@ -74,16 +79,10 @@ struct Execution {
   bool ended = false;
 };
 
-// One segment found in the stream (an ENDED segment event).
-struct Segment {
-  double start = 0, end = 0;
-  std::uint32_t frames = 0;
-};
-
 struct Source {  // one recording (bag or video) after perception
   std::string name;
   FeatureGraphSequence stream;
-  std::vector<Segment> segments;
+  std::vector<vis::SegmentEvent> segments;  // the ENDED segment events perception gave
   std::vector<Execution> executions;
   std::size_t images = 0, rejected = 0, subject_found = 0;
   std::size_t gaps = 0;  // image seq numbers skipped: frames the recorder dropped
@@ -97,13 +96,6 @@ const char* kUsage =
     "         [--perception-config F] [--detector F] [--detector-type hog_svm|haar] [--recognition-config F]\n"
     "         [--frames-csv F (per frame: subject found, head px, motion energy, in gesture)]\n"
     "         [--from S (bag images stamped before S seconds are skipped)] [--quiet]\n";
-
-std::string packagePath(const std::string& relative) {
-  const std::string root = ros::package::getPath("gesture_learning");
-  if (root.empty()) throw std::runtime_error("cannot find package gesture_learning (source the workspace) for the "
-                                             "default " + relative + "; pass the file explicitly");
-  return root + "/" + relative;
-}
 
 Args parseArgs(int argc, char** argv) {
   Args a;
@@ -151,18 +143,24 @@ Args parseArgs(int argc, char** argv) {
 }
 
 // The options as the Perception nodelet gets them from perception.launch: the config file, then the detector file,
-// detector type and segmentation mode set on top.
+// detector type and segmentation mode set on top as <param>s, through the same layering and parameter reader.
 vis::PerceptionOptions perceptionOptions(const Args& a, const std::string& oracle_robot) {
   if (!fs::exists(a.perception_config)) throw std::runtime_error(a.perception_config + ": no such perception config");
-  vis::PerceptionOptions o = vis::loadOptionsFile(a.perception_config);
-  o.detector.type = a.detector_type;
+  ParamLeaves launch_params = {{"detector/type", XmlRpc::XmlRpcValue(a.detector_type)},
+                               {"segmenter/mode", XmlRpc::XmlRpcValue(a.segmentation)}};
   if (!a.detector.empty()) {
     if (!fs::exists(a.detector)) throw std::runtime_error(a.detector + ": no such detector file (--detector)");
-    o.detector.hog_svm_file = a.detector;
+    launch_params.emplace_back("detector/hog_svm_file", XmlRpc::XmlRpcValue(a.detector));
   }
-  o.segmenter.mode = a.segmentation;
-  if (a.segmentation == "oracle") o.segmenter.oracle_robot = oracle_robot;
-  vis::validate(o);
+  if (a.segmentation == "oracle") launch_params.emplace_back("segmenter/oracle_robot", XmlRpc::XmlRpcValue(oracle_robot));
+  vis::PerceptionOptions o;
+  common::SettingGroup settings = vis::perceptionSettings(o);
+  readLayeredSettings(a.perception_config, launch_params, "extract_dataset options", settings);
+  try {
+    vis::validate(o);
+  } catch (const common::SettingError& e) {
+    throw common::SettingError(a.perception_config + " with the extract_dataset options: " + e.what());
+  }
   return o;
 }
 
@@ -208,7 +206,7 @@ void perceive(vis::Perception& perception, const cv::Mat& image, bool rgb, doubl
   src.frames << row;
   src.stream.push_back(r.graph);
   for (const auto& e : r.segments)
-    if (e.phase == vis::SegmentEvent::Phase::Ended) src.segments.push_back({e.start, e.end, e.frames});
+    if (e.phase == vis::SegmentEvent::Phase::Ended) src.segments.push_back(e);
 }
 
 std::vector<Execution> finishedExecutions(const std::map<std::uint32_t, Execution>& by_id, const std::string& where) {
@@ -311,22 +309,14 @@ Source readBag(const std::string& path, const Args& a) {
     last = stamp;
     if (src.images > 0 && image->header.seq > last_seq + 1) src.gaps += image->header.seq - last_seq - 1;
     last_seq = image->header.seq;
-    // As the Perception nodelet views images: the buffer itself for the encodings the core reads, else BGR8.
-    cv_bridge::CvImageConstPtr cv_view;
-    bool rgb = false;
+    ImageView view;  // as the Perception nodelet views images
     try {
-      const std::string& e = image->encoding;
-      if (e == enc::RGB8 || e == enc::BGR8 || e == enc::MONO8 || e == enc::RGBA8 || e == enc::BGRA8) {
-        cv_view = cv_bridge::toCvShare(image);
-        rgb = e == enc::RGB8 || e == enc::RGBA8;
-      } else {
-        cv_view = cv_bridge::toCvShare(image, enc::BGR8);
-      }
+      view = viewImage(image);
     } catch (const cv_bridge::Exception& ex) {
       throw std::runtime_error(path + ": image " + std::to_string(image->header.seq) + " on " + a.camera +
                                " (encoding '" + image->encoding + "'): " + ex.what());
     }
-    perceive(perception, cv_view->image, rgb, stamp, image->header.seq, src, first_error);
+    perceive(perception, view.image->image, view.rgb, stamp, image->header.seq, src, first_error);
     progress.tick(src.images, src.last_stamp - src.first_stamp, src.segments.size());
   }
   if (src.images == 0) throw std::runtime_error(path + ": no images on " + a.camera);
@@ -481,7 +471,7 @@ int main(int argc, char** argv) {
           continue;
         }
         st.fragments += assigned - 1;
-        const Segment& seg = src.segments[chosen];
+        const vis::SegmentEvent& seg = src.segments[chosen];
         const FeatureGraphSequence frames = rec::selectSegment(src.stream, seg.start, seg.end);
         if (static_cast<int>(frames.size()) < rc.min_frames) {
           ++st.too_short;

@@ -4,6 +4,7 @@
 #include "gesture_learning/common/text_file.h"
 #include "gesture_learning/recognition/config.h"
 #include "gesture_learning/recognition/model.h"
+#include "gesture_learning/ros/wiring_settings.h"
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/vision/options.h"
 
@@ -53,6 +54,22 @@ std::vector<Group> groups() {
        [](const std::string& doc) {
          rec::RecognitionConfig c;
          return common::withSettingsTable(doc, rec::recognitionSettings(c));
+       }},
+  };
+}
+
+// Groups with a docs table but no config file: the wiring nodelets', set only as <param>s in launch files.
+std::vector<Group> docOnlyGroups() {
+  return {
+      {"", nullptr, "PERCEPTION.md",
+       [](const std::string& doc) {
+         gesture_learning::TestPatternOptions o;
+         return common::withSettingsTable(doc, gesture_learning::testPatternSettings(o));
+       }},
+      {"", nullptr, "PERCEPTION.md",
+       [](const std::string& doc) {
+         gesture_learning::ImageCopyCheckOptions o;
+         return common::withSettingsTable(doc, gesture_learning::imageCopyCheckSettings(o));
        }},
   };
 }
@@ -181,7 +198,9 @@ TEST_F(Settings, DefaultsLieInTheirOwnRanges) {
 // difference fails (the code changed, the docs did not).
 TEST_F(Settings, DocsTablesAreTheGroups) {
   const bool write_docs = std::getenv("GL_WRITE_SETTINGS_DOCS") != nullptr;
-  for (const Group& g : groups()) {
+  std::vector<Group> all = groups();
+  for (Group& g : docOnlyGroups()) all.push_back(std::move(g));
+  for (const Group& g : all) {
     const std::string path = kSource + "/docs/" + g.doc;
     const std::string doc = common::readTextFile(path);
     const std::string expected = g.table(doc);

@@ -1,7 +1,8 @@
-// The nodelets' ROS parameter reader (src/nodelets/settings_params.h): XmlRpc values of the wrong type and unknown
-// private parameters are refused with the node and key named; and every launch file's and rostest file's
+// The nodelets' ROS parameter reader (gesture_learning/ros/settings_params.h): XmlRpc values of the wrong type
+// and unknown private parameters are refused with the node and key named; and every launch file's and rostest file's
 // parameters of this package's nodelets, as roslaunch would set them (launch_nodelet_params.py), pass the readers.
-#include "../../src/nodelets/settings_params.h"
+#include "gesture_learning/ros/settings_params.h"
+#include "gesture_learning/ros/wiring_settings.h"
 #include "gesture_learning/recognition/config.h"
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/vision/options.h"
@@ -47,8 +48,16 @@ std::string readAs(const std::string& type, const ParamLeaves& leaves, const std
       rec::RecognitionConfig c;
       common::SettingGroup g = rec::recognitionSettings(c);
       readSettingsParams(leaves, node, g);
+    } else if (type == "TestPattern") {
+      gesture_learning::TestPatternOptions o;
+      common::SettingGroup g = gesture_learning::testPatternSettings(o);
+      readSettingsParams(leaves, node, g);
+    } else if (type == "ImageCopyCheck") {
+      gesture_learning::ImageCopyCheckOptions o;
+      common::SettingGroup g = gesture_learning::imageCopyCheckSettings(o);
+      readSettingsParams(leaves, node, g);
     } else {
-      return "";  // the wiring nodelets (TestPattern, ImageCopyCheck) declare no settings group
+      return "unknown nodelet type " + type + ": give it a settings group";
     }
   } catch (const std::exception& e) {
     return e.what();
@@ -135,7 +144,8 @@ TEST(SettingsParams, EveryLaunchFilesNodeletParametersPass) {
       ++seen[type];
     }
   }
-  for (const char* type : {"Simulator", "Perception", "Recognition"}) EXPECT_GT(seen[type], 0) << type;
+  for (const char* type : {"Simulator", "Perception", "Recognition", "TestPattern", "ImageCopyCheck"})
+    EXPECT_GT(seen[type], 0) << type;
 }
 
 }  // namespace

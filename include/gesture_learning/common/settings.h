@@ -3,7 +3,7 @@
 // member initializer is the default (C++ defaults a field where it declares it, so `SimConfig{}` and
 // `AffinityParams{}` mean the same defaults everywhere), the field's type is the setting's type, and the
 // declaration names the key, unit, range and meaning. Every reader goes through the group: the YAML reader
-// (readSettingsYaml, the tools), the nodelets' ROS parameter reader (src/nodelets/settings_params.h) and the
+// (readSettingsYaml, the tools), the nodelets' ROS parameter reader (gesture_learning/ros/settings_params.h) and the
 // settings tables in docs/ (settingsTable; test_settings keeps them in step). So a misspelt key, a value of the
 // wrong type (a bool for an int, text for a number) or out of its range is refused, with the file or node and the
 // key named, the same way by every reader.

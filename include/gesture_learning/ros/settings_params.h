@@ -1,4 +1,6 @@
-// The ROS door of common/settings.h: a nodelet's private parameters read through its settings group.
+// The ROS side of the package, part 2: parameters. A nodelet's private parameters read through its settings group
+// (common/settings.h), and the way a launch file layers them (a config file, then single <param>s on top) for the
+// offline tools that must configure the core exactly as the launched nodelet is.
 #pragma once
 
 #include "gesture_learning/common/settings.h"
@@ -27,5 +29,17 @@ void readSettingsParams(const ParamLeaves& leaves, const std::string& source, co
 // The same for the private parameters of `pnh` on the parameter server; the source is "ROS parameters of <ns>".
 // Keys not on the server keep their values.
 void readSettingsParams(const ros::NodeHandle& pnh, common::SettingGroup& group);
+
+// What `<rosparam command="load" file="config_file"/>` followed by `<param name=K value=V/>` for each override gives
+// the nodelet, without a parameter server: the file through the group's YAML reader (errors name the file), then
+// each override through readSettingsParams (errors name `overrides_source`, e.g. "extract_dataset options").
+// "" as config_file: the overrides alone, on the declared defaults.
+void readLayeredSettings(const std::string& config_file, const ParamLeaves& overrides,
+                         const std::string& overrides_source, common::SettingGroup& group);
+
+// The package's own file `relative` ("config/perception.yaml") where ROS finds the package (ros::package::getPath:
+// the source space, the devel space or an install). Throws std::runtime_error naming the file when the package is
+// not on ROS_PACKAGE_PATH.
+std::string packagePath(const std::string& relative);
 
 }  // namespace gesture_learning

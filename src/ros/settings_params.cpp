@@ -1,6 +1,9 @@
-#include "settings_params.h"
+#include "gesture_learning/ros/settings_params.h"
 
+#include <ros/package.h>
 #include <ros/param.h>
+
+#include <stdexcept>
 
 #include <map>
 
@@ -55,6 +58,20 @@ void readSettingsParams(const ros::NodeHandle& pnh, common::SettingGroup& group)
     if (pnh.getParam(name, v)) leaves.emplace_back(name.substr(ns.size() + 1), v);
   }
   readSettingsParams(leaves, source, group);
+}
+
+void readLayeredSettings(const std::string& config_file, const ParamLeaves& overrides,
+                         const std::string& overrides_source, common::SettingGroup& group) {
+  if (!config_file.empty()) common::readSettingsFile(config_file, group);
+  readSettingsParams(overrides, overrides_source, group);
+}
+
+std::string packagePath(const std::string& relative) {
+  const std::string root = ros::package::getPath("gesture_learning");
+  if (root.empty())
+    throw std::runtime_error("cannot find package gesture_learning for its file " + relative +
+                             " (not on ROS_PACKAGE_PATH: source the workspace's setup.bash, or pass the file)");
+  return root + "/" + relative;
 }
 
 }  // namespace gesture_learning

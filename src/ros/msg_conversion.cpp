@@ -1,8 +1,34 @@
-#include "conversions.h"
+#include "gesture_learning/ros/msg_conversion.h"
+
+#include <sensor_msgs/image_encodings.h>
 
 #include <boost/make_shared.hpp>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
 
 namespace gesture_learning {
+
+namespace enc = sensor_msgs::image_encodings;
+
+ImageView viewImage(const sensor_msgs::ImageConstPtr& msg) {
+  ImageView v;
+  const std::string& e = msg->encoding;
+  if (e == enc::RGB8 || e == enc::BGR8 || e == enc::MONO8 || e == enc::RGBA8 || e == enc::BGRA8) {
+    v.image = cv_bridge::toCvShare(msg);  // the publisher's own buffer
+    v.rgb = e == enc::RGB8 || e == enc::RGBA8;
+  } else {
+    v.image = cv_bridge::toCvShare(msg, enc::BGR8);  // converted: a copy, counted as one by the audit
+  }
+  v.shared = !msg->data.empty() && v.image->image.data == msg->data.data();
+  return v;
+}
+
+sensor_msgs::ImagePtr toMonoImage(const cv::Mat& unit_values, const std_msgs::Header& header) {
+  cv::Mat mono;
+  unit_values.convertTo(mono, CV_8U, 255.0);
+  return cv_bridge::CvImage(header, enc::MONO8, mono).toImageMsg();
+}
 
 common::FeatureGraph fromMsg(const FeatureGraph& msg) {
   common::FeatureGraph g;
@@ -75,6 +101,17 @@ FeedbackLightPtr toMsg(const vision::FeedbackLightReading& light, const std_msgs
   return msg;
 }
 
+CopyStatsPtr toMsg(const common::CopyCounts& c, const std::string& topic, const ros::Time& stamp) {
+  auto stats = boost::make_shared<CopyStats>();
+  stats->header.stamp = stamp;
+  stats->topic = topic;
+  stats->received = c.received;
+  stats->zero_copy = c.zero_copy;
+  stats->copies = c.copies;
+  stats->unknown = c.unknown;
+  return stats;
+}
+
 }  // namespace gesture_learning
 
 // --- sim part ---
@@ -120,6 +157,47 @@ bool fromMsg(std::uint8_t colour, sim::LedColour& out) {
   return true;
 }
 
+sensor_msgs::JointStatePtr toJointState(const std::vector<std::string>& names, const std::vector<double>& positions,
+                                        const ros::Time& stamp) {
+  if (names.size() != positions.size())
+    throw std::invalid_argument("joint state: " + std::to_string(names.size()) + " names for " +
+                                std::to_string(positions.size()) + " positions");
+  auto js = boost::make_shared<sensor_msgs::JointState>();
+  js->header.stamp = stamp;
+  js->name = names;
+  js->position = positions;
+  return js;
+}
+
+geometry_msgs::Transform toTransform(const Eigen::Isometry3d& t) {
+  geometry_msgs::Transform m;
+  m.translation.x = t.translation().x();
+  m.translation.y = t.translation().y();
+  m.translation.z = t.translation().z();
+  const Eigen::Quaterniond q(t.linear());
+  m.rotation.x = q.x();
+  m.rotation.y = q.y();
+  m.rotation.z = q.z();
+  m.rotation.w = q.w();
+  return m;
+}
+
+visualization_msgs::Marker toLedMarker(sim::LedColour colour, const std::string& head_frame, int id,
+                                       const ros::Time& stamp) {
+  visualization_msgs::Marker m;
+  m.header.stamp = stamp;
+  m.header.frame_id = head_frame;
+  m.ns = "leds";
+  m.id = id;
+  m.type = visualization_msgs::Marker::SPHERE;
+  m.pose.position.z = 0.16;
+  m.pose.orientation.w = 1;
+  m.scale.x = m.scale.y = m.scale.z = 0.05;
+  const Eigen::Vector3f rgb = colour == sim::LedColour::Off ? Eigen::Vector3f(0.3f, 0.3f, 0.3f) : sim::ledRgb(colour);
+  m.color.r = rgb.x(), m.color.g = rgb.y(), m.color.b = rgb.z(), m.color.a = 1.0;
+  return m;
+}
+
 }  // namespace gesture_learning
 
 // --- recognition part ---
@@ -142,6 +220,31 @@ GestureClassificationPtr toMsg(const GestureSegment& segment, const recognition:
   msg->class_names = result->class_names;
   msg->probabilities.assign(result->probabilities.begin(), result->probabilities.end());
   return msg;
+}
+
+visualization_msgs::MarkerPtr toGestureMarker(const GestureClassification& c, const GestureMarkerStyle& style) {
+  auto m = boost::make_shared<visualization_msgs::Marker>();
+  m->header.frame_id = style.frame;
+  m->header.stamp = ros::Time(0);  // latest transform: the marker follows the robot
+  m->ns = "gesture";
+  m->id = 0;
+  m->type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+  m->action = visualization_msgs::Marker::ADD;
+  m->pose.position.z = style.height;
+  m->pose.orientation.w = 1.0;
+  m->scale.z = style.text_size;
+  m->color.a = 1.0;
+  std::ostringstream s;
+  if (c.valid) {
+    s << c.label << " " << std::fixed << std::setprecision(0) << 100.0 * c.confidence << " %";
+    m->color.r = 0.2f, m->color.g = 1.0f, m->color.b = 0.2f;
+  } else {
+    s << "? (cannot classify)";
+    m->color.r = 1.0f, m->color.g = 0.3f, m->color.b = 0.3f;
+  }
+  m->text = s.str();
+  m->lifetime = ros::Duration(style.lifetime);
+  return m;
 }
 
 }  // namespace gesture_learning
