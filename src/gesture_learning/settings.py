@@ -172,6 +172,11 @@ class Group:
         # the sections: every proper prefix of a key ('learner', 'learner.bayes')
         self.sections = {'.'.join(s.key.split('.')[:i]) for s in self.settings for i in range(1, s.key.count('.') + 1)}
 
+    def default(self, key: str):
+        """The declared default of `key` (a copy): what a constructor or a node falls back on, so that no other
+        place writes the value again."""
+        return copy.deepcopy(self.by_key[key].default)
+
     def defaults(self) -> Dict:
         """The nested mapping of every default."""
         out: Dict = {}

@@ -215,7 +215,7 @@ def test_original_code_variant_flips_the_sign_for_two_gestures():
 
 def test_hazard_keeps_every_mapping_possible_and_follows_drift():
     b = BayesMapping(3, 3, batch=1, seed=0, accuracy=0.95, hazard=0.01)
-    n = BayesMapping(3, 3, batch=1, seed=0, accuracy=0.95)
+    n = BayesMapping(3, 3, batch=1, seed=0, accuracy=0.95, hazard=0.0)   # no drift filter
     for _ in range(200):
         b.update(one(0), one(0), one(True))
         n.update(one(0), one(0), one(True))

@@ -20,7 +20,16 @@ import itertools
 
 import numpy as np
 
+from .settings import LEARNING
+
 _TIE_TOL = 1e-12
+SEED = LEARNING.default('learner.seed')
+
+
+def declared(kind, name):
+    """The declared default of learner.<kind>.<name> (learning/settings.py LEARNING), the one place it is written:
+    the constructors below default to it, so a learner built without a setting runs what the node runs."""
+    return LEARNING.default(f'learner.{kind}.{name}')
 
 
 def _argmax_unique(x):
@@ -51,7 +60,7 @@ class Learner:
     kind = 'base'
     _arrays = ()
 
-    def __init__(self, n_gestures, n_reactions, batch=1, seed=0):
+    def __init__(self, n_gestures, n_reactions, batch=1, seed=SEED):
         if n_gestures < 1 or n_reactions < 2:
             raise ValueError(f'need >= 1 gesture and >= 2 reactions, got {n_gestures} and {n_reactions}')
         self.K, self.R, self.B = int(n_gestures), int(n_reactions), int(batch)
@@ -142,7 +151,7 @@ class ConfidenceTable(Learner):
     kind = 'confidence_table'
     _arrays = ('counts',)
 
-    def __init__(self, n_gestures, n_reactions, batch=1, seed=0, c=1.0):
+    def __init__(self, n_gestures, n_reactions, batch=1, seed=SEED, c=declared('confidence_table', 'c')):
         super().__init__(n_gestures, n_reactions, batch, seed)
         if not c > 0:
             raise ValueError(f'confidence step c must be > 0, got {c}')
@@ -177,7 +186,8 @@ class Thompson(Learner):
     kind = 'thompson'
     _arrays = ('successes', 'failures')
 
-    def __init__(self, n_gestures, n_reactions, batch=1, seed=0, prior_alpha=1.0, prior_beta=1.0, discount=1.0):
+    def __init__(self, n_gestures, n_reactions, batch=1, seed=SEED, prior_alpha=declared('thompson', 'prior_alpha'),
+                 prior_beta=declared('thompson', 'prior_beta'), discount=declared('thompson', 'discount')):
         super().__init__(n_gestures, n_reactions, batch, seed)
         if not (prior_alpha > 0 and prior_beta > 0 and 0 < discount <= 1):
             raise ValueError('thompson needs prior_alpha > 0, prior_beta > 0 and 0 < discount <= 1')
@@ -220,7 +230,7 @@ class Elimination(Learner):
     kind = 'elimination'
     _arrays = ('failed', 'confirmed', 'priority')
 
-    def __init__(self, n_gestures, n_reactions, batch=1, seed=0, bijection=True):
+    def __init__(self, n_gestures, n_reactions, batch=1, seed=SEED, bijection=declared('elimination', 'bijection')):
         super().__init__(n_gestures, n_reactions, batch, seed)
         self.bijection = bool(bijection) and self.K == self.R
         self.failed = np.zeros((self.B, self.K, self.R), dtype=bool)
@@ -316,13 +326,20 @@ class BayesMapping(Learner):
     _arrays = ('logpost',)
     MAX_PERMUTATIONS_K = 8
     CHALLENGER_TRIES = 10
-    POLICIES = ('greedy', 'thompson', 'top_two', 'ids')
+    POLICIES = LEARNING.by_key['learner.bayes.policy'].choices
+    HYPOTHESES = LEARNING.by_key['learner.bayes.hypotheses'].choices
 
-    def __init__(self, n_gestures, n_reactions, batch=1, seed=0, accuracy=0.8, reaction_accuracy=None,
-                 feedback_error=0.0, hypotheses='bijection', discount=1.0, confusion=None, policy='greedy',
-                 top_two_beta=0.5, use_probabilities=True, hazard=0.0):
+    # Not settings of the learner node (learning/settings.py), only of the emulator's presets and experiments; the
+    # constructor is the one place their defaults are written (test_learners checks every other one is declared).
+    EMULATOR_ONLY = ('confusion', 'top_two_beta', 'use_probabilities')
+
+    def __init__(self, n_gestures, n_reactions, batch=1, seed=SEED, accuracy=declared('bayes', 'accuracy'),
+                 reaction_accuracy=declared('bayes', 'reaction_accuracy'),
+                 feedback_error=declared('bayes', 'feedback_error'), hypotheses=declared('bayes', 'hypotheses'),
+                 discount=declared('bayes', 'discount'), confusion=None, policy=declared('bayes', 'policy'),
+                 top_two_beta=0.5, use_probabilities=True, hazard=declared('bayes', 'hazard')):
         super().__init__(n_gestures, n_reactions, batch, seed)
-        if hypotheses not in ('bijection', 'independent'):
+        if hypotheses not in self.HYPOTHESES:
             raise ValueError(f'hypotheses must be "bijection" or "independent", got {hypotheses!r}')
         if hypotheses == 'bijection' and (self.K != self.R or self.K > self.MAX_PERMUTATIONS_K):
             raise ValueError(f'bijection hypotheses need K == R <= {self.MAX_PERMUTATIONS_K}, got {self.K}x{self.R}')
@@ -524,25 +541,28 @@ class BayesMapping(Learner):
 LEARNERS = {cls.kind: cls for cls in (ConfidenceTable, Thompson, Elimination, BayesMapping)}
 
 # Named variants used by the emulator's experiments: name -> (kind, parameters). The bayes variants get the
-# noise model (accuracy, reaction_accuracy, feedback_error) from the emulation unless given here.
+# noise model (accuracy, reaction_accuracy, feedback_error) from the emulation unless given here. The emulator's
+# bayes variants run without the drift filter (hazard 0, every table of docs/LEARNING.md and bench/learning.py);
+# switching_bayes is the learner node's setting (the declared hazard).
+NO_HAZARD = {'hazard': 0.0}
 PRESETS = {
     'confidence_table': ('confidence_table', {}),
     'thompson': ('thompson', {}),
     'discounted_thompson': ('thompson', {'discount': 0.9}),
     'elimination': ('elimination', {}),
-    'bayes': ('bayes', {}),
-    'bayes_independent': ('bayes', {'hypotheses': 'independent'}),
-    'bayes_thompson': ('bayes', {'policy': 'thompson'}),
-    'bayes_top_two': ('bayes', {'policy': 'top_two'}),
-    'bayes_ids': ('bayes', {'policy': 'ids'}),
-    'bayes_hard_labels': ('bayes', {'use_probabilities': False}),
-    'bayes_uniform_confusion': ('bayes', {'confusion': None}),
-    'discounted_bayes': ('bayes', {'discount': 0.97}),
-    'switching_bayes': ('bayes', {'hazard': 0.001}),
+    'bayes': ('bayes', NO_HAZARD),
+    'bayes_independent': ('bayes', {**NO_HAZARD, 'hypotheses': 'independent'}),
+    'bayes_thompson': ('bayes', {**NO_HAZARD, 'policy': 'thompson'}),
+    'bayes_top_two': ('bayes', {**NO_HAZARD, 'policy': 'top_two'}),
+    'bayes_ids': ('bayes', {**NO_HAZARD, 'policy': 'ids'}),
+    'bayes_hard_labels': ('bayes', {**NO_HAZARD, 'use_probabilities': False}),
+    'bayes_uniform_confusion': ('bayes', {**NO_HAZARD, 'confusion': None}),
+    'discounted_bayes': ('bayes', {**NO_HAZARD, 'discount': 0.97}),
+    'switching_bayes': ('bayes', {'hazard': declared('bayes', 'hazard')}),
 }
 
 
-def make_learner(kind, n_gestures, n_reactions, batch=1, seed=0, **params):
+def make_learner(kind, n_gestures, n_reactions, batch=1, seed=SEED, **params):
     """The one factory used by the emulator, the node and the tests; unknown kinds or parameters fail loudly."""
     if kind not in LEARNERS:
         raise ValueError(f'unknown learner kind {kind!r}; known: {", ".join(sorted(LEARNERS))}')
