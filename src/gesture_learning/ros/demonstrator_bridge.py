@@ -25,18 +25,6 @@ from gesture_learning.experiment.settings import DEMONSTRATOR_WIRING, EXPERIMENT
 from gesture_learning.settings import SettingsError
 
 
-def positive_setting(params, name, default):
-    """Setting `name` of `params` (a dict), a number > 0; ExperimentConfigError naming it otherwise."""
-    value = params.get(name, default)
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ExperimentConfigError(f'{name}: {value!r} is not a number') from None
-    if not value > 0:
-        raise ExperimentConfigError(f'{name}: must be > 0, got {value}')
-    return value
-
-
 def repertoire(spec, states):
     """(gestures, reactions) a gesture set needs from the simulator: the gestures its states show, and the
     reactions the learner may try (the set's 'reactions' list; without one, every state's reactions)."""

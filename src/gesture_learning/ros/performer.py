@@ -16,8 +16,9 @@ from actionlib_msgs.msg import GoalStatus
 
 from gesture_learning.experiment.demonstrator import ExperimentConfigError, load_gesture_set
 from gesture_learning.msg import ExecutePrimitiveAction, ExecutePrimitiveGoal
-from gesture_learning.ros.demonstrator_bridge import (PrimitiveDeadlines, check_primitives, positive_setting,
-                                                      wait_for_action_server)
+from gesture_learning.recognition.settings import PERFORMER, PERFORMER_WIRING
+from gesture_learning.ros.demonstrator_bridge import PrimitiveDeadlines, check_primitives, wait_for_action_server
+from gesture_learning.settings import SettingsError
 
 
 def schedule(primitives, trials, seed):
@@ -34,6 +35,11 @@ def schedule(primitives, trials, seed):
 def run():
     p = rospy.get_param('~')
     try:
+        cfg = PERFORMER.read(p, f'ROS parameters under {rospy.resolve_name("~")}', ignore=PERFORMER_WIRING)
+    except SettingsError as e:
+        rospy.logfatal(f'performer: {e}')
+        raise SystemExit(2)
+    try:
         spec = load_gesture_set(p['gesture_set_file'])
     except KeyError:
         rospy.logfatal('performer: parameter ~gesture_set_file is required')
@@ -41,19 +47,12 @@ def run():
     except ExperimentConfigError as e:
         rospy.logfatal(f'performer: {e}')
         raise SystemExit(2)
-    what = p.get('perform', 'gestures')
-    if what not in ('gestures', 'reactions') or not isinstance(spec.get(what), list):
+    what = cfg['perform']
+    if not isinstance(spec.get(what), list):
         rospy.logfatal(f"performer: ~perform is '{what}'; the gesture set {p['gesture_set_file']} has no such list")
         raise SystemExit(2)
-    trials, seed = int(p.get('trials', 20)), int(p.get('seed', 1))
-    pause, perturb = float(p.get('pause', 1.5)), bool(p.get('perturb', True))
-    try:
-        server_timeout = positive_setting(p, 'server_timeout_s', 20.0)
-        longest = positive_setting(p, 'longest_primitive_s', 15.0)
-        overrun = positive_setting(p, 'primitive_overrun_s', 5.0)
-    except ExperimentConfigError as e:
-        rospy.logfatal(f'performer: {e} (parameters under {rospy.resolve_name("~")})')
-        raise SystemExit(2)
+    trials, seed, pause, perturb = cfg['trials'], cfg['seed'], cfg['pause'], cfg['perturb']
+    server_timeout, longest, overrun = cfg['server_timeout_s'], cfg['longest_primitive_s'], cfg['primitive_overrun_s']
     primitives_file = str(p.get('primitives_file', ''))
     deadlines = None
     if primitives_file:
@@ -86,7 +85,7 @@ def run():
     # Every start is scheduled in simulated time (the goal's start_at), so the recording does not depend on when a
     # goal happens to reach the simulator: the first at ~first_start (an idle start, in which background models and
     # segmentation settle), each next one `pause` after the previous one ended.
-    first_start = float(p.get('first_start', 8.0))
+    first_start = cfg['first_start']
     start = rospy.Time.now().to_sec() + pause
     if start > first_start:
         rospy.logwarn(f'performer: ready at t={start - pause:.2f} s, too late to start at ~first_start={first_start} '
@@ -122,8 +121,8 @@ def run():
         rospy.sleep(0.4 * pause)
     rospy.sleep(max(0.0, start - rospy.Time.now().to_sec()))  # the last execution's stillness, as after the others
     rospy.loginfo(f'performer: done, {len(order)} executions, {failures} failed')
-    if p.get('shutdown_when_done', True):
+    if cfg['shutdown_when_done']:
         # The recorder is another process and may lag behind (a loaded machine): give it wall time to write the
         # last images and events before the launch shuts down, or the last executions lose their ENDED events.
-        time.sleep(float(p.get('drain_s', 3.0)))
+        time.sleep(cfg['drain_s'])
         rospy.signal_shutdown('all gestures performed')

@@ -8,11 +8,17 @@ import rospy
 
 from gesture_learning.msg import GestureClassification, PrimitiveEvent
 from gesture_learning.recognition.playback import Scoreboard
+from gesture_learning.recognition.settings import PLAYBACK
+from gesture_learning.settings import SettingsError
 
 
 def run():
-    performer = rospy.get_param('~performer', 'demonstrator')
-    idle_s = float(rospy.get_param('~idle_s', 4.0))
+    try:
+        cfg = PLAYBACK.read(rospy.get_param('~', {}), f'ROS parameters under {rospy.resolve_name("~")}')
+    except SettingsError as e:
+        rospy.logfatal(f'playback_monitor: {e}')
+        raise SystemExit(2)
+    performer, idle_s = cfg['performer'], cfg['idle_s']
     board = Scoreboard(performer=performer)
     state = {'done': False, 'last_clock': None, 'last_change': time.monotonic()}
 
@@ -46,8 +52,8 @@ def run():
                   f"experiment ({s['recorded_missing']} without a played-back segment)", flush=True)
 
     rospy.Subscriber('/primitive_events', PrimitiveEvent, on_event, queue_size=100)
-    rospy.Subscriber(rospy.get_param('~gesture_topic', 'gesture'), GestureClassification, on_gesture, queue_size=100)
-    rospy.Subscriber(rospy.get_param('~recorded_topic', 'recorded_gesture'), GestureClassification, on_recorded,
+    rospy.Subscriber(cfg['gesture_topic'], GestureClassification, on_gesture, queue_size=100)
+    rospy.Subscriber(cfg['recorded_topic'], GestureClassification, on_recorded,
                      queue_size=100)
     rospy.on_shutdown(report)
     while not rospy.is_shutdown():
