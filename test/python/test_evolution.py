@@ -122,7 +122,7 @@ def test_novelty_of_a_duplicate_is_lowest():
 
 
 def test_archive_threshold_adapts():
-    a = NoveltyArchive(threshold=0.5, lower_after=3, lower_factor=0.95, raise_above=2, raise_factor=1.2)
+    a = NoveltyArchive(threshold=0.5, lower_after=3, lower_factor=0.95, raise_above=2, raise_factor=1.2, max_size=500)
     d = np.zeros((5, 4))
     assert a.update(d, np.full(5, 1.0)) == 5            # 5 > raise_above: too easy
     assert a.threshold == pytest.approx(0.6)

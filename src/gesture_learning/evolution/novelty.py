@@ -40,8 +40,9 @@ class NoveltyArchive:
     if none entered for `lower_after` generations in a row it is multiplied by `lower_factor` (too hard).
     The oldest entries leave once `max_size` is reached, which bounds time and memory of long runs."""
 
-    def __init__(self, threshold: float, lower_after: int = 5, lower_factor: float = 0.95,
-                 raise_above: int = 4, raise_factor: float = 1.2, max_size: int = 500):
+    def __init__(self, threshold: float, lower_after: int, lower_factor: float, raise_above: int,
+                 raise_factor: float, max_size: int):
+        # every argument required: the settings (bank.EVOLUTION novelty.*) are their one declaration
         if threshold <= 0:
             raise ValueError(f'novelty.archive_threshold must be > 0, got {threshold}')
         if lower_after < 1 or raise_above < 0 or not 0 < lower_factor < 1 or raise_factor <= 1 or max_size < 1:

@@ -6,6 +6,7 @@ import dataclasses
 import random
 from typing import Dict, List, Optional
 from gesture_learning import yaml_text
+from gesture_learning.experiment.settings import EXPERIMENT
 
 
 class ExperimentConfigError(ValueError):
@@ -77,7 +78,8 @@ def parse_reaction_perception(spec: str):
 class Demonstrator:
     """Chooses states, judges reactions. Uniform random choice of state, seeded (thesis Algorithm 1)."""
 
-    def __init__(self, states: List[EmotionalState], seed: int, reaction_perception: str = 'vision'):
+    def __init__(self, states: List[EmotionalState], seed: int,
+                 reaction_perception: str = EXPERIMENT.default('experiment.reaction_perception')):
         self.states = list(states)
         self.mode, self.p_correct = parse_reaction_perception(reaction_perception)
         self._rng = random.Random(seed)

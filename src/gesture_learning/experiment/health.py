@@ -10,6 +10,8 @@ Each problem is reported once; silent perception once more when it comes back.""
 import dataclasses
 from typing import Dict, List, Optional
 
+from gesture_learning.experiment.settings import EXPERIMENT
+
 
 @dataclasses.dataclass
 class Problem:
@@ -21,7 +23,8 @@ class Problem:
 
 
 class RunHealth:
-    def __init__(self, robots, silence_s: float = 2.0, interaction_timeout_s: float = 120.0):
+    def __init__(self, robots, silence_s: float = EXPERIMENT.default('silence_s'),
+                 interaction_timeout_s: float = EXPERIMENT.default('interaction_timeout_s')):
         if silence_s <= 0:
             raise ValueError('run health: silence_s must be > 0 s')
         if interaction_timeout_s <= 0:

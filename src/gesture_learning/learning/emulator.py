@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from .learners import LEARNERS, PRESETS, make_learner
+from .learners import LEARNERS, PRESETS, declared, make_learner
 
 
 NOISE_MODELS = ('thesis', 'soft', 'pairwise', 'original')
@@ -214,7 +214,7 @@ def emulate(cfg: EmulationConfig, learner='confidence_table', learner_params=Non
                            getattr(lrn, 'c', 1.0), kind)
 
 
-def emulate_original(cfg: EmulationConfig, c=1.0):
+def emulate_original(cfg: EmulationConfig, c=declared('confidence_table', 'c')):
     """The original emulator's loop (realtime_emulator/real_time_learning_emulator.py), vectorised, bugs kept:
     - with probability p demonstrator and learner agree on one uniform gesture, otherwise both are drawn
       independently uniformly (so P(perceived right) = p + (1 - p)/K, not p);

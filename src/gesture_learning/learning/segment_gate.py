@@ -10,9 +10,12 @@ same for all calls)."""
 from collections import deque
 from typing import Optional, Tuple
 
+from .settings import LEARNING
+
 
 class SegmentGate:
-    def __init__(self, ego_motion_settle: float = 0.5, light_settle: float = 0.5, keep: int = 8):
+    def __init__(self, ego_motion_settle: float = LEARNING.default('node.ego_motion_settle'),
+                 light_settle: float = LEARNING.default('node.light_settle'), keep: int = 8):
         if ego_motion_settle < 0 or light_settle < 0:
             raise ValueError('segment gate: settle times must be >= 0 s')
         self.ego_motion_settle = float(ego_motion_settle)
