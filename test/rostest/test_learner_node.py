@@ -24,6 +24,7 @@ from gesture_learning.ros import rostest_runner
 import yaml
 from visualization_msgs.msg import Marker, MarkerArray
 
+from gesture_learning.learning.settings import LEARNING
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveResult, FeedbackLight,
                                   GestureClassification)
 
@@ -91,13 +92,16 @@ class TestLearnerNode(unittest.TestCase):
         rospy.init_node('test_learner_node')
         cls.tmp = tempfile.mkdtemp(prefix='learner_node_test_')
         cls.state_path = os.path.join(cls.tmp, 'state.json')
+        # config/learning.yaml holds only what differs from the declarations (LEARNING), so the node gets it and
+        # these over it, as a launch file loads them
         with open(os.path.join(rospkg.RosPack().get_path(PKG), 'config', 'learning.yaml')) as f:
-            cfg = yaml.safe_load(f)
-        cfg['persistence']['path'] = cls.state_path
-        cfg['node']['action'] = '/execute_primitive'
-        cfg['node']['feedback_timeout'] = 10.0
+            cfg = yaml.safe_load(f) or {}
+        cfg.setdefault('persistence', {})['path'] = cls.state_path
+        node = cfg.setdefault('node', {})
+        node['action'] = '/execute_primitive'
+        node['feedback_timeout'] = 10.0
         for k in ('gesture_topic', 'light_topic', 'table_topic', 'marker_topic'):
-            cfg['node'][k] = '/' + cfg['node'][k]
+            node[k] = '/' + node.get(k, LEARNING.default(f'node.{k}'))
         # a 2 x 2 table of its own (config/gesture_sets/two.yaml has three reactions): the scripted lights below
         # follow this mapping
         cls.mapping = {'hit': 'evade', 'hug': 'hug_back'}

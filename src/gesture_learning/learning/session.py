@@ -69,6 +69,8 @@ def load_config(path, gesture_set=None):
     <rosparam>), so the emulator accepts exactly what the node accepts."""
     try:
         cfg = settings.load_yaml(path, rosparam=True)
+        if cfg is None:   # no keys at all (comments only): every setting as declared, as rosparam loads it
+            cfg = {}
         if gesture_set is None:
             return LEARNING.read(cfg, path)
         spec = settings.load_yaml(gesture_set, rosparam=True)
