@@ -2,8 +2,10 @@
 
 For every group: the shipped config file loads, a misspelt key and a value of the wrong type (a bool for an int,
 text for a number) are refused with the file and the key named, and the docs table is the group's table
-(GL_WRITE_SETTINGS_DOCS=1 rewrites the tables instead, as test_settings does for the C++ groups). Every launch
-file's parameters for the Python nodes go through the same readers."""
+(GL_WRITE_SETTINGS_DOCS=1 rewrites the tables instead, as test_settings does for the C++ groups). The groups of
+nodes without a config file (NODE_GROUPS: their ROS parameters only) the same, from parameters. Every launch
+file's parameters for the Python nodes go through the same readers. A config file holds only what differs from
+the declarations (a value equal to a default would be that default's second copy)."""
 import glob
 import os
 import re
@@ -15,11 +17,15 @@ from gesture_learning.evolution import bank
 from gesture_learning.experiment.settings import EXPERIMENT
 from gesture_learning.learning.session import ConfigError, load_config, validate_config
 from gesture_learning.learning.settings import LEARNING
+from gesture_learning.recognition.settings import PERFORMER, PERFORMER_WIRING, PLAYBACK
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(ROOT, 'config')
 GROUPS = {'learning': (LEARNING, 'docs/LEARNING.md'), 'experiment': (EXPERIMENT, 'docs/ARCHITECTURE.md'),
           'evolution': (bank.EVOLUTION, 'docs/EVOLUTION.md')}
+NODE_GROUPS = {'performer': (PERFORMER, 'docs/RECOGNITION.md'), 'playback': (PLAYBACK, 'docs/RECOGNITION.md')}
+WRONG = {'bool': 1, 'int': True, 'float': 'abc', 'float_or_null': True, 'text': 3, 'texts': 'abc', 'ints': [True],
+         'point': [1.0, 'x', 2.0], 'mapping': [1]}   # a value of another type for each type
 GESTURE_SET = {'gestures': ['hit', 'hug'], 'reactions': ['evade', 'hug_back']}
 
 
@@ -62,8 +68,7 @@ def test_every_key_misspelt_or_mistyped_is_refused(group, tmp_path):
     g = GROUPS[group][0]
     for st in g.settings:
         *sections, key = st.key.split('.')
-        wrong = {'bool': 1, 'int': True, 'float': 'abc', 'float_or_null': True, 'text': 3, 'texts': 'abc',
-                 'ints': [True], 'point': [1.0, 'x', 2.0], 'mapping': [1]}[st.type]
+        wrong = WRONG[st.type]
         for bad_key, value, what in ((key + 'x', st.default, 'unknown field'), (key, wrong, 'field')):
             nested = value
             for part in reversed(sections + [bad_key]):
@@ -75,6 +80,41 @@ def test_every_key_misspelt_or_mistyped_is_refused(group, tmp_path):
                 READERS[group](path)
 
 
+@pytest.mark.parametrize('group', sorted(NODE_GROUPS))
+def test_every_node_parameter_misspelt_or_mistyped_is_refused(group):
+    g = NODE_GROUPS[group][0]
+    assert g.read({}, 'params') == g.defaults()
+    for st in g.settings:
+        *sections, key = st.key.split('.')
+        for bad_key, value, what in ((key + 'x', st.default, 'unknown field'), (key, WRONG[st.type], 'field')):
+            nested = value
+            for part in reversed(sections + [bad_key]):
+                nested = {part: nested}
+            full = '.'.join(sections + [bad_key])
+            with pytest.raises(settings.SettingsError, match=re.escape(f"params: {what} '{full}'")):
+                g.read(nested, 'params')
+
+
+@pytest.mark.parametrize('group', sorted(GROUPS))
+def test_a_config_file_holds_only_what_differs_from_the_declarations(group, tmp_path):
+    g = GROUPS[group][0]
+    given = settings.load_yaml(os.path.join(CONFIG, f'{group}.yaml'), rosparam=group != 'evolution') or {}
+    same = [st.key for st in g.settings if _has(given, st.key) and settings.get(given, st.key) == st.default]
+    assert not same, f'config/{group}.yaml repeats the declared default of {same}: leave the key out'
+    # and a file of no keys at all (comments only) reads as the declarations
+    path = _write(tmp_path, f'{group}.yaml', '# nothing but a comment\n')
+    s = READERS[group](path)
+    assert all(settings.get(s, st.key) == st.default for st in g.settings)
+
+
+def _has(tree, key):
+    for p in key.split('.'):
+        if not isinstance(tree, dict) or p not in tree:
+            return False
+        tree = tree[p]
+    return True
+
+
 def _merge(base, over):
     out = dict(base or {})
     for k, v in over.items():
@@ -84,7 +124,7 @@ def _merge(base, over):
 
 def test_rosparam_typing_is_kept_for_files_the_launch_files_load(tmp_path):
     # rospy reads `1e-6` (no dot) as text: the node refuses it, so the Python file reader must refuse it too
-    path = _write(tmp_path, 'learning.yaml', _shipped('learning').replace('accuracy: 0.8', 'accuracy: 8e-1', 1))
+    path = _write(tmp_path, 'learning.yaml', _shipped('learning') + 'learner:\n  bayes:\n    accuracy: 8e-1\n')
     with pytest.raises(ConfigError, match=re.escape(f"{path}: field 'learner.bayes.accuracy' must be a number")):
         load_config(path)
 
@@ -98,9 +138,9 @@ def test_bool_for_number_and_text_for_number_in_ros_parameters():
         EXPERIMENT.read({'experiment': {'interactions': True}}, 'params')
 
 
-@pytest.mark.parametrize('group', sorted(GROUPS))
+@pytest.mark.parametrize('group', sorted(GROUPS) + sorted(NODE_GROUPS))
 def test_docs_table_is_the_declared_group(group):
-    g, doc = GROUPS[group]
+    g, doc = {**GROUPS, **NODE_GROUPS}[group]
     path = os.path.join(ROOT, doc)
     text = open(path).read()
     begin, end = f'<!-- settings:{group} -->\n', f'<!-- /settings:{group} -->'
@@ -152,8 +192,11 @@ def _node_params(launch, args=()):
 
 LAUNCHES = ([('launch/learner.launch', ())] +
             [('launch/experiment.launch', (('gesture_set', name),)) for name in ('two', 'five')] +
+            [('launch/record_gestures.launch', ()), ('launch/record_gestures.launch', (('perform', 'reactions'),)),
+             ('launch/playback.launch', (('bag', '/tmp/none.bag'),))] +
             [(os.path.relpath(p, ROOT), ()) for p in sorted(glob.glob(os.path.join(ROOT, 'test', 'rostest', '*.test')))
-             if re.search(r'learner_node|demonstrator_node|experiment_monitor|experiment\.launch|learner\.launch',
+             if re.search(r'learner_node|demonstrator_node|experiment_monitor|perform_gestures|playback_monitor|'
+                          r'experiment\.launch|learner\.launch|record_gestures\.launch|playback\.launch',
                           open(p).read())])
 
 
@@ -170,11 +213,15 @@ def test_launch_file_parameters_go_through_the_readers(launch, args):
                 EXPERIMENT.read(tree, ns, ignore=DEMONSTRATOR_WIRING)
             elif typ == 'experiment_monitor':
                 EXPERIMENT.read(tree, ns, ignore=MONITOR_WIRING)
+            elif typ == 'perform_gestures':
+                PERFORMER.read(tree, ns, ignore=PERFORMER_WIRING)
+            elif typ == 'playback_monitor':
+                PLAYBACK.read(tree, ns)
 
 
 def test_the_gesture_set_gives_the_rows_and_columns():
     # reactions are written once, in the gesture set; learning.yaml names none, and a set over it is what runs
-    assert 'reactions' not in settings.load_yaml(os.path.join(CONFIG, 'learning.yaml'), rosparam=True)
+    assert 'reactions' not in (settings.load_yaml(os.path.join(CONFIG, 'learning.yaml'), rosparam=True) or {})
     for name in ('two', 'five'):
         gs = os.path.join(CONFIG, 'gesture_sets', f'{name}.yaml')
         cfg = load_config(os.path.join(CONFIG, 'learning.yaml'), gs)
