@@ -22,7 +22,8 @@ from gesture_learning.datasets import DatasetError, check_nesting, read_dataset
 
 SEQUENCE_FORMAT = 'gesture_learning/sequence'
 SEQUENCE_COLUMNS = 34
-DEFAULT_BAND_FRACTION = 0.2  # config/recognition.yaml dtw.band_fraction (GRT's default warping radius)
+# = the C++ declaration of dtw/band_fraction (GRT's default warping radius); test_settings_defaults checks it
+DEFAULT_BAND_FRACTION = 0.2
 
 
 @dataclasses.dataclass

@@ -9,6 +9,7 @@
 #include "gesture_learning/vision/options.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -56,6 +57,39 @@ std::vector<Group> groups() {
          return common::withSettingsTable(doc, rec::recognitionSettings(c));
        }},
   };
+}
+
+// Every key of a YAML file as the settings path "section/name" of its leaves (a map setting's entries included).
+void leafKeys(const YAML::Node& node, const std::string& prefix, std::set<std::string>& out) {
+  if (!node.IsMap()) {
+    out.insert(prefix);
+    return;
+  }
+  for (const auto& kv : node)
+    leafKeys(kv.second, prefix.empty() ? kv.first.as<std::string>() : prefix + "/" + kv.first.as<std::string>(), out);
+}
+
+// The settings a file sets to their declared default: a second copy of that default, which a config file must not
+// hold (each default is written once, in its declaration).
+template <class Config>
+std::vector<std::string> keysAtDefault(const std::string& path,
+                                       const std::function<common::SettingGroup(Config&)>& declare) {
+  Config defaults, read;
+  const common::SettingGroup declared = declare(defaults);
+  {
+    common::SettingGroup reader = declare(read);
+    common::readSettingsFile(path, reader);
+  }
+  const common::SettingGroup now = declare(read);  // value_text = the values the file gave
+  std::set<std::string> leaves, keys;
+  const YAML::Node root = YAML::LoadFile(path);
+  if (root.IsMap()) leafKeys(root, "", leaves);
+  for (const std::string& leaf : leaves)
+    if (const common::SettingGroup::Entry* e = declared.owner(leaf)) keys.insert(e->info.key);
+  std::vector<std::string> repeated;
+  for (const std::string& key : keys)
+    if (declared.find(key)->value_text == now.find(key)->value_text) repeated.push_back(key);
+  return repeated;
 }
 
 // Groups with a docs table but no config file: the wiring nodelets', set only as <param>s in launch files.
@@ -128,6 +162,22 @@ TEST_F(Settings, ShippedConfigFilesLoad) {
     EXPECT_TRUE(found || others.count(name)) << "config/" << name << " belongs to no reader this test knows";
   }
   EXPECT_EQ(read.size(), groups().size());
+}
+
+TEST_F(Settings, ConfigFilesHoldOnlyValuesThatDifferFromTheDeclarations) {
+  const auto check = [](const std::string& file, const std::vector<std::string>& repeated) {
+    std::string keys;
+    for (const auto& k : repeated) keys += " " + k;
+    EXPECT_TRUE(repeated.empty()) << "config/" << file << " repeats the declared default of" << keys;
+  };
+  check("sim.yaml", keysAtDefault<sim::SimSettings>(kSource + "/config/sim.yaml", sim::simSettings));
+  check("perception.yaml",
+        keysAtDefault<vision::PerceptionOptions>(kSource + "/config/perception.yaml", vision::perceptionSettings));
+  check("recognition.yaml",
+        keysAtDefault<rec::RecognitionConfig>(kSource + "/config/recognition.yaml", rec::recognitionSettings));
+  // The check itself: a file that sets a default is caught.
+  const std::string copy = write("sim.yaml", "distance: 1.0\nseed: 2\n");
+  EXPECT_EQ(keysAtDefault<sim::SimSettings>(copy, sim::simSettings), std::vector<std::string>{"distance"});
 }
 
 TEST_F(Settings, MisspeltKeysAreRefusedWithTheClosestKey) {

@@ -141,3 +141,15 @@ def test_the_node_check_finds_a_literal_default(tmp_path):
     p.write_text("import rospy\np = rospy.get_param('~')\nx = p.get('primitive_overrun_s', 5.0)\n"
                  "y = rospy.get_param('~idle_s', 4.0)\nz = p.get('learner_robot', 'learner')\n")
     assert [line for line, _ in literal_defaults(str(p))] == [3, 4]   # wiring (not declared) is the node's own
+
+
+def test_python_mirrors_of_cpp_defaults_equal_the_cpp_declarations():
+    """The few C++-declared defaults the Python side needs as a number (it cannot include the C++ declaration) must
+    equal it, as the generated table in docs/ (drift-tested against the C++ group by test_settings) states it."""
+    import re
+    from gesture_learning.baselines import DEFAULT_BAND_FRACTION
+    with open(os.path.join(ROOT, 'docs', 'RECOGNITION.md'), encoding='utf-8') as f:
+        row = re.search(r'^\| `dtw/band_fraction` \| double \| `([^`]+)` \|', f.read(), re.M)
+    assert row, 'docs/RECOGNITION.md has no settings row for dtw/band_fraction'
+    assert float(row.group(1)) == DEFAULT_BAND_FRACTION, \
+        f'baselines.DEFAULT_BAND_FRACTION {DEFAULT_BAND_FRACTION} != the C++ declaration {row.group(1)}'

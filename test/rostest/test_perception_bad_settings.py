@@ -88,9 +88,9 @@ class BadSettings(unittest.TestCase):
                             f'{api(MANAGER).getBusInfo(ME)[2]}')
             time.sleep(0.1)
         with open(os.path.join(rospkg.RosPack().get_path(PKG), 'config', 'perception.yaml')) as f:
-            settings = yaml.safe_load(f)
+            settings = yaml.safe_load(f) or {}  # the file holds only what differs from the defaults
         settings['detector'] = dict(settings.get('detector') or {}, type='haar')
-        settings['motion'] = dict(settings['motion'], history=True)  # the fault: a bool for an int setting
+        settings['motion'] = dict(settings.get('motion') or {}, history=True)  # the fault: a bool for an int setting
         rospy.set_param(BAD, settings)
         rospy.wait_for_service(f'{MANAGER}/load_nodelet', 10)
         load = rospy.ServiceProxy(f'{MANAGER}/load_nodelet', NodeletLoad)

@@ -27,7 +27,7 @@ from gesture_learning.ros import rostest_runner
 
 PKG = 'gesture_learning'
 MANAGER = '/mixed_manager'
-W, H = 320, 240  # = working_width in config/perception.yaml: frames are used as they come, not resized
+W, H = 320, 240  # = the declared working_width (perception): frames are used as they come, not resized
 SEED = 20
 # One cycle: each odd frame followed by colour frames. 30 cycles = 30 mono8 -> rgb8 transitions (the crash needed
 # a colour frame after a mono one; heap corruption shows at some later allocation, not always the first).
