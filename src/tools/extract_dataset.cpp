@@ -420,6 +420,121 @@ std::string fmt(double v) {
   return b;
 }
 
+double absMedian(std::vector<double> v) {
+  for (auto& x : v) x = std::fabs(x);
+  return median(v);
+}
+
+// Matches one source's segments to its ground-truth executions and returns the spans to cut. Each segment goes to
+// the execution it overlaps most (none: spurious); an execution's sample is its segment of largest overlap, and
+// further segments on it are fragments. Counts go to `st`, one row per execution and spurious segment to `csv`;
+// `counters` numbers the stems per label across sources.
+std::vector<rec::SegmentSpan> matchSegments(const Source& src, int min_frames, std::map<std::string, int>& counters,
+                                            Stats& st, std::ostream& csv) {
+  std::vector<int> owner(src.segments.size(), -1);
+  std::vector<double> best(src.segments.size(), 0.0);
+  for (std::size_t s = 0; s < src.segments.size(); ++s)
+    for (std::size_t x = 0; x < src.executions.size(); ++x) {
+      const double o =
+          overlap(src.segments[s].start, src.segments[s].end, src.executions[x].start, src.executions[x].end);
+      if (o > best[s]) {
+        best[s] = o;
+        owner[s] = static_cast<int>(x);
+      }
+    }
+  st.segments += static_cast<int>(src.segments.size());
+  std::vector<rec::SegmentSpan> spans;
+  for (std::size_t x = 0; x < src.executions.size(); ++x) {
+    const Execution& ex = src.executions[x];
+    int chosen = -1, assigned = 0;
+    for (std::size_t s = 0; s < src.segments.size(); ++s)
+      if (owner[s] == static_cast<int>(x)) {
+        ++assigned;
+        if (chosen < 0 || best[s] > best[chosen]) chosen = static_cast<int>(s);
+      }
+    ++st.executions;
+    ++st.per_label[ex.label].executions;
+    csv << src.name << "," << ex.id << "," << ex.label << "," << fmt(ex.start) << "," << fmt(ex.end) << ",";
+    if (chosen < 0) {
+      ++st.missed;
+      csv << "missed,,,,,,\n";
+      continue;
+    }
+    st.fragments += assigned - 1;
+    const vis::SegmentEvent& seg = src.segments[chosen];
+    const FeatureGraphSequence frames = rec::selectSegment(src.stream, seg.start, seg.end);
+    if (static_cast<int>(frames.size()) < min_frames) {
+      ++st.too_short;
+      csv << "too_short," << fmt(seg.start) << "," << fmt(seg.end) << "," << frames.size() << ",,,\n";
+      continue;
+    }
+    ++st.found;
+    ++st.per_label[ex.label].found;
+    st.start_errors.push_back(seg.start - ex.start);
+    st.end_errors.push_back(seg.end - ex.end);
+    char stem[128];
+    std::snprintf(stem, sizeof stem, "%s_%03d", ex.label.c_str(), counters[ex.label]++);
+    spans.push_back({seg.start, seg.end, stem, ex.label, ""});
+    csv << (assigned > 1 ? "found_split" : "found") << "," << fmt(seg.start) << "," << fmt(seg.end) << ","
+        << frames.size() << "," << fmt(seg.start - ex.start) << "," << fmt(seg.end - ex.end) << "," << stem << "\n";
+  }
+  for (std::size_t s = 0; s < src.segments.size(); ++s)
+    if (owner[s] < 0) {
+      ++st.spurious;
+      csv << src.name << ",,,,,spurious," << fmt(src.segments[s].start) << "," << fmt(src.segments[s].end) << ","
+          << src.segments[s].frames << ",,,\n";
+    }
+  return spans;
+}
+
+void writeText(const fs::path& path, const std::string& text, const std::string& what) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) throw std::runtime_error(path.string() + ": cannot write" + what);
+}
+
+// extraction.yaml: what went in, what perception saw and how segmentation matched the ground truth.
+void writeReport(const Args& a, const std::vector<Source>& sources, const Stats& st) {
+  cv::FileStorage y((fs::path(a.out) / "extraction.yaml").string(),
+                    cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+  if (!y.isOpened()) throw std::runtime_error(a.out + "/extraction.yaml: cannot write");
+  y << "format" << "gesture_learning/extraction_report" << "version" << 1;
+  y << "inputs" << "[";
+  for (const auto& s : sources) y << s.name;
+  y << "]";
+  y << "segmentation" << a.segmentation << "camera" << (a.video.empty() ? a.camera : a.video) << "performer"
+    << a.performer;
+  std::size_t images = 0, found = 0, gaps = 0, rejected = 0;
+  for (const auto& s : sources) {
+    images += s.images;
+    found += s.subject_found;
+    gaps += s.gaps;
+    rejected += s.rejected;
+  }
+  y << "images" << static_cast<int>(images) << "images_missing" << static_cast<int>(gaps) << "images_rejected"
+    << static_cast<int>(rejected) << "subject_found" << static_cast<int>(found);
+  y << "executions" << st.executions << "segments" << st.segments << "sequences" << st.found << "missed" << st.missed
+    << "spurious" << st.spurious << "fragments" << st.fragments << "too_short" << st.too_short;
+  y << "start_error_median_s" << median(st.start_errors) << "end_error_median_s" << median(st.end_errors);
+  y << "start_error_abs_median_s" << absMedian(st.start_errors) << "end_error_abs_median_s"
+    << absMedian(st.end_errors);
+  y << "per_label" << "{";
+  for (const auto& [label, ls] : st.per_label)
+    y << label << "{" << "executions" << ls.executions << "sequences" << ls.found << "}";
+  y << "}";
+}
+
+void printSummary(const Args& a, const Stats& st, double wall) {
+  std::printf("extract_dataset: %s: %d sequences from %d executions (%d missed, %d too short), %d segments "
+              "(%d spurious, %d extra fragments); start error median %+.3f s (|.| %.3f), end error median %+.3f s "
+              "(|.| %.3f); %.1f s\n",
+              a.out.c_str(), st.found, st.executions, st.missed, st.too_short, st.segments, st.spurious, st.fragments,
+              median(st.start_errors), absMedian(st.start_errors), median(st.end_errors), absMedian(st.end_errors),
+              wall);
+  for (const auto& [label, ls] : st.per_label)
+    std::printf("extract_dataset:   %-12s %d / %d executions segmented\n", label.c_str(), ls.found, ls.executions);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -438,123 +553,22 @@ int main(int argc, char** argv) {
     Stats st;
     std::ostringstream csv;
     csv << "source,execution,label,gt_start,gt_end,status,seg_start,seg_end,frames,start_error,end_error,stem\n";
-    for (const Source& src : sources) {
-      // Each segment goes to the execution it overlaps most (none: spurious).
-      std::vector<int> owner(src.segments.size(), -1);
-      std::vector<double> best(src.segments.size(), 0.0);
-      for (std::size_t s = 0; s < src.segments.size(); ++s)
-        for (std::size_t x = 0; x < src.executions.size(); ++x) {
-          const double o = overlap(src.segments[s].start, src.segments[s].end, src.executions[x].start,
-                                   src.executions[x].end);
-          if (o > best[s]) {
-            best[s] = o;
-            owner[s] = static_cast<int>(x);
-          }
-        }
-      st.segments += static_cast<int>(src.segments.size());
-      std::vector<rec::SegmentSpan> spans;
-      for (std::size_t x = 0; x < src.executions.size(); ++x) {
-        const Execution& ex = src.executions[x];
-        // One sample per execution: its segment of largest overlap; further segments on it are fragments.
-        int chosen = -1, assigned = 0;
-        for (std::size_t s = 0; s < src.segments.size(); ++s)
-          if (owner[s] == static_cast<int>(x)) {
-            ++assigned;
-            if (chosen < 0 || best[s] > best[chosen]) chosen = static_cast<int>(s);
-          }
-        ++st.executions;
-        ++st.per_label[ex.label].executions;
-        csv << src.name << "," << ex.id << "," << ex.label << "," << fmt(ex.start) << "," << fmt(ex.end) << ",";
-        if (chosen < 0) {
-          ++st.missed;
-          csv << "missed,,,,,,\n";
-          continue;
-        }
-        st.fragments += assigned - 1;
-        const vis::SegmentEvent& seg = src.segments[chosen];
-        const FeatureGraphSequence frames = rec::selectSegment(src.stream, seg.start, seg.end);
-        if (static_cast<int>(frames.size()) < rc.min_frames) {
-          ++st.too_short;
-          csv << "too_short," << fmt(seg.start) << "," << fmt(seg.end) << "," << frames.size() << ",,,\n";
-          continue;
-        }
-        ++st.found;
-        ++st.per_label[ex.label].found;
-        st.start_errors.push_back(seg.start - ex.start);
-        st.end_errors.push_back(seg.end - ex.end);
-        char stem[128];
-        std::snprintf(stem, sizeof stem, "%s_%03d", ex.label.c_str(), counters[ex.label]++);
-        spans.push_back({seg.start, seg.end, stem, ex.label, ""});
-        csv << (assigned > 1 ? "found_split" : "found") << "," << fmt(seg.start) << "," << fmt(seg.end) << ","
-            << frames.size() << "," << fmt(seg.start - ex.start) << "," << fmt(seg.end - ex.end) << "," << stem
-            << "\n";
-      }
-      for (std::size_t s = 0; s < src.segments.size(); ++s)
-        if (owner[s] < 0) {
-          ++st.spurious;
-          csv << src.name << ",,,,,spurious," << fmt(src.segments[s].start) << "," << fmt(src.segments[s].end) << ","
-              << src.segments[s].frames << ",,,\n";
-        }
-      for (auto& it : rec::cutSegments(src.stream, spans)) items.push_back(std::move(it));
-    }
+    for (const Source& src : sources)
+      for (auto& it : rec::cutSegments(src.stream, matchSegments(src, rc.min_frames, counters, st, csv)))
+        items.push_back(std::move(it));
     if (items.empty())
       throw std::runtime_error("no gesture was segmented in any input (" + std::to_string(st.executions) +
                                " executions, " + std::to_string(st.segments) + " segments): nothing to write");
 
     rec::writeAffinityDataset(a.out, items, rc.affinity);
     if (!a.frames_csv.empty()) {
-      std::ofstream f(a.frames_csv);
-      f << "source,seq,stamp,subject_found,head_px,motion_energy,in_gesture\n";
-      for (const auto& src : sources) f << src.frames.str();
-      if (!f) throw std::runtime_error(a.frames_csv + ": cannot write (--frames-csv)");
+      std::string frames = "source,seq,stamp,subject_found,head_px,motion_energy,in_gesture\n";
+      for (const auto& src : sources) frames += src.frames.str();
+      writeText(a.frames_csv, frames, " (--frames-csv)");
     }
-    {
-      std::ofstream f(fs::path(a.out) / "extraction.csv");
-      f << csv.str();
-      if (!f) throw std::runtime_error(a.out + "/extraction.csv: cannot write");
-    }
-    auto abs_median = [](std::vector<double> v) {
-      for (auto& x : v) x = std::fabs(x);
-      return median(v);
-    };
-    {
-      cv::FileStorage y((fs::path(a.out) / "extraction.yaml").string(),
-                        cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
-      if (!y.isOpened()) throw std::runtime_error(a.out + "/extraction.yaml: cannot write");
-      y << "format" << "gesture_learning/extraction_report" << "version" << 1;
-      y << "inputs" << "[";
-      for (const auto& s : sources) y << s.name;
-      y << "]";
-      y << "segmentation" << a.segmentation << "camera" << (a.video.empty() ? a.camera : a.video) << "performer"
-        << a.performer;
-      std::size_t images = 0, found = 0, gaps = 0, rejected = 0;
-      for (const auto& s : sources) {
-        images += s.images;
-        found += s.subject_found;
-        gaps += s.gaps;
-        rejected += s.rejected;
-      }
-      y << "images" << static_cast<int>(images) << "images_missing" << static_cast<int>(gaps) << "images_rejected"
-        << static_cast<int>(rejected) << "subject_found" << static_cast<int>(found);
-      y << "executions" << st.executions << "segments" << st.segments << "sequences" << st.found << "missed"
-        << st.missed << "spurious" << st.spurious << "fragments" << st.fragments << "too_short" << st.too_short;
-      y << "start_error_median_s" << median(st.start_errors) << "end_error_median_s" << median(st.end_errors);
-      y << "start_error_abs_median_s" << abs_median(st.start_errors) << "end_error_abs_median_s"
-        << abs_median(st.end_errors);
-      y << "per_label" << "{";
-      for (const auto& [label, ls] : st.per_label)
-        y << label << "{" << "executions" << ls.executions << "sequences" << ls.found << "}";
-      y << "}";
-    }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("extract_dataset: %s: %d sequences from %d executions (%d missed, %d too short), %d segments "
-                "(%d spurious, %d extra fragments); start error median %+.3f s (|.| %.3f), end error median %+.3f s "
-                "(|.| %.3f); %.1f s\n",
-                a.out.c_str(), st.found, st.executions, st.missed, st.too_short, st.segments, st.spurious,
-                st.fragments, median(st.start_errors), abs_median(st.start_errors), median(st.end_errors),
-                abs_median(st.end_errors), wall);
-    for (const auto& [label, ls] : st.per_label)
-      std::printf("extract_dataset:   %-12s %d / %d executions segmented\n", label.c_str(), ls.found, ls.executions);
+    writeText(fs::path(a.out) / "extraction.csv", csv.str(), "");
+    writeReport(a, sources, st);
+    printSummary(a, st, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return 0;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "extract_dataset: %s\n%s", e.what(), kUsage);

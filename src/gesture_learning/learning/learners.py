@@ -358,6 +358,13 @@ class BayesMapping(Learner):
         self.reaction_accuracy = float(accuracy if reaction_accuracy is None else reaction_accuracy)
         self.feedback_error, self.hypotheses, self.discount, self.policy = \
             float(feedback_error), hypotheses, float(discount), policy
+        self._noise_model(confusion)
+        self._hypothesis_space()
+        self._cache_post = self._cache_marg = None
+
+    def _noise_model(self, confusion):
+        """_w_of_row[g'] = P(actual gesture | perceived g'), from `confusion` or from `accuracy`; _q1, _q0 =
+        P(the demonstrator perceives reaction r | r is, is not, what it expects)."""
         # A model that claims certainty turns one noisy observation into log(0); clip it just inside (0, 1).
         eps = 1e-6
         acc = min(max(self.accuracy, eps), 1 - eps)
@@ -373,7 +380,11 @@ class BayesMapping(Learner):
         else:
             self._w_of_row = confusion_posterior(acc, self.K)
         self._q1, self._q0 = racc, (1 - racc) / (self.R - 1)
-        if hypotheses == 'bijection':
+
+    def _hypothesis_space(self):
+        """The mappings the posterior is over, and its flat log-posterior (uniform prior): all K! permutations
+        (H, its inverse Hinv and the one-hot table that turns it into row marginals), or R choices per row."""
+        if self.hypotheses == 'bijection':
             self.H = np.array(list(itertools.permutations(range(self.R))), dtype=np.int64)  # (M, K)
             self.Hinv = np.argsort(self.H, axis=1)  # Hinv[h, r] = gesture mapped to r under h
             M = len(self.H)
@@ -383,7 +394,6 @@ class BayesMapping(Learner):
             self.logpost = np.zeros((self.B, M))
         else:
             self.logpost = np.zeros((self.B, self.K, self.R))
-        self._cache_post = self._cache_marg = None
 
     def params(self):
         return {'accuracy': self.accuracy, 'reaction_accuracy': self.reaction_accuracy,
@@ -471,9 +481,12 @@ class BayesMapping(Learner):
         first = self._sample(rows)
         if self.policy == 'thompson':
             return first
-        # Top-two Thompson sampling (Russo 2016), a best-arm-identification rule: with probability 1 - beta
-        # play a challenger, i.e. re-sample until the reaction differs from the first sample (a few tries),
-        # so the runner-up keeps being tested instead of the leader being played over and over.
+        return self._top_two(rows, first)
+
+    def _top_two(self, rows, first):
+        """Top-two Thompson sampling (Russo 2016), a best-arm-identification rule: with probability 1 - beta
+        play a challenger, i.e. re-sample until the reaction differs from the first sample (a few tries), so
+        the runner-up keeps being tested instead of the leader being played over and over."""
         challenge = self.rng.random(self.B) >= self.top_two_beta
         out = first.copy()
         pending = challenge.copy()
@@ -513,14 +526,25 @@ class BayesMapping(Learner):
         ps = self._p_seen_green(pg)
         ll = np.where(green, np.log(ps), np.log1p(-ps))
         if self.hazard > 0:  # the mapping may have been replaced since the last interaction
-            lp = self.logpost if self.hypotheses == 'bijection' else self.logpost[self._b, rows]
-            p = np.exp(lp - lp.max(axis=-1, keepdims=True))
-            p /= p.sum(axis=-1, keepdims=True)
-            mixed = np.log((1 - self.hazard) * p + self.hazard / p.shape[-1])
-            if self.hypotheses == 'bijection':
-                self.logpost = mixed
-            else:
-                self.logpost[self._b, rows] = mixed
+            self._mix_in_prior(rows)
+        self._add_log_likelihood(rows, ll)
+        self.updates += 1
+
+    def _mix_in_prior(self, rows):
+        """The exact Bayes filter's prediction step for a mapping replaced with probability `hazard`:
+        posterior <- (1 - hazard) posterior + hazard prior (over mappings, or over the perceived row's reaction)."""
+        lp = self.logpost if self.hypotheses == 'bijection' else self.logpost[self._b, rows]
+        p = np.exp(lp - lp.max(axis=-1, keepdims=True))
+        p /= p.sum(axis=-1, keepdims=True)
+        mixed = np.log((1 - self.hazard) * p + self.hazard / p.shape[-1])
+        if self.hypotheses == 'bijection':
+            self.logpost = mixed
+        else:
+            self.logpost[self._b, rows] = mixed
+
+    def _add_log_likelihood(self, rows, ll):
+        """Bayes' rule in log space, after tempering towards the prior by `discount`; renormalised so the
+        largest log-posterior is 0 (the values stay finite however many interactions come)."""
         if self.hypotheses == 'bijection':
             if self.discount < 1.0:
                 self.logpost *= self.discount
@@ -531,7 +555,6 @@ class BayesMapping(Learner):
                 self.logpost[self._b, rows] *= self.discount
             self.logpost[self._b, rows] += ll
             self.logpost[self._b, rows] -= self.logpost[self._b, rows].max(axis=1, keepdims=True)
-        self.updates += 1
 
     def values(self):
         """Posterior probability that reaction r is the right one for gesture g."""
