@@ -21,11 +21,9 @@ class ImageCopyCheckNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ImageCopyCheckOptions options;
-    try {
-      common::SettingGroup settings = imageCopyCheckSettings(options);
-      readSettingsParams(getPrivateNodeHandle(), settings);
-    } catch (const std::exception& e) {
-      NODELET_ERROR("ImageCopyCheck: bad settings, the check is off: %s", e.what());
+    const std::string problem = nodeletSettingsProblem(getPrivateNodeHandle(), options, imageCopyCheckSettings);
+    if (!problem.empty()) {
+      NODELET_ERROR("ImageCopyCheck: bad settings, the check is off: %s", problem.c_str());
       return;
     }
     copy_images_ = options.copy_images;

@@ -39,12 +39,10 @@ class PerceptionNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     vision::PerceptionOptions options;
-    try {
-      common::SettingGroup settings = vision::perceptionSettings(options);
-      readSettingsParams(pnh, settings);
-      vision::validate(options);
-    } catch (const std::exception& e) {
-      NODELET_ERROR("Perception: bad settings, perception is off: %s", e.what());
+    const std::string problem = nodeletSettingsProblem<vision::PerceptionOptions>(
+        pnh, options, vision::perceptionSettings, [](const auto& o, const std::string&) { vision::validate(o); });
+    if (!problem.empty()) {
+      NODELET_ERROR("Perception: bad settings, perception is off: %s", problem.c_str());
       return;
     }
     try {

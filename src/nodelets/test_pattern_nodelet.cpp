@@ -19,11 +19,9 @@ class TestPatternNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     TestPatternOptions options;
-    try {
-      common::SettingGroup settings = testPatternSettings(options);
-      readSettingsParams(getPrivateNodeHandle(), settings);
-    } catch (const std::exception& e) {
-      NODELET_ERROR("TestPattern: bad settings, no images: %s", e.what());
+    const std::string problem = nodeletSettingsProblem(getPrivateNodeHandle(), options, testPatternSettings);
+    if (!problem.empty()) {
+      NODELET_ERROR("TestPattern: bad settings, no images: %s", problem.c_str());
       return;
     }
     width_ = options.width;

@@ -6,6 +6,7 @@
 #include "gesture_learning/recognition/synthetic.h"
 
 #include <gtest/gtest.h>
+#include "temp_dir_test.h"
 
 #include <filesystem>
 #include <fstream>
@@ -49,21 +50,7 @@ output_scale: [[1.0, 0.0], [1.0, 0.0]]
 probabilities: {method: softmax, temperature: 1.0}
 )";
 
-class PoseSummaryModel : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("gl_pose_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
-  fs::path dir_;
-};
+using PoseSummaryModel = gesture_learning::test_util::TempDirTest;
 
 }  // namespace
 

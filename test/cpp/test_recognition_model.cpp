@@ -5,6 +5,7 @@
 #include "gesture_learning/recognition/synthetic.h"
 
 #include <gtest/gtest.h>
+#include "temp_dir_test.h"
 #include <opencv2/ml.hpp>
 
 #include <cmath>
@@ -67,19 +68,8 @@ probabilities:
 trained_with: {method: rprop, library: opencv ANN_MLP, seed: 1}
 )";
 
-class ModelFiles : public ::testing::Test {
+class ModelFiles : public gesture_learning::test_util::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("gl_model_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p) << text;
-    return p;
-  }
   // The text with the first occurrence of `from` replaced by `to`.
   static std::string edit(std::string text, const std::string& from, const std::string& to) {
     const auto at = text.find(from);
@@ -96,7 +86,6 @@ class ModelFiles : public ::testing::Test {
       for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
     }
   }
-  fs::path dir_;
 };
 
 // OpenCV's SIGMOID_SYM exactly as its documentation writes it (the implementation uses the tanh form).

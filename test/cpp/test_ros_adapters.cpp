@@ -6,6 +6,7 @@
 #include "gesture_learning/ros/settings_params.h"
 #include "gesture_learning/ros/wiring_settings.h"
 #include "gesture_learning/vision/options.h"
+#include "temp_dir_test.h"
 
 #include <sensor_msgs/image_encodings.h>
 
@@ -328,20 +329,7 @@ TEST(ImageView, MonoImageOfUnitValues) {
 
 // ---------------------------------------------------------------- parameters
 
-class Layering : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("gl_ros_adapters_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path) << text;
-    return path;
-  }
-  fs::path dir_;
-};
+using Layering = gesture_learning::test_util::TempDirTest;
 
 TEST_F(Layering, ParamsOverTheFileOverTheDefaults) {
   const std::string file = write("p.yaml", "segmenter:\n  mode: oracle\n  start_threshold: 0.05\n");

@@ -7,6 +7,7 @@
 #include "gesture_learning/ros/wiring_settings.h"
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/vision/options.h"
+#include "temp_dir_test.h"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -108,19 +109,8 @@ std::vector<Group> docOnlyGroups() {
   };
 }
 
-class Settings : public ::testing::Test {
+class Settings : public gesture_learning::test_util::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("gl_settings_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path) << text;
-    return path;
-  }
 
   // The reader of group `file` refuses `text` with a message holding the file and every one of `parts`.
   void expectRefused(const std::string& file, const std::string& text, const std::vector<std::string>& parts) {
@@ -140,7 +130,6 @@ class Settings : public ::testing::Test {
     ADD_FAILURE() << "no group reads " << file;
   }
 
-  fs::path dir_;
 };
 
 TEST_F(Settings, ShippedConfigFilesLoad) {

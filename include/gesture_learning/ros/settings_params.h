@@ -8,6 +8,7 @@
 #include <ros/node_handle.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,23 @@ void readSettingsParams(const ParamLeaves& leaves, const std::string& source, co
 // The same for the private parameters of `pnh` on the parameter server; the source is "ROS parameters of <ns>".
 // Keys not on the server keep their values.
 void readSettingsParams(const ros::NodeHandle& pnh, common::SettingGroup& group);
+
+// How every nodelet reads its settings: `pnh`'s private parameters into `options` through the group
+// `declare(options)` returns, then `check(options, source)` for the rules between keys (may be empty). Returns ""
+// or why the settings were refused, for the nodelet to log before it stays idle (a nodelet never throws).
+template <class Options>
+std::string nodeletSettingsProblem(const ros::NodeHandle& pnh, Options& options,
+                                   common::SettingGroup (*declare)(Options&),
+                                   const std::function<void(const Options&, const std::string&)>& check = {}) {
+  try {
+    common::SettingGroup group = declare(options);
+    readSettingsParams(pnh, group);
+    if (check) check(options, "ROS parameters of " + pnh.getNamespace());
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
 
 // What `<rosparam command="load" file="config_file"/>` followed by `<param name=K value=V/>` for each override gives
 // the nodelet, without a parameter server: the file through the group's YAML reader (errors name the file), then
