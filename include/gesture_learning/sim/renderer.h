@@ -71,8 +71,27 @@ class Renderer {
     float shade = 0, x = 0, y = 0;   // light factor; floor hit point (for the blob shadows)
     bool floor = false;
   };
+  struct Prepared;   // one shape's ray transform for the frame being rendered (renderer.cpp)
+  struct PixelRect {
+    int u0, u1, v0, v1;   // inclusive pixel bounds
+  };
+  // Pass 1: depth test of every shape over the pixels it can cover; fills depth_ and index_.
+  std::vector<Prepared> depthPass(const std::vector<RenderShape>& shapes, const PinholeCamera& camera);
+  // Where a shape (rotation R) can appear in the image; false when it is culled.
+  static bool screenRect(const RenderShape& shape, const Eigen::Matrix3f& R, const PinholeCamera& camera,
+                         PixelRect& rect);
+  void rasterise(const Prepared& p, std::uint16_t id, const PixelRect& rect, const PinholeCamera& camera);
+  bool backgroundCached(const Room& room, const PinholeCamera& camera, const Lighting& light) const;
+  void cacheBackground(const Room& room, const PinholeCamera& camera, const Lighting& light, const Eigen::Vector3f& L);
   void computeBackground(std::size_t i, const Eigen::Vector3f& dw, const Eigen::Vector3f& oc, const Room& room,
                          const Eigen::Vector3f& L, const Lighting& light);
+  // Pass 2: the colour (and tag) of every pixel from the depth pass's winners or the cached room.
+  void shade(const std::vector<Prepared>& prepared, const Room& room, const PinholeCamera& camera,
+             const Lighting& light, const Eigen::Vector3f& L, RenderTarget target) const;
+  // Per pixel, so inline: defined in renderer.cpp, the only place that calls them.
+  static inline Eigen::Vector3f shadeSurface(const Prepared& p, float a, float b, const Eigen::Vector3f& dw, float t,
+                                             const Eigen::Vector3f& L, const Lighting& light);
+  static inline Eigen::Vector3f shadeRoom(const Background& bg, const Room& room);
 
   std::vector<Background> background_;   // the room per pixel, valid for the camera/room/light below
   Eigen::Matrix4f bg_pose_ = Eigen::Matrix4f::Zero();
