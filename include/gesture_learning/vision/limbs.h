@@ -39,7 +39,6 @@ class LimbExtractor {
   std::array<cv::Point2d, 2> shoulders(const SubjectDetection& subject) const;
 
  private:
-  bool isReal(const cv::Point& p, double head, const cv::Mat& grey, const cv::Mat* background_grey) const;
   LimbOptions options_;
   bool faces_camera_;
 };
