@@ -2,6 +2,7 @@
 add_library(gesture_learning_recognition
   src/recognition/affinity.cpp
   src/recognition/model.cpp
+  src/recognition/classifier.cpp
   src/recognition/pose_summary.cpp
   src/recognition/config.cpp
   src/recognition/sequences.cpp

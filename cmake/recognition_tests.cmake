@@ -2,6 +2,7 @@
 gl_add_gtest(test_affinity test/cpp/test_affinity.cpp gesture_learning_recognition)
 gl_add_gtest(test_recognition_model test/cpp/test_recognition_model.cpp gesture_learning_recognition)
 target_compile_definitions(test_recognition_model PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gl_add_gtest(test_classifier_kinds test/cpp/test_classifier_kinds.cpp gesture_learning_recognition)
 gl_add_gtest(test_sequences test/cpp/test_sequences.cpp gesture_learning_recognition)
 gl_add_gtest(test_pose_summary test/cpp/test_pose_summary.cpp gesture_learning_recognition)
 

@@ -1,11 +1,18 @@
-"""The classifier over detector outputs (and the pose summary, gesture_learning.pose_summary): a multi-layer
-perceptron trained with Rprop, written to classifier.yaml as docs/MODEL_FORMATS.md specifies. Two losses
-(`classifier.loss`):
-- `cross_entropy` (the default): softmax cross-entropy with an L2 weight penalty, by RpropSoftmaxMLP below; a linear
-  output layer whose softmax is the class probabilities.
-- `squared_error`: OpenCV's cv::ml::ANN_MLP with RPROP (well kept, and the C++ side could even load OpenCV's own
-  save), squared error on squashed outputs and no weight penalty; class probabilities by a softmax whose temperature
-  is fitted on training data.
+"""The classifier over detector outputs (and the pose summary, gesture_learning.pose_summary), written to
+classifier.yaml as docs/MODEL_FORMATS.md specifies. The file names its `kind` (absent = rprop_mlp, every model
+written before kinds existed); KINDS maps each kind to the one class that trains it, checks its file and computes
+its logits, and `train` / `read` / `predict_proba` below dispatch on it (the C++ side: makeClassifier,
+src/recognition/classifier.cpp). A new kind is one class here, one in C++, and their tests.
+
+Kinds (`classifier.kind`):
+- `rprop_mlp`, the thesis' network trained with Rprop, with two losses (`classifier.loss`):
+  - `cross_entropy` (the default): softmax cross-entropy with an L2 weight penalty, by RpropSoftmaxMLP below; a
+    linear output layer whose softmax is the class probabilities.
+  - `squared_error`: OpenCV's cv::ml::ANN_MLP with RPROP (well kept, and the C++ side could even load OpenCV's own
+    save), squared error on squashed outputs and no weight penalty; class probabilities by a softmax whose
+    temperature is fitted on training data.
+- `lda`: shrinkage linear discriminant analysis (scikit-learn, Ledoit-Wolf shrinkage) on the standardised inputs,
+  or on the pose summary alone (`classifier.lda_inputs`), stored as its linear decision function.
 
 Only training data ever reaches this module: evaluation code passes the test set to `predict_proba` and, for the
 training-curve picture only, to `train(..., watch=...)`, whose result never changes what is trained.
@@ -41,7 +48,7 @@ def _model_dict(mlp, class_names: Sequence[str], alpha: float, beta: float, seed
                        'bias': [float(v) for v in M[-1]]})
     w_out = mlp.getWeights(L + 1).reshape(-1)
     return {
-        'format': CLASSIFIER_FORMAT, 'version': 1,
+        'format': CLASSIFIER_FORMAT, 'version': 1, 'kind': 'rprop_mlp',
         'class_names': [str(c) for c in class_names],
         'inputs': int(sizes[0]),
         'input_scale': [[float(w_in[2 * i]), float(w_in[2 * i + 1])] for i in range(sizes[0])],
@@ -78,6 +85,11 @@ def softmax(o: np.ndarray, t: float) -> np.ndarray:
     return e / e.sum(axis=1, keepdims=True)
 
 
+def mlp_logits(model: Dict, F: np.ndarray) -> np.ndarray:
+    """rprop_mlp: temperature times the scaled outputs; their softmax is the class probabilities."""
+    return float(model['probabilities']['temperature']) * scaled_outputs(model, F)
+
+
 def predict_proba(model: Dict, F: np.ndarray, source: str = 'classifier') -> np.ndarray:
     """Class probabilities (n, K) as docs/MODEL_FORMATS.md defines them. ModelError naming `source` (e.g. the
     model file) when an input or a scaled output is not finite: finite weights can still overflow (an
@@ -87,7 +99,7 @@ def predict_proba(model: Dict, F: np.ndarray, source: str = 'classifier') -> np.
     if bad.any():
         raise ModelError(f'{source}: input row {int(np.flatnonzero(bad)[0])} holds NaN or infinite values')
     with np.errstate(over='ignore', invalid='ignore'):   # overflow is detected below, not warned about
-        z = float(model['probabilities']['temperature']) * scaled_outputs(model, F)
+        z = KINDS[kind_of(model)].logits(model, F)
     bad = ~np.isfinite(z).all(axis=1)
     if bad.any():
         raise ModelError(f'{source}: the scaled outputs of input row {int(np.flatnonzero(bad)[0])} are not finite '
@@ -195,7 +207,7 @@ class RpropSoftmaxMLP:
             layers.append(layer)
         k = len(self.b[-1])
         return {
-            'format': CLASSIFIER_FORMAT, 'version': 1,
+            'format': CLASSIFIER_FORMAT, 'version': 1, 'kind': 'rprop_mlp',
             'class_names': [str(c) for c in class_names],
             'inputs': int(self.input_scale.shape[0]),
             'input_scale': [[float(a), float(b)] for a, b in self.input_scale],
@@ -295,6 +307,17 @@ def _run(F, y, k, settings, seed, iterations, watch_sets):
 def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Dict, seed: int,
           watch: Optional[Tuple[np.ndarray, np.ndarray]] = None,
           pose_summary_settings: Optional[Dict] = None) -> Tuple[Dict, Dict]:
+    """Trains the classifier of kind settings['kind'] (the `classifier` section of bank.load_settings) on inputs F
+    (n, D [+ P]) = [detector outputs, pose summary] with labels y (0..K-1); returns (model dict, curve)."""
+    kind = settings['kind']
+    if kind not in KINDS:
+        raise ValueError(f"classifier.kind: unknown kind {kind!r}; known: {', '.join(KINDS)}")
+    return KINDS[kind].train(F, y, class_names, settings, seed, watch, pose_summary_settings)
+
+
+def train_rprop_mlp(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Dict, seed: int,
+                    watch: Optional[Tuple[np.ndarray, np.ndarray]] = None,
+                    pose_summary_settings: Optional[Dict] = None) -> Tuple[Dict, Dict]:
     """Trains the MLP on inputs F (n, D [+ P]) with labels y (0..K-1); returns (model dict, curve). F is
     pose_summary.classifier_inputs(detector outputs, summaries); `pose_summary_settings` (time_bins > 0) is written
     into the model so that inference computes the same summary.
@@ -372,8 +395,16 @@ def _finite_numbers(v, field: str, path: str, n: int) -> List[float]:
     return v
 
 
-def _check(m: Dict, path: str) -> None:
-    """The checks of the C++ reader (src/recognition/model.cpp loadClassifier): shapes, names, finite numbers."""
+def _require(m: Dict, path: str, fields: Sequence[str]) -> None:
+    for field in fields:
+        if field not in m:
+            raise ModelError(f"{path}: field '{field}' is missing")
+
+
+def _check_common(m: Dict, path: str, uses_detectors: bool = True) -> None:
+    """The fields every kind shares, checked as the C++ reader does (src/recognition/model.cpp
+    readClassifierCommon): class_names, inputs and the optional pose_summary (normalised in place)."""
+    _require(m, path, ('class_names', 'inputs'))
     names = m['class_names']
     if not isinstance(names, list) or not names or not all(isinstance(n, str) and n for n in names):
         raise ModelError(f"{path}: field 'class_names': expected a non-empty list of non-empty names")
@@ -382,6 +413,34 @@ def _check(m: Dict, path: str) -> None:
     n_in = m['inputs']
     if isinstance(n_in, bool) or not isinstance(n_in, int) or n_in < 1:
         raise ModelError(f"{path}: field 'inputs': must be a positive integer, got {n_in!r}")
+    if 'pose_summary' in m:
+        for key in ('time_bins', 'vertices'):     # required in a file (settings may leave them to their defaults)
+            if isinstance(m['pose_summary'], dict) and key not in m['pose_summary']:
+                raise ModelError(f"{path}: field 'pose_summary.{key}': missing")
+        try:
+            m['pose_summary'] = pose_summary.check_settings(m['pose_summary'])
+        except pose_summary.PoseSummaryError as e:
+            raise ModelError(f'{path}: field {e}') from None
+    size = pose_summary.size(pose_summary_of(m))
+    if uses_detectors and size >= n_in:
+        raise ModelError(f"{path}: field 'pose_summary': its {size} values leave no input for the detectors "
+                         f"(inputs {n_in})")
+    if not uses_detectors and size != n_in:
+        raise ModelError(f"{path}: field 'inputs': the model reads the pose summary alone (inputs_from: "
+                         f"pose_summary), whose {size} values differ from inputs {n_in}")
+
+
+def _check_scale(m: Dict, path: str, field: str, n: int) -> None:
+    if not isinstance(m[field], list) or len(m[field]) != n:
+        raise ModelError(f"{path}: field '{field}': expected {n} [a, b] pairs")
+    for i, pair in enumerate(m[field]):
+        _finite_numbers(pair, f'{field}[{i}]', path, 2)
+
+
+def _check(m: Dict, path: str) -> None:
+    """rprop_mlp: the checks of the C++ reader (src/recognition/model.cpp readRpropMlp): shapes, finite numbers."""
+    _require(m, path, ('input_scale', 'layers', 'output_scale', 'probabilities'))
+    names, n_in = m['class_names'], m['inputs']
     for field, n in (('input_scale', n_in), ('output_scale', len(names))):
         if not isinstance(m[field], list) or len(m[field]) != n:
             raise ModelError(f"{path}: field '{field}': expected {n} [a, b] pairs")
@@ -418,23 +477,151 @@ def _check(m: Dict, path: str) -> None:
         raise ModelError(f"{path}: field 'probabilities.temperature': must be positive, got {t!r}")
 
 
+def kind_of(model: Dict) -> str:
+    """The model's kind; models written before kinds existed are rprop_mlp."""
+    return model.get('kind', 'rprop_mlp')
+
+
+def _own_inputs(model: Dict, F: np.ndarray) -> np.ndarray:
+    """The columns of F = [detector outputs, pose summary] the model reads: all of them, or with
+    `inputs_from: pose_summary` the last `inputs` (the pose summary)."""
+    F = np.asarray(F, dtype=np.float64)
+    n = model['inputs']
+    if model.get('inputs_from') == 'pose_summary':
+        if F.ndim != 2 or F.shape[1] < n:
+            raise ValueError(f'classifier expects at least {n} inputs (the pose summary last), got shape {F.shape}')
+        return F[:, F.shape[1] - n:]
+    if F.ndim != 2 or F.shape[1] != n:
+        raise ValueError(f'classifier expects {n} inputs, got shape {F.shape}')
+    return F
+
+
+class RpropMlp:
+    """kind rprop_mlp: the thesis' multi-layer perceptron (train_rprop_mlp; fields in docs/MODEL_FORMATS.md)."""
+    kind = 'rprop_mlp'
+    train = staticmethod(train_rprop_mlp)
+    logits = staticmethod(mlp_logits)
+
+    @staticmethod
+    def check(m: Dict, path: str) -> None:
+        _check_common(m, path)
+        _check(m, path)
+
+
+LDA_INPUTS = ('detectors_and_pose_summary', 'pose_summary')
+
+
+class Lda:
+    """kind lda: shrinkage LDA (scikit-learn LinearDiscriminantAnalysis, solver lsqr, Ledoit-Wolf shrinkage) on the
+    standardised inputs, stored as its linear decision function: p = softmax(coef (a x + b) + intercept), which is
+    LinearDiscriminantAnalysis.predict_proba (two classes: the first row of coef and intercept is zero, so the
+    softmax is sklearn's logistic of the one decision value)."""
+    kind = 'lda'
+
+    @staticmethod
+    def train(F, y, class_names, settings, seed, watch=None, pose_summary_settings=None):
+        from sklearn.discriminant_analysis import LinearDiscriminantAnalysis
+        from sklearn.preprocessing import StandardScaler
+        F = np.asarray(F, dtype=np.float64)
+        y = np.asarray(y, dtype=np.int64)
+        k = len(class_names)
+        if F.ndim != 2 or len(F) != len(y):
+            raise ValueError(f'classifier: inputs {F.shape} do not match {len(y)} labels')
+        missing = sorted(set(range(k)) - set(int(v) for v in y))
+        if missing:
+            raise ValueError(f"classifier (lda): the training data holds no example of "
+                             f"{', '.join(str(class_names[i]) for i in missing)}; lda needs every class")
+        ps = pose_summary.check_settings(pose_summary_settings or {})
+        size = pose_summary.size(ps)
+        inputs_from = settings['lda_inputs']
+        model = {'format': CLASSIFIER_FORMAT, 'version': 1, 'kind': 'lda',
+                 'class_names': [str(c) for c in class_names], 'inputs_from': inputs_from}
+        if inputs_from == 'pose_summary':
+            if not size:
+                raise ValueError('classifier.lda_inputs is pose_summary, but pose_summary.time_bins is 0: '
+                                 'there is no pose summary to classify')
+            X = F[:, F.shape[1] - size:]
+        else:
+            if size >= F.shape[1]:
+                raise ValueError(f'classifier: {F.shape[1]} inputs leave no room for the detectors beside a pose '
+                                 f'summary of {size} values')
+            X = F
+        model['inputs'] = int(X.shape[1])
+        if size:
+            model['pose_summary'] = ps
+        scaler = StandardScaler().fit(X)
+        lda = LinearDiscriminantAnalysis(solver='lsqr', shrinkage='auto').fit(scaler.transform(X), y)
+        coef, intercept = np.asarray(lda.coef_, dtype=np.float64), np.asarray(lda.intercept_, dtype=np.float64)
+        if k == 2:     # sklearn keeps one row for two classes: the logit of the second class
+            coef = np.vstack([np.zeros_like(coef), coef])
+            intercept = np.concatenate([[0.0], intercept])
+        model['input_scale'] = [[float(1.0 / sc), float(-mu / sc)] for mu, sc in zip(scaler.mean_, scaler.scale_)]
+        model['coef'] = [[float(v) for v in row] for row in coef]
+        model['intercept'] = [float(v) for v in intercept]
+        model['trained_with'] = {'method': 'lda', 'library': 'scikit-learn LinearDiscriminantAnalysis',
+                                 'solver': 'lsqr', 'shrinkage': 'auto (Ledoit-Wolf)', 'seed': int(seed)}
+        train.last_lda = make_pipeline_of(scaler, lda)   # for tests comparing the YAML contract with sklearn itself
+        acc = float((lda.predict(scaler.transform(X)) == y).mean())
+        test = []
+        if watch is not None:
+            test = [float((predict_proba(model, watch[0]).argmax(1) == np.asarray(watch[1])).mean())]
+        curve = {'iteration': [1], 'train_accuracy': [acc], 'train_error': [], 'test_accuracy': test,
+                 'chosen_iterations': 1, 'validation_iteration': None, 'validation_accuracy': []}
+        return model, curve
+
+    @staticmethod
+    def logits(model: Dict, F: np.ndarray) -> np.ndarray:
+        X = _own_inputs(model, F)
+        s = np.asarray(model['input_scale'], dtype=np.float64)
+        return (X * s[:, 0] + s[:, 1]) @ np.asarray(model['coef'], dtype=np.float64).T + \
+            np.asarray(model['intercept'], dtype=np.float64)
+
+    @staticmethod
+    def check(m: Dict, path: str) -> None:
+        """The checks of the C++ reader (src/recognition/classifier.cpp readLda)."""
+        inputs_from = m.get('inputs_from', 'detectors_and_pose_summary')
+        if inputs_from not in LDA_INPUTS:
+            raise ModelError(f"{path}: field 'inputs_from': expected 'detectors_and_pose_summary' or 'pose_summary', "
+                             f"got {inputs_from!r}")
+        _check_common(m, path, uses_detectors=inputs_from != 'pose_summary')
+        _require(m, path, ('input_scale', 'coef', 'intercept'))
+        names, n_in = m['class_names'], m['inputs']
+        _check_scale(m, path, 'input_scale', n_in)
+        coef = m['coef']
+        if not isinstance(coef, list):
+            raise ModelError(f"{path}: field 'coef': expected a list of K rows (one per class, inputs numbers each)")
+        if len(coef) != len(names):
+            raise ModelError(f"{path}: field 'coef': has {len(coef)} rows but class_names lists {len(names)} classes")
+        for j, row in enumerate(coef):
+            _finite_numbers(row, f'coef[{j}]', path, n_in)
+        _finite_numbers(m['intercept'], 'intercept', path, len(names))
+
+
+def make_pipeline_of(scaler, lda):
+    from sklearn.pipeline import Pipeline
+    return Pipeline([('scale', scaler), ('lda', lda)])
+
+
+# The one table of kinds (C++: kindTable in src/recognition/classifier.cpp), in the order messages list them.
+KINDS = {cls.kind: cls for cls in (RpropMlp, Lda)}
+
+
+def make_classifier(kind: str):
+    """The class of `kind` (train / check / logits); unknown kinds fail loudly, naming the known ones."""
+    if kind not in KINDS:
+        raise ValueError(f"unknown classifier kind {kind!r}; known: {', '.join(KINDS)}")
+    return KINDS[kind]
+
+
 def read(path: str) -> Dict:
-    """Reads classifier.yaml, refusing other formats/versions, wrong shapes and non-finite numbers with the file and
-    field named (ModelError, a ValueError)."""
+    """Reads classifier.yaml of any kind, refusing other formats/versions, unknown kinds, wrong shapes and
+    non-finite numbers with the file and field named (ModelError, a ValueError)."""
     try:
         m = model_files.read_versioned(path, CLASSIFIER_FORMAT)
     except ValueError as e:
         raise ModelError(str(e)) from None
-    for field in ('class_names', 'inputs', 'input_scale', 'layers', 'output_scale', 'probabilities'):
-        if field not in m:
-            raise ModelError(f"{path}: field '{field}' is missing")
-    _check(m, path)
-    if 'pose_summary' in m:
-        try:
-            m['pose_summary'] = pose_summary.check_settings(m['pose_summary'])
-        except pose_summary.PoseSummaryError as e:
-            raise ModelError(f'{path}: field {e}') from None
-        if pose_summary.size(m['pose_summary']) >= m['inputs']:
-            raise ModelError(f"{path}: field 'pose_summary': its {pose_summary.size(m['pose_summary'])} values leave "
-                             f"no input for the detectors (inputs {m['inputs']})")
+    kind = kind_of(m)
+    if not isinstance(kind, str) or kind not in KINDS:
+        raise ModelError(f"{path}: field 'kind': unknown kind {kind!r}; known: {', '.join(KINDS)}")
+    KINDS[kind].check(m, path)
     return m

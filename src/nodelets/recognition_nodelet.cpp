@@ -54,13 +54,13 @@ class RecognitionNodelet : public nodelet::Nodelet {
         throw rec::ModelError("no model configured: set " + pnh.getNamespace() + "/nodelet/detectors_file and "
                               "nodelet/classifier_file (docs/MODEL_FORMATS.md)");
       rec::DetectorBank bank = rec::loadDetectorBank(options_.detectors_file);
-      rec::Classifier classifier = rec::loadClassifier(options_.classifier_file);
-      rec::checkModel(bank, classifier, options_.expected_class_names, options_.expected_substrate_size);
-      class_names_ = classifier.class_names;
+      std::shared_ptr<const rec::ClassifierKind> classifier = rec::makeClassifier(options_.classifier_file);
+      rec::checkModel(bank, *classifier, options_.expected_class_names, options_.expected_substrate_size);
+      class_names_ = classifier->class_names;
       recogniser_ = std::make_unique<rec::Recogniser>(c.affinity, std::move(bank), std::move(classifier), c.min_frames);
-      NODELET_INFO("Recognition: model %s + %s: %d detectors, S = %d, classes %zu", options_.detectors_file.c_str(),
-                   options_.classifier_file.c_str(), recogniser_->bank().size(), recogniser_->bank().substrate_size,
-                   class_names_.size());
+      NODELET_INFO("Recognition: model %s + %s: %d detectors, S = %d, classifier %s, classes %zu",
+                   options_.detectors_file.c_str(), options_.classifier_file.c_str(), recogniser_->bank().size(),
+                   recogniser_->bank().substrate_size, recogniser_->classifier().kind().c_str(), class_names_.size());
     } catch (const std::exception& e) {
       // Bad settings or no usable model: no classification, but every segment gets an answer saying why.
       model_error_ = std::string("cannot classify: ") + e.what();

@@ -1,7 +1,7 @@
 #include "gesture_learning/recognition/model.h"
 
 #include "gesture_learning/recognition/sequences.h"
-#include "yaml_file.h"
+#include "model_reader.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -10,106 +10,9 @@
 #include <sstream>
 
 namespace gesture_learning::recognition {
-namespace {
-
-// Small helpers that turn every yaml-cpp surprise into a ModelError naming the file and the field.
-struct Reader {
-  std::string file;
-
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw ModelError(file + ": field '" + field + "': " + what);
-  }
-
-  YAML::Node require(const YAML::Node& parent, const std::string& key, const std::string& field) const {
-    if (!parent.IsMap()) fail(field, "expected a mapping");
-    const YAML::Node n = parent[key];
-    if (!n) fail(field, "missing");
-    return n;
-  }
-
-  double real(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar()) fail(field, "expected a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(field, "'" + n.Scalar() + "' is not a number");
-    }
-    if (!std::isfinite(v)) fail(field, "is not finite (" + n.Scalar() + ")");
-    return v;
-  }
-
-  long integer(const YAML::Node& n, const std::string& field) const {
-    const double v = real(n, field);
-    if (std::floor(v) != v || std::abs(v) > 2147483647.0)  // a cast of 1e308 to long is undefined
-      fail(field, "expected an integer in the int range, got " + n.Scalar());
-    return static_cast<long>(v);
-  }
-
-  std::string text(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar()) fail(field, "expected a string");
-    return n.Scalar();
-  }
-
-  bool flag(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar() || (n.Scalar() != "true" && n.Scalar() != "false"))
-      fail(field, "expected true or false");
-    return n.Scalar() == "true";
-  }
-
-  Eigen::VectorXd vector(const YAML::Node& n, const std::string& field, long expected = -1) const {
-    if (!n.IsSequence()) fail(field, "expected a list of numbers");
-    if (expected >= 0 && static_cast<long>(n.size()) != expected) {
-      std::ostringstream s;
-      s << "expected " << expected << " numbers, got " << n.size();
-      fail(field, s.str());
-    }
-    Eigen::VectorXd v(n.size());
-    for (std::size_t i = 0; i < n.size(); ++i) v[i] = real(n[i], field + "[" + std::to_string(i) + "]");
-    return v;
-  }
-
-  // A list of [a, b] pairs -> two vectors.
-  void pairs(const YAML::Node& n, const std::string& field, long expected, Eigen::VectorXd& a,
-             Eigen::VectorXd& b) const {
-    if (!n.IsSequence()) fail(field, "expected a list of [a, b] pairs");
-    if (static_cast<long>(n.size()) != expected) {
-      std::ostringstream s;
-      s << "expected " << expected << " [a, b] pairs, got " << n.size();
-      fail(field, s.str());
-    }
-    a.resize(expected);
-    b.resize(expected);
-    for (long i = 0; i < expected; ++i) {
-      const Eigen::VectorXd p = vector(n[i], field + "[" + std::to_string(i) + "]", 2);
-      a[i] = p[0];
-      b[i] = p[1];
-    }
-  }
-
-  void header(const YAML::Node& root, const std::string& format) const {
-    if (!root.IsMap()) throw ModelError(file + ": not a YAML mapping (is it a " + format + " file?)");
-    const std::string f = text(require(root, "format", "format"), "format");
-    if (f != format) fail("format", "expected '" + format + "', got '" + f + "'");
-    const long v = integer(require(root, "version", "version"), "version");
-    if (v != 1) fail("version", "this reader knows version 1, the file has version " + std::to_string(v));
-  }
-};
-
-YAML::Node loadYaml(const std::string& path) {
-  try {
-    return loadYamlFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ModelError(path + ": not valid YAML: " + e.what());
-  }
-}
-
-void requireFinite(const Eigen::VectorXd& v, const std::string& what) {
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i])) throw InputError(what + ": value " + std::to_string(i) + " is not finite");
-}
-
-}  // namespace
+using detail::loadYaml;
+using detail::Reader;
+using detail::requireFinite;
 
 DetectorBank loadDetectorBank(const std::string& path) {
   const Reader r{path};
@@ -159,12 +62,10 @@ DetectorBank loadDetectorBank(const std::string& path) {
   return bank;
 }
 
-Classifier loadClassifier(const std::string& path) {
-  const Reader r{path};
-  const YAML::Node root = loadYaml(path);
-  r.header(root, "gesture_learning/classifier");
-  Classifier c;
-  c.source = path;
+namespace detail {
+
+void readClassifierCommon(const Reader& r, const YAML::Node& root, ClassifierKind& c) {
+  c.source = r.file;
   const YAML::Node names = r.require(root, "class_names", "class_names");
   if (!names.IsSequence() || names.size() == 0) r.fail("class_names", "expected a non-empty list of names");
   std::set<std::string> seen;
@@ -174,13 +75,14 @@ Classifier loadClassifier(const std::string& path) {
     if (!seen.insert(n).second) r.fail("class_names", "'" + n + "' appears twice");
     c.class_names.push_back(n);
   }
-  const long k = static_cast<long>(c.class_names.size());
   const long inputs = r.integer(r.require(root, "inputs", "inputs"), "inputs");
   if (inputs < 1) r.fail("inputs", "must be positive");
   c.inputs = static_cast<int>(inputs);
   if (const YAML::Node ps = root["pose_summary"]) {
     const long bins = r.integer(r.require(ps, "time_bins", "pose_summary.time_bins"), "pose_summary.time_bins");
-    if (bins < 0) r.fail("pose_summary.time_bins", "must be >= 0");
+    if (bins < 0 || bins > kMaxTimeBins)
+      r.fail("pose_summary.time_bins", "must be an integer >= 0 and <= " + std::to_string(kMaxTimeBins) + ", got " +
+                                           std::to_string(bins));
     c.pose_summary.time_bins = static_cast<int>(bins);
     const YAML::Node vs = r.require(ps, "vertices", "pose_summary.vertices");
     if (!vs.IsSequence()) r.fail("pose_summary.vertices", "expected a list of vertex names");
@@ -189,15 +91,29 @@ Classifier loadClassifier(const std::string& path) {
       common::VertexKind kind;
       if (!bodyVertexKind(r.text(vs[i], field), &kind))
         r.fail(field, "'" + vs[i].Scalar() + "' is not a body vertex (head .. right_hand)");
+      for (common::VertexKind seen_kind : c.pose_summary.vertices)
+        if (seen_kind == kind) r.fail(field, "'" + vs[i].Scalar() + "' is listed twice");
       c.pose_summary.vertices.push_back(kind);
     }
     if (bins > 0 && c.pose_summary.vertices.empty()) r.fail("pose_summary.vertices", "empty, but time_bins > 0");
     // Absent in models written before it existed: means only.
     if (const YAML::Node spread = ps["spread"]) c.pose_summary.spread = r.flag(spread, "pose_summary.spread");
-    if (c.pose_summary.size() >= inputs)
-      r.fail("pose_summary", "its " + std::to_string(c.pose_summary.size()) +
-                                 " values leave no input for the detectors (inputs " + std::to_string(inputs) + ")");
   }
+  if (c.uses_detectors && c.pose_summary.size() >= inputs)
+    r.fail("pose_summary", "its " + std::to_string(c.pose_summary.size()) +
+                               " values leave no input for the detectors (inputs " + std::to_string(inputs) + ")");
+  if (!c.uses_detectors && c.pose_summary.size() != inputs)
+    r.fail("inputs", "the model reads the pose summary alone (inputs_from: pose_summary), whose " +
+                         std::to_string(c.pose_summary.size()) + " values differ from inputs " +
+                         std::to_string(inputs));
+}
+
+std::unique_ptr<ClassifierKind> readRpropMlp(const Reader& r, const YAML::Node& root) {
+  auto out = std::make_unique<Classifier>();
+  Classifier& c = *out;
+  readClassifierCommon(r, root, c);
+  const long k = static_cast<long>(c.class_names.size());
+  const long inputs = c.inputs;
   r.pairs(r.require(root, "input_scale", "input_scale"), "input_scale", inputs, c.input_a, c.input_b);
 
   const YAML::Node layers = r.require(root, "layers", "layers");
@@ -244,7 +160,17 @@ Classifier loadClassifier(const std::string& path) {
   if (method != "softmax") r.fail("probabilities.method", "only 'softmax' is known, got '" + method + "'");
   c.temperature = r.real(r.require(prob, "temperature", "probabilities.temperature"), "probabilities.temperature");
   if (c.temperature <= 0) r.fail("probabilities.temperature", "must be positive");
-  return c;
+  return out;
+}
+
+}  // namespace detail
+
+Classifier loadClassifier(const std::string& path) {
+  std::unique_ptr<ClassifierKind> c = makeClassifier(path);
+  auto* mlp = dynamic_cast<Classifier*>(c.get());
+  if (!mlp)
+    throw ModelError(path + ": field 'kind': is '" + c->kind() + "', not rprop_mlp (read it with makeClassifier)");
+  return std::move(*mlp);
 }
 
 Eigen::VectorXd DetectorBank::evaluate(const cv::Mat& x) const {
@@ -262,14 +188,7 @@ Eigen::VectorXd DetectorBank::evaluate(const cv::Mat& x) const {
 }
 
 Eigen::VectorXd Classifier::outputs(const Eigen::VectorXd& x) const {
-  if (x.size() != inputs) {
-    std::ostringstream s;
-    s << source << ": the classifier takes " << inputs << " inputs (one per detector, then "
-      << pose_summary.size() << " of the pose summary), got " << x.size();
-    throw InputError(s.str());
-  }
-  requireFinite(x, "classifier input");
-  Eigen::VectorXd v = input_a.cwiseProduct(x) + input_b;
+  Eigen::VectorXd v = input_a.cwiseProduct(ownInputs(x)) + input_b;
   for (const Layer& l : layers) {
     Eigen::VectorXd u = l.weights * v + l.bias;
     if (l.activation == Layer::Activation::SigmoidSym) {
@@ -291,9 +210,13 @@ Eigen::VectorXd Classifier::probabilities(const Eigen::VectorXd& x) const {
   return e / e.sum();
 }
 
-void checkModel(const DetectorBank& bank, const Classifier& c, const std::vector<std::string>& expected_names,
+void checkModel(const DetectorBank& bank, const ClassifierKind& c, const std::vector<std::string>& expected_names,
                 int expected_size) {
-  if (c.inputs != bank.size() + c.pose_summary.size()) {
+  if (!c.uses_detectors && c.inputs != c.pose_summary.size()) {
+    throw ModelError(c.source + ": field 'inputs': the model reads the pose summary alone, of " +
+                     std::to_string(c.pose_summary.size()) + " values, but says inputs " + std::to_string(c.inputs));
+  }
+  if (c.uses_detectors && c.inputs != bank.size() + c.pose_summary.size()) {
     std::ostringstream s;
     s << c.source << ": field 'inputs': the classifier takes " << c.inputs << " inputs (" << c.pose_summary.size()
       << " of them the pose summary) but " << bank.source << " holds " << bank.size()
@@ -317,9 +240,11 @@ void checkModel(const DetectorBank& bank, const Classifier& c, const std::vector
   }
 }
 
-Recogniser::Recogniser(AffinityParams params, DetectorBank bank, Classifier classifier, int min_frames)
+Recogniser::Recogniser(AffinityParams params, DetectorBank bank, std::shared_ptr<const ClassifierKind> classifier,
+                       int min_frames)
     : params_(params), bank_(std::move(bank)), classifier_(std::move(classifier)), min_frames_(min_frames) {
-  checkModel(bank_, classifier_);
+  if (!classifier_) throw ModelError("Recogniser: no classifier");
+  checkModel(bank_, *classifier_);
 }
 
 Classification Recogniser::classify(const common::FeatureGraphSequence& sequence) const {
@@ -330,7 +255,7 @@ Classification Recogniser::classify(const common::FeatureGraphSequence& sequence
                      ": its affinity matrix has no temporal pattern to classify");
   }
   const cv::Mat affinity = affinityMatrix(sequence, params_);
-  return classifyMatrix(affinity, classifier_.pose_summary.size() ? encodeSequence(sequence) : cv::Mat());
+  return classifyMatrix(affinity, classifier_->pose_summary.size() ? encodeSequence(sequence) : cv::Mat());
 }
 
 Classification Recogniser::classifyMatrix(const cv::Mat& affinity, const cv::Mat& encoded) const {
@@ -339,20 +264,20 @@ Classification Recogniser::classifyMatrix(const cv::Mat& affinity, const cv::Mat
   out.preprocessed = preprocess(affinity, bank_.substrate_size, bank_.preprocessing);
   out.detector_outputs = bank_.evaluate(out.preprocessed);
   Eigen::VectorXd x = out.detector_outputs;
-  if (classifier_.pose_summary.size()) {
+  if (classifier_->pose_summary.size()) {
     if (encoded.empty())
-      throw InputError(classifier_.source + ": the model takes a pose summary, which needs the segment's sequence, "
+      throw InputError(classifier_->source + ": the model takes a pose summary, which needs the segment's sequence, "
                                             "not only its affinity matrix");
-    out.pose_summary = poseSummary(encoded, classifier_.pose_summary);
+    out.pose_summary = poseSummary(encoded, classifier_->pose_summary);
     x.conservativeResize(x.size() + out.pose_summary.size());
     x.tail(out.pose_summary.size()) = out.pose_summary;
   }
-  const Eigen::VectorXd p = classifier_.probabilities(x);
-  out.class_names = classifier_.class_names;
+  const Eigen::VectorXd p = classifier_->probabilities(x);
+  out.class_names = classifier_->class_names;
   out.probabilities.assign(p.data(), p.data() + p.size());
   Eigen::Index best = 0;
   p.maxCoeff(&best);
-  out.label = classifier_.class_names[best];
+  out.label = classifier_->class_names[best];
   out.confidence = p[best];
   return out;
 }

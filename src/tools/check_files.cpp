@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
       {"matrix", [](const std::string& p) { common::readMatrix(p); }},
       {"sequence", [](const std::string& p) { rec::readSequenceFile(p); }},
       {"detectors", [](const std::string& p) { rec::loadDetectorBank(p); }},
-      {"classifier", [](const std::string& p) { rec::loadClassifier(p); }},
+      {"classifier", [](const std::string& p) { rec::makeClassifier(p); }},
       {"dataset", [](const std::string& p) { common::readDataset(p); }},
   };
   const std::string usage =

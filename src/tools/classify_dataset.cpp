@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     const auto ds = gesture_learning::common::readDataset(argv[1]);
     // Matrices, not sequences: min_frames (a sequence's length) never applies here; the default is passed.
     const rec::RecognitionConfig defaults;
-    const rec::Recogniser r(defaults.affinity, rec::loadDetectorBank(argv[2]), rec::loadClassifier(argv[3]),
+    const rec::Recogniser r(defaults.affinity, rec::loadDetectorBank(argv[2]), rec::makeClassifier(argv[3]),
                             defaults.min_frames);
     const bool needs_sequences = r.classifier().pose_summary.size() > 0;
     std::printf("file,label,predicted");

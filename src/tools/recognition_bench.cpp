@@ -1,7 +1,8 @@
 // recognition_bench: time from a finished segment (its feature graphs buffered) to class probabilities, i.e.
 // affinity matrix + resize/normalisation + detector bank + classifier, with a random model of D detectors.
-// Prints one JSON object per substrate size: {"S": .., "frames": .., "detectors": .., "median_ms": .., ...}.
-//   recognition_bench [--sizes 10,32] [--detectors 50] [--frames 60] [--repeats 300] [--seed 1]
+// Prints one JSON object per substrate size: {"S": .., "kind": .., "frames": .., "detectors": .., "median_ms": .., ...}.
+// --kind picks the classifier kind (classifier.h): rprop_mlp (a D-20-4 network) or lda (a 4 x D linear function).
+//   recognition_bench [--sizes 10,32] [--detectors 50] [--frames 60] [--repeats 300] [--seed 1] [--kind rprop_mlp]
 #include "gesture_learning/recognition/model.h"
 #include "gesture_learning/recognition/synthetic.h"
 
@@ -24,7 +25,7 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-rec::Recogniser randomModel(int s, int d, int hidden, int classes, std::uint32_t seed) {
+rec::Recogniser randomModel(int s, int d, int hidden, int classes, std::uint32_t seed, const std::string& kind) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const auto fill = [&](Eigen::Index r, Eigen::Index c) {
@@ -37,6 +38,17 @@ rec::Recogniser randomModel(int s, int d, int hidden, int classes, std::uint32_t
   bank.substrate_size = s;
   bank.weights = fill(d, s * s);
   bank.bias = fill(d, 1).col(0);
+  if (kind == "lda") {
+    auto l = std::make_shared<rec::LdaClassifier>();
+    l->source = "random classifier";
+    for (int k = 0; k < classes; ++k) l->class_names.push_back("class" + std::to_string(k));
+    l->inputs = d;
+    l->input_a = Eigen::VectorXd::Ones(d);
+    l->input_b = Eigen::VectorXd::Zero(d);
+    l->coef = fill(classes, d);
+    l->intercept = fill(classes, 1).col(0);
+    return rec::Recogniser(rec::AffinityParams{}, bank, l, 2);
+  }
   rec::Classifier c;
   c.source = "random classifier";
   for (int k = 0; k < classes; ++k) c.class_names.push_back("class" + std::to_string(k));
@@ -58,6 +70,7 @@ int main(int argc, char** argv) {
   std::vector<int> sizes{10, 32};
   int detectors = 50, frames = 60, repeats = 300;
   std::uint32_t seed = 1;
+  std::string kind = "rprop_mlp";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--sizes") {
@@ -69,6 +82,7 @@ int main(int argc, char** argv) {
     else if (a == "--frames") frames = std::atoi(v.c_str());
     else if (a == "--repeats") repeats = std::atoi(v.c_str());
     else if (a == "--seed") seed = static_cast<std::uint32_t>(std::atoi(v.c_str()));
+    else if (a == "--kind" && (v == "rprop_mlp" || v == "lda")) kind = v;
     else {
       std::fprintf(stderr, "recognition_bench: unknown argument '%s'\n", a.c_str());
       return 2;
@@ -84,7 +98,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "recognition_bench: bad substrate size %d\n", s);
       return 2;
     }
-    const rec::Recogniser r = randomModel(s, detectors, 20, 4, seed);
+    const rec::Recogniser r = randomModel(s, detectors, 20, 4, seed, kind);
     std::vector<double> total, affinity;
     double checksum = 0;
     for (int k = 0; k < repeats + 5; ++k) {  // 5 warm-up runs
@@ -98,9 +112,9 @@ int main(int argc, char** argv) {
       total.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       affinity.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
     }
-    std::printf("{\"S\": %d, \"frames\": %d, \"detectors\": %d, \"repeats\": %d, \"median_ms\": %.6f, "
+    std::printf("{\"S\": %d, \"kind\": \"%s\", \"frames\": %d, \"detectors\": %d, \"repeats\": %d, \"median_ms\": %.6f, "
                 "\"affinity_median_ms\": %.6f, \"p90_ms\": %.6f, \"checksum\": %.6f}\n",
-                s, frames, detectors, repeats, median(total), median(affinity),
+                s, kind.c_str(), frames, detectors, repeats, median(total), median(affinity),
                 [&] { auto v = total; std::sort(v.begin(), v.end()); return v[v.size() * 9 / 10]; }(), checksum);
   }
   return 0;

@@ -208,6 +208,10 @@ TEST_F(FuzzReaders, DetectorBankAndClassifierFiles) {
        [](const std::string& p) { recognition::loadDetectorBank(p); });
   fuzz("classifier.yaml", slurp(source("test/data/recognition/classifier.yaml")), dir_ / "classifier.yaml", 2000,
        [](const std::string& p) { recognition::loadClassifier(p); });
+  // Every kind through the factory (makeClassifier), the reader the nodelet and the tools use.
+  for (const char* fixture : {"test/data/recognition/classifier.yaml", "test/data/recognition/classifier_lda.yaml"})
+    fuzz(fixture, slurp(source(fixture)), dir_ / "classifier_kind.yaml", 2000,
+         [](const std::string& p) { recognition::makeClassifier(p); });
 }
 
 TEST_F(FuzzReaders, RecognitionConfig) {

@@ -286,7 +286,7 @@ TEST_F(ModelFiles, BadSegmentsAreClearErrors) {
   EXPECT_NE(message(nan).find("frame 4, edge 1: angle is nan"), std::string::npos) << message(nan);
   // A matrix of another size than the bank's substrate goes through preprocess; a raw detector call is checked.
   EXPECT_THROW(r.bank().evaluate(cv::Mat(3, 3, CV_32F, cv::Scalar(0))), rec::InputError);
-  EXPECT_THROW(r.classifier().outputs(Eigen::VectorXd::Zero(5)), rec::InputError);
+  EXPECT_THROW(dynamic_cast<const rec::Classifier&>(r.classifier()).outputs(Eigen::VectorXd::Zero(5)), rec::InputError);
   Eigen::VectorXd bad = Eigen::VectorXd::Zero(3);
   bad[1] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(r.classifier().probabilities(bad), rec::InputError);

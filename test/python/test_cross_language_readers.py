@@ -1,5 +1,5 @@
 """The C++ and Python readers accept and refuse the same files: seeded mutations of the fixtures (a matrix, a
-sequence, a detector bank, a classifier) are read by both — the C++ side through the built check_files tool, in one
+sequence, a detector bank, a classifier of every kind) are read by both — the C++ side through the built check_files tool, in one
 process per kind — and every file one side loads and the other refuses is a failure, shown with both verdicts."""
 import os
 import pathlib
@@ -61,7 +61,11 @@ KINDS = {
     'detectors': (ROOT / 'test' / 'data' / 'recognition' / 'detectors.yaml', bank.read_bank, (bank.BankError,)),
     'classifier': (ROOT / 'test' / 'data' / 'recognition' / 'classifier.yaml', classifier.read,
                    (classifier.ModelError,)),
+    # every classifier kind besides rprop_mlp (the file above): read by check_files' one 'classifier' reader
+    'classifier_lda': (ROOT / 'test' / 'data' / 'recognition' / 'classifier_lda.yaml', classifier.read,
+                       (classifier.ModelError,)),
 }
+TOOL_KIND = {'classifier_lda': 'classifier'}   # check_files' KIND where it differs from the fixture's name
 
 
 @pytest.mark.parametrize('kind', sorted(KINDS))
@@ -74,7 +78,7 @@ def test_cpp_and_python_accept_and_refuse_the_same_files(kind, tmp_path):
         p = tmp_path / f'{i:04d}.yaml'
         p.write_bytes(mutate(text, rng).encode('utf-8', 'surrogateescape'))
         paths.append(p)
-    out = subprocess.run([built_tool('check_files'), kind, *map(str, paths)], capture_output=True, text=True,
+    out = subprocess.run([built_tool('check_files'), TOOL_KIND.get(kind, kind), *map(str, paths)], capture_output=True, text=True,
                          timeout=300, errors='replace')
     assert out.returncode in (0, 1), out.stderr
     cpp = {}

@@ -480,8 +480,9 @@ def test_classifier_yaml_round_trip_and_refusals(tmp_path):
     classifier.write(str(p), model)
     back = classifier.read(str(p))
     np.testing.assert_array_equal(classifier.predict_proba(back, X), classifier.predict_proba(model, X))
-    assert list(back)[:8] == ['format', 'version', 'class_names', 'inputs', 'input_scale', 'layers',
+    assert list(back)[:9] == ['format', 'version', 'kind', 'class_names', 'inputs', 'input_scale', 'layers',
                               'output_scale', 'probabilities']
+    assert back['kind'] == 'rprop_mlp'
     p.write_text(p.read_text().replace('version: 1', 'version: 2'))
     with pytest.raises(ValueError, match="field 'version'"):
         classifier.read(str(p))

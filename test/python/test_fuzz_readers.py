@@ -211,6 +211,13 @@ SHIPPED_BANK = {
     'format': 'gesture_learning/detectors', 'version': 1, 'substrate_size': 3,
     'preprocessing': {'resize': 'inter_area', 'normalisation': 'minmax'}, 'activation': 'tanh', 'seed': 1,
     'detectors': [{'id': i, 'bias': 0.1 * i, 'weights': [0.01 * j for j in range(9)]} for i in range(2)]}
+SHIPPED_LDA = {
+    'format': 'gesture_learning/classifier', 'version': 1, 'kind': 'lda', 'class_names': ['hit', 'hug', 'wave'],
+    'inputs_from': 'detectors_and_pose_summary', 'inputs': 3, 'input_scale': [[1.0, 0.0]] * 3,
+    'coef': [[0.1, 0.2, 0.3], [-0.3, 0.0, 0.5], [0.0, 1.0, -1.0]], 'intercept': [0.0, 0.1, -0.1],
+    'pose_summary': {'time_bins': 1, 'vertices': ['left_hand'], 'spread': False}}
+LDA_FIELDS = ['kind', 'inputs_from', 'class_names', 'inputs', 'input_scale', 'coef', 'intercept', 'pose_summary',
+              'format', 'version']
 CLASSIFIER_FIELDS = ['class_names', 'inputs', 'input_scale', 'layers', 'output_scale', 'probabilities',
                      'pose_summary', 'format', 'version']
 BANK_FIELDS = ['substrate_size', 'preprocessing', 'activation', 'detectors', 'format', 'version']
@@ -230,6 +237,26 @@ def _dump(doc):
     lambda v: {'format': 'gesture_learning/classifier', 'version': 1, 'layers': v})))
 @no_hang
 def test_classifier_reader_loads_or_raises_model_error(doc):
+    path = _file(_dump(doc))
+    try:
+        m = classifier.read(path)
+    except classifier.ModelError as e:
+        assert path in str(e)
+        return
+    F = np.zeros((1, m['inputs']))
+    try:
+        p = classifier.predict_proba(m, F, path)
+    except classifier.ModelError:
+        return
+    assert p.shape == (1, len(m['class_names'])) and np.all(np.isfinite(p))
+
+
+@FUZZ
+@given(st.one_of(_mutated(SHIPPED_LDA, LDA_FIELDS), _mutated(dict(SHIPPED_LDA, inputs_from='pose_summary', inputs=2,
+                                                                  input_scale=[[1.0, 0.0]] * 2,
+                                                                  coef=[[0.1, 0.2]] * 3), LDA_FIELDS)))
+@no_hang
+def test_lda_classifier_reader_loads_or_raises_model_error(doc):
     path = _file(_dump(doc))
     try:
         m = classifier.read(path)
@@ -279,6 +306,7 @@ def test_classifier_round_trip(rows, temperature):
     back = classifier.read(path)
     assert back['layers'] == model['layers'] and back['probabilities'] == model['probabilities']
     assert classifier.read(_file(_dump(SHIPPED_CLASSIFIER)))['inputs'] == 3   # the fuzzed models start valid
+    assert classifier.read(_file(_dump(SHIPPED_LDA)))['kind'] == 'lda'
     assert bank.read_bank(_file(_dump(SHIPPED_BANK)))['W'].shape == (2, 9)
 
 

@@ -104,3 +104,57 @@ def test_cpp_recogniser_reads_a_cross_entropy_classifier(tmp_path):
         ref = reference_probabilities(matrix, det, clf)
         np.testing.assert_allclose([float(p) for p in row[3:]], ref, atol=1e-6)
         assert row[2] == clf['class_names'][int(np.argmax(ref))]
+
+
+def reference_detector_outputs(matrix, det):
+    """The detector outputs of docs/MODEL_FORMATS.md by numpy and cv2 (as reference_probabilities computes them)."""
+    s = det['substrate_size']
+    m = np.asarray(matrix, dtype=np.float32)
+    if m.shape[0] != s:
+        m = cv2.resize(m, (s, s), interpolation=cv2.INTER_AREA)
+    lo, hi = float(m.min()), float(m.max())
+    m = np.zeros_like(m) if not hi - lo > 1e-6 else (m - np.float32(lo)) / np.float32(hi - lo)
+    x = m.astype(np.float64).ravel()
+    return np.array([math.tanh(d['bias'] + float(np.dot(d['weights'], x))) for d in det['detectors']])
+
+
+@pytest.mark.skipif(TOOL is None, reason='classify_dataset not built (make build)')
+@pytest.mark.parametrize('names', [['hit', 'hug'], ['hit', 'hug', 'wave']])
+@pytest.mark.parametrize('inputs_from', ['detectors_and_pose_summary', 'pose_summary'])
+def test_cpp_lda_matches_sklearn_predict_proba(tmp_path, names, inputs_from):
+    """Kind lda: scikit-learn trains it; classify_dataset (C++, makeClassifier) gives what the fitted sklearn
+    pipeline's predict_proba gives on the same inputs (detector outputs + pose summary), within 1e-6; two classes
+    (sklearn's logistic of one decision value) and three (its softmax), on both kinds of inputs."""
+    from gesture_learning import baselines, classifier, pose_summary
+    from gesture_learning.evolution import bank
+    det_path = os.path.join(DATA, 'detectors.yaml')
+    with open(det_path) as f:
+        det = yaml.safe_load(f)
+    dataset = os.path.join(DATA, 'tiny_dataset')
+    ds = read_dataset(dataset)
+    ps = pose_summary.check_settings({'time_bins': 2, 'vertices': ['left_hand', 'right_hand'], 'spread': True})
+    seqs = baselines.read_sequences(dataset, ds.files)
+    F_ref = pose_summary.classifier_inputs(np.array([reference_detector_outputs(m, det) for m in ds.matrices]),
+                                           pose_summary.summarise_all(seqs, ps))
+    rng = np.random.default_rng(7)     # training inputs spread around the dataset's own
+    F = F_ref[rng.integers(0, len(F_ref), 60)] + rng.normal(scale=0.3, size=(60, F_ref.shape[1]))
+    y = np.arange(60) % len(names)
+    F[:, 0] += y
+    s = dict(bank.load_settings(None)['classifier'], kind='lda', lda_inputs=inputs_from)
+    model, _ = classifier.train(F, y, names, s, seed=3, pose_summary_settings=ps)
+    assert model['kind'] == 'lda' and model['inputs'] == (16 if inputs_from == 'pose_summary' else 19)
+    sk = classifier.train.last_lda
+    path = tmp_path / 'classifier.yaml'
+    classifier.write(str(path), model)
+    clf = classifier.read(str(path))
+    X = F_ref[:, -clf['inputs']:]
+    np.testing.assert_allclose(classifier.predict_proba(clf, F_ref), sk.predict_proba(X), atol=1e-12)
+    out = subprocess.run([TOOL, dataset, det_path, str(path)], capture_output=True, text=True, check=True)
+    lines = out.stdout.strip().splitlines()
+    assert lines[0].split(',') == ['file', 'label', 'predicted'] + [f'p_{n}' for n in names]
+    rows = [line.split(',') for line in lines[1:]]
+    assert [r[0] for r in rows] == ds.files, out.stdout
+    ref = sk.predict_proba(X)
+    for row, p in zip(rows, ref, strict=True):
+        np.testing.assert_allclose([float(v) for v in row[3:]], p, atol=1e-6)
+        assert row[2] == names[int(np.argmax(p))]

@@ -172,6 +172,53 @@ TEST(RecognitionNodelet, ClassifiesEndedSegmentsAndReportsWhatItCannot) {
   EXPECT_TRUE(waitFor([] { return g_nomodel.size() >= 2; }, 10.0));
 }
 
+// The classifier seam in the nodelet: /lda classifies with a classifier of kind lda exactly as the core does;
+// /badkind's classifier file has an unknown kind: it keeps running and answers valid = false naming file and field.
+TEST(RecognitionNodelet, EveryClassifierKindAndAnUnknownOne) {
+  ros::NodeHandle nh, pnh("~");
+  std::string detectors_file, lda_file;
+  ASSERT_TRUE(pnh.getParam("detectors_file", detectors_file));
+  ASSERT_TRUE(pnh.getParam("lda_classifier_file", lda_file));
+  std::vector<GestureClassification> lda, bad;
+  ros::Publisher lf = nh.advertise<FeatureGraph>("/lda/features", 100);
+  ros::Publisher ls = nh.advertise<GestureSegment>("/lda/segment", 10);
+  ros::Publisher bs = nh.advertise<GestureSegment>("/badkind/segment", 10);
+  ros::Subscriber s1 = nh.subscribe<GestureClassification>(
+      "/lda/gesture", 10, [&](const GestureClassificationConstPtr& m) { lda.push_back(*m); });
+  ros::Subscriber s2 = nh.subscribe<GestureClassification>(
+      "/badkind/gesture", 10, [&](const GestureClassificationConstPtr& m) { bad.push_back(*m); });
+  ASSERT_TRUE(waitFor([&] {
+    return lf.getNumSubscribers() && ls.getNumSubscribers() && bs.getNumSubscribers() && s1.getNumPublishers() &&
+           s2.getNumPublishers();
+  }, 20.0)) << "the Recognition nodelets /lda and /badkind did not come up";
+
+  const auto hug = rec::syntheticGesture("hug", 24, 0.02, 5, 100.0);
+  const double start = hug.front().stamp, end = hug.back().stamp;
+  ls.publish(segment(1, GestureSegment::ENDED, start, end, 24));
+  bs.publish(segment(1, GestureSegment::ENDED, start, end, 24));
+  for (const auto& g : hug) lf.publish(toMsg(g));
+  lf.publish(toMsg(rec::syntheticGesture("hug", 1, 0.0, 1, end + 1.0)[0]));   // closes the segment
+  ASSERT_TRUE(waitFor([&] { return !lda.empty() && !bad.empty(); }, 20.0));
+
+  gesture_learning::common::FeatureGraphSequence received = hug;
+  for (auto& g : received) g.stamp = ros::Time(g.stamp).toSec();
+  const rec::Recogniser core(rec::AffinityParams{}, rec::loadDetectorBank(detectors_file),
+                             std::shared_ptr<const rec::ClassifierKind>(rec::makeClassifier(lda_file)), 3);
+  const rec::Classification expected = core.classify(received);
+  const GestureClassification& c = lda.front();
+  ASSERT_TRUE(c.valid) << c.error;
+  EXPECT_EQ(c.label, expected.label);
+  ASSERT_EQ(c.class_names, (std::vector<std::string>{"hit", "hug", "wave"}));
+  ASSERT_EQ(c.probabilities.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(c.probabilities[k], expected.probabilities[k], 1e-5);
+
+  EXPECT_FALSE(bad.front().valid);
+  EXPECT_NE(bad.front().error.find("classifier_unknown_kind.yaml"), std::string::npos) << bad.front().error;
+  EXPECT_NE(bad.front().error.find("field 'kind'"), std::string::npos) << bad.front().error;
+  bs.publish(segment(2, GestureSegment::ENDED, end + 1.0, end + 1.0, 1));   // still alive
+  EXPECT_TRUE(waitFor([&] { return bad.size() >= 2; }, 10.0));
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_recognition_nodelet");

@@ -3,22 +3,18 @@
 #pragma once
 
 #include "gesture_learning/recognition/affinity.h"
+#include "gesture_learning/recognition/classifier.h"
 #include "gesture_learning/recognition/pose_summary.h"
 
 #include <Eigen/Dense>
 #include <opencv2/core.hpp>
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace gesture_learning::recognition {
-
-// A model file that cannot be used: the message names the file and the field.
-class ModelError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // detectors.yaml: D single-layer detectors over an S x S substrate, y_d = tanh(bias_d + w_d . x).
 struct DetectorBank {
@@ -35,7 +31,8 @@ struct DetectorBank {
   Eigen::VectorXd evaluate(const cv::Mat& preprocessed) const;
 };
 
-// classifier.yaml: an OpenCV ANN_MLP-equivalent perceptron over the detector outputs, then the pose summary.
+// classifier.yaml of kind rprop_mlp (the default): an OpenCV ANN_MLP-equivalent perceptron over the detector
+// outputs, then the pose summary.
 struct Layer {
   enum class Activation { SigmoidSym, Identity } activation = Activation::SigmoidSym;
   double alpha = 1.0, beta = 1.0;
@@ -43,11 +40,7 @@ struct Layer {
   Eigen::VectorXd bias;     // n_out
 };
 
-struct Classifier {
-  std::string source;
-  std::vector<std::string> class_names;
-  int inputs = 0;                      // detectors + pose_summary.size()
-  PoseSummary pose_summary;            // optional field `pose_summary`; absent = time_bins 0
+struct Classifier : ClassifierKind {
   Eigen::VectorXd input_a, input_b;    // x' = a .* x + b
   std::vector<Layer> layers;
   Eigen::VectorXd output_a, output_b;  // o = a .* f(u) + b
@@ -56,10 +49,14 @@ struct Classifier {
   // Raw scaled outputs o (what ANN_MLP::predict returns) for x = [detector outputs, pose summary].
   Eigen::VectorXd outputs(const Eigen::VectorXd& x) const;
   // Class probabilities (softmax of t * o, computed stably). Throws InputError on a wrong input size or NaN.
-  Eigen::VectorXd probabilities(const Eigen::VectorXd& x) const;
+  Eigen::VectorXd probabilities(const Eigen::VectorXd& x) const override;
+  std::string kind() const override { return "rprop_mlp"; }
 };
+using RpropMlpClassifier = Classifier;
 
 // Readers: every field of the format is checked (format, version, sizes, finiteness, names); ModelError otherwise.
+// loadClassifier reads a classifier.yaml of kind rprop_mlp only (any other kind: ModelError naming the field
+// 'kind'); makeClassifier (classifier.h) reads every kind.
 DetectorBank loadDetectorBank(const std::string& path);
 Classifier loadClassifier(const std::string& path);
 
@@ -77,26 +74,29 @@ struct Classification {
 
 // Checks that a bank and a classifier belong together. expected_class_names / expected_substrate_size come from
 // the configuration (empty / 0 = accept what the model says). Throws ModelError naming both files.
-void checkModel(const DetectorBank& bank, const Classifier& classifier,
+void checkModel(const DetectorBank& bank, const ClassifierKind& classifier,
                 const std::vector<std::string>& expected_class_names = {}, int expected_substrate_size = 0);
 
 // The whole chain. min_frames: segments shorter than this are refused (InputError) because their matrix carries no
 // temporal pattern (a 1 x 1 matrix normalises to all zeros); its default is RecognitionConfig's (config.h).
 class Recogniser {
  public:
-  Recogniser(AffinityParams params, DetectorBank bank, Classifier classifier, int min_frames);
+  Recogniser(AffinityParams params, DetectorBank bank, std::shared_ptr<const ClassifierKind> classifier,
+             int min_frames);
+  Recogniser(AffinityParams params, DetectorBank bank, Classifier classifier, int min_frames)
+      : Recogniser(params, std::move(bank), std::make_shared<const Classifier>(std::move(classifier)), min_frames) {}
   Classification classify(const common::FeatureGraphSequence& sequence) const;
   // From an N x N affinity matrix and, when the model has a pose summary, the encoded sequence (encodeSequence);
   // InputError when the model needs the sequence and `encoded` is empty.
   Classification classifyMatrix(const cv::Mat& affinity, const cv::Mat& encoded = cv::Mat()) const;
   const DetectorBank& bank() const { return bank_; }
-  const Classifier& classifier() const { return classifier_; }
+  const ClassifierKind& classifier() const { return *classifier_; }
   const AffinityParams& params() const { return params_; }
 
  private:
   AffinityParams params_;
   DetectorBank bank_;
-  Classifier classifier_;
+  std::shared_ptr<const ClassifierKind> classifier_;
   int min_frames_;
 };
 

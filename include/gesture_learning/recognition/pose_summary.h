@@ -18,6 +18,9 @@
 
 namespace gesture_learning::recognition {
 
+// At most this many time bins, in model files as in settings (gesture_learning.pose_summary.MAX_TIME_BINS).
+constexpr int kMaxTimeBins = 100;
+
 struct PoseSummary {
   int time_bins = 0;                          // 0: no summary (the thesis' classifier inputs)
   std::vector<common::VertexKind> vertices;   // body kinds only (not Detail)

@@ -11,7 +11,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 import yaml
 
-from .. import model_files, pose_summary, preprocessing
+from .. import classifier, model_files, pose_summary, preprocessing
 from . import cppn
 from .evolve import detector_seed, evolve_detector, make_neat_config
 from gesture_learning import settings, yaml_text
@@ -73,6 +73,12 @@ EVOLUTION = Group('evolution', [
     Setting('objective.sample_fraction', 'float', 1.0, '', open_closed(0, 1), 'fraction of the training rows (per '
             "class, seeded, at least 2 each) a detector's objective is measured on, its own per detector (bagging); "
             '1 = all rows'),
+    Setting('classifier.kind', 'text', 'rprop_mlp', choices=tuple(classifier.KINDS), doc='which classifier is '
+            'trained (docs/MODEL_FORMATS.md): rprop_mlp = the thesis\' Rprop network (the settings below up to '
+            'noise_std); lda = shrinkage LDA (scikit-learn, Ledoit-Wolf), a linear decision function'),
+    Setting('classifier.lda_inputs', 'text', 'detectors_and_pose_summary', choices=classifier.LDA_INPUTS,
+            doc='lda only: its inputs, the detector outputs and the pose summary (those of rprop_mlp) or the pose '
+            'summary alone'),
     Setting('classifier.loss', 'text', 'cross_entropy', choices=('cross_entropy', 'squared_error'),
             doc="cross_entropy: softmax outputs, L2 penalty, gesture_learning's iRprop-; squared_error: OpenCV "
             "ANN_MLP's RPROP, no penalty"),
@@ -160,6 +166,9 @@ def validate(s: Dict, source: str, overridden: Sequence[str] = ()) -> None:
         s['pose_summary'] = pose_summary.check_settings(s['pose_summary'])
     except pose_summary.PoseSummaryError as e:
         raise SettingsError(f"{origin('pose_summary')}: {e}") from None
+    if cl['kind'] == 'lda' and cl['lda_inputs'] == 'pose_summary' and not pose_summary.size(s['pose_summary']):
+        raise SettingsError(f"{origin('classifier.lda_inputs')}: field 'classifier.lda_inputs' is pose_summary, but "
+                            f"pose_summary.time_bins is 0: there is no pose summary to classify")
     try:
         make_neat_config(s['neat_ini'], s['neat_config'])
     except ValueError as e:

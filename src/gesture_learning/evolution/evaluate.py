@@ -234,6 +234,7 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
         'objective_mix': float(settings['novelty']['objective_mix']),
         'substrate_size': S, 'generations': int(settings['bank']['generations']),
         'pose_summary': settings['pose_summary'],
+        'classifier_kind': settings['classifier']['kind'],
         'classifier_layers': [int(settings['bank']['detectors']) + pose_summary.size(settings['pose_summary'])]
         + list(settings['classifier']['hidden_layers']) + [K],
         'workers': workers, 'scheduler': None if scheduler is None else str(scheduler),

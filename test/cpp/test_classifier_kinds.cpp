@@ -1,0 +1,189 @@
+// The classifier seam (classifier.h): classifier.yaml's `kind` picks the reader, a file without it is the
+// rprop_mlp of before, and the lda kind computes softmax(coef (a x + b) + intercept), on the detectors and the pose
+// summary or on the pose summary alone. Every bad file is a ModelError naming the file and the field.
+#include "gesture_learning/recognition/classifier.h"
+#include "gesture_learning/recognition/model.h"
+#include "gesture_learning/recognition/synthetic.h"
+
+#include <gtest/gtest.h>
+#include "temp_dir_test.h"
+
+#include <cmath>
+#include <string>
+
+namespace rec = gesture_learning::recognition;
+
+namespace {
+
+const char* kBank = R"(format: gesture_learning/detectors
+version: 1
+substrate_size: 2
+preprocessing: {resize: inter_area, normalisation: minmax}
+activation: tanh
+detectors:
+  - {id: 0, bias: 0.1, weights: [0.5, -0.25, 0.75, 1.0]}
+  - {id: 1, bias: -0.2, weights: [-1.0, 0.5, 0.5, 0.25]}
+)";
+
+// Two detectors, then a 1-bin summary of the left hand (x, y): 4 inputs, 3 classes.
+const char* kLda = R"(format: gesture_learning/classifier
+version: 1
+kind: lda
+class_names: [hit, hug, wave]
+inputs: 4
+pose_summary: {time_bins: 1, vertices: [left_hand]}
+input_scale: [[2.0, 0.1], [1.0, 0.0], [0.5, -0.2], [1.0, 0.3]]
+coef:
+  - [0.4, -0.6, 0.2, 1.0]
+  - [-0.3, 0.8, 0.5, -0.5]
+  - [0.0, 0.1, -1.0, 0.25]
+intercept: [0.05, -0.1, 0.2]
+trained_with: {method: lda}
+)";
+
+const char* kMlp = R"(format: gesture_learning/classifier
+version: 1
+class_names: [hit, hug]
+inputs: 2
+input_scale: [[1.0, 0.0], [1.0, 0.0]]
+layers:
+  - {activation: identity, weights: [[1.0, -1.0], [-1.0, 1.0]], bias: [0.0, 0.0]}
+output_scale: [[1.0, 0.0], [1.0, 0.0]]
+probabilities: {method: softmax, temperature: 1.0}
+)";
+
+class ClassifierKinds : public gesture_learning::test_util::TempDirTest {
+ protected:
+  static std::string edit(std::string text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  }
+  template <typename F>
+  void expectModelError(F f, std::initializer_list<std::string> parts) {
+    try {
+      f();
+      ADD_FAILURE() << "no ModelError";
+    } catch (const rec::ModelError& e) {
+      for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    }
+  }
+};
+
+}  // namespace
+
+TEST_F(ClassifierKinds, AFileWithoutKindIsTheRpropMlp) {
+  const auto c = rec::makeClassifier(write("c.yaml", kMlp));
+  EXPECT_EQ(c->kind(), "rprop_mlp");
+  EXPECT_NE(dynamic_cast<const rec::Classifier*>(c.get()), nullptr);
+  const auto named = rec::makeClassifier(write("c2.yaml", edit(kMlp, "version: 1\n", "version: 1\nkind: rprop_mlp\n")));
+  const Eigen::Vector2d x(0.3, -0.4);
+  EXPECT_EQ(c->probabilities(x), named->probabilities(x));
+  EXPECT_EQ(rec::loadClassifier(write("c3.yaml", kMlp)).probabilities(x), c->probabilities(x));
+  EXPECT_EQ(rec::classifierKinds(), (std::vector<std::string>{"rprop_mlp", "lda"}));
+}
+
+TEST_F(ClassifierKinds, LdaIsSoftmaxOfItsLinearDecisionFunction) {
+  const auto c = rec::makeClassifier(write("lda.yaml", kLda));
+  ASSERT_EQ(c->kind(), "lda");
+  EXPECT_TRUE(c->uses_detectors);
+  EXPECT_EQ(c->pose_summary.size(), 2);
+  const Eigen::Vector4d x(0.5, -0.25, 1.5, -0.75);
+  const double s[4] = {2.0 * 0.5 + 0.1, -0.25, 0.5 * 1.5 - 0.2, -0.75 + 0.3};
+  const double w[3][4] = {{0.4, -0.6, 0.2, 1.0}, {-0.3, 0.8, 0.5, -0.5}, {0.0, 0.1, -1.0, 0.25}};
+  const double b[3] = {0.05, -0.1, 0.2};
+  double d[3], z = 0;
+  for (int k = 0; k < 3; ++k) {
+    d[k] = b[k];
+    for (int i = 0; i < 4; ++i) d[k] += w[k][i] * s[i];
+    z += std::exp(d[k]);
+  }
+  const Eigen::VectorXd p = c->probabilities(x);
+  ASSERT_EQ(p.size(), 3);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k], std::exp(d[k]) / z, 1e-14);
+  EXPECT_THROW(c->probabilities(Eigen::Vector3d(0, 0, 0)), rec::InputError);
+  Eigen::Vector4d bad = x;
+  bad[2] = std::nan("");
+  EXPECT_THROW(c->probabilities(bad), rec::InputError);
+}
+
+TEST_F(ClassifierKinds, LdaRunsInTheRecogniser) {
+  const rec::DetectorBank bank = rec::loadDetectorBank(write("d.yaml", kBank));
+  const rec::Recogniser r(rec::AffinityParams{}, bank, rec::makeClassifier(write("lda.yaml", kLda)), 3);
+  const rec::Classification c = r.classify(rec::syntheticGesture("hug", 20));
+  ASSERT_EQ(c.probabilities.size(), 3u);
+  EXPECT_NEAR(c.probabilities[0] + c.probabilities[1] + c.probabilities[2], 1.0, 1e-12);
+  EXPECT_EQ(c.pose_summary.size(), 2);
+  EXPECT_EQ(r.classifier().kind(), "lda");
+}
+
+TEST_F(ClassifierKinds, LdaOnThePoseSummaryAloneReadsTheLastInputs) {
+  std::string text = edit(kLda, "kind: lda\n", "kind: lda\ninputs_from: pose_summary\n");
+  text = edit(text, "inputs: 4", "inputs: 2");
+  text = edit(text, "[[2.0, 0.1], [1.0, 0.0], [0.5, -0.2], [1.0, 0.3]]", "[[0.5, -0.2], [1.0, 0.3]]");
+  text = edit(text, "[0.4, -0.6, 0.2, 1.0]", "[0.2, 1.0]");
+  text = edit(text, "[-0.3, 0.8, 0.5, -0.5]", "[0.5, -0.5]");
+  text = edit(text, "[0.0, 0.1, -1.0, 0.25]", "[-1.0, 0.25]");
+  const auto pose = rec::makeClassifier(write("pose.yaml", text));
+  const auto full = rec::makeClassifier(write("lda.yaml", kLda));
+  EXPECT_FALSE(pose->uses_detectors);
+  // The same pose summary, other detector outputs: the pose-only model does not change.
+  const Eigen::VectorXd a = pose->probabilities(Eigen::Vector4d(0.5, -0.25, 1.5, -0.75));
+  const Eigen::VectorXd b = pose->probabilities(Eigen::Vector4d(-0.9, 0.8, 1.5, -0.75));
+  EXPECT_EQ(a, b);
+  EXPECT_NE(full->probabilities(Eigen::Vector4d(0.5, -0.25, 1.5, -0.75)),
+            full->probabilities(Eigen::Vector4d(-0.9, 0.8, 1.5, -0.75)));
+  const rec::DetectorBank bank = rec::loadDetectorBank(write("d.yaml", kBank));
+  EXPECT_NO_THROW(rec::checkModel(bank, *pose));
+  std::shared_ptr<const rec::ClassifierKind> shared = rec::makeClassifier(write("pose2.yaml", text));
+  const rec::Recogniser r(rec::AffinityParams{}, bank, shared, 3);
+  EXPECT_EQ(r.classify(rec::syntheticGesture("hit", 12)).probabilities.size(), 3u);
+  // inputs must be the pose summary's size
+  expectModelError([&] { rec::makeClassifier(write("p.yaml", edit(text, "time_bins: 1", "time_bins: 2"))); },
+                   {"p.yaml", "'inputs'", "pose summary alone"});
+}
+
+TEST_F(ClassifierKinds, BadKindsAndFieldsAreClearErrors) {
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "kind: lda", "kind: svm"))); },
+                   {"c.yaml", "'kind'", "unknown kind 'svm'", "rprop_mlp, lda"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "kind: lda", "kind: [lda]"))); },
+                   {"c.yaml", "'kind'"});
+  expectModelError([&] { rec::loadClassifier(write("c.yaml", kLda)); }, {"c.yaml", "'kind'", "'lda'"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "intercept: [0.05, -0.1, 0.2]\n", ""))); },
+                   {"c.yaml", "'intercept'", "missing"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "coef:", "coefficients:"))); },
+                   {"c.yaml", "'coef'", "missing"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "  - [0.0, 0.1, -1.0, 0.25]\n", ""))); },
+                   {"c.yaml", "'coef'", "2 rows", "3 classes"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "[0.4, -0.6, 0.2, 1.0]", "[0.4, -0.6]"))); },
+                   {"c.yaml", "coef[0]", "expected 4 numbers"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "-0.3, 0.8", "-0.3, .nan"))); },
+                   {"c.yaml", "coef[1][1]", "not finite"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "[0.05, -0.1, 0.2]", "[0.05, -0.1]"))); },
+                   {"c.yaml", "'intercept'", "expected 3 numbers"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "[1.0, 0.3]]", "[1.0]]"))); },
+                   {"c.yaml", "input_scale[3]"});
+  expectModelError(
+      [&] { rec::makeClassifier(write("c.yaml", edit(kLda, "kind: lda\n", "kind: lda\ninputs_from: detectors\n"))); },
+      {"c.yaml", "'inputs_from'", "'detectors'"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "left_hand", "left_foot"))); },
+                   {"c.yaml", "pose_summary.vertices[0]"});
+  // A bank of another size than the lda model was trained with.
+  const rec::DetectorBank bank = rec::loadDetectorBank(write("d.yaml", kBank));
+  const auto three = rec::makeClassifier(write("c3.yaml", edit(edit(edit(edit(edit(kLda, "inputs: 4", "inputs: 5"),
+      "[1.0, 0.3]]", "[1.0, 0.3], [1.0, 0.0]]"), "[0.4, -0.6, 0.2, 1.0]", "[0.4, -0.6, 0.2, 1.0, 0.0]"),
+      "[-0.3, 0.8, 0.5, -0.5]", "[-0.3, 0.8, 0.5, -0.5, 0.0]"), "[0.0, 0.1, -1.0, 0.25]", "[0.0, 0.1, -1.0, 0.25, 0.0]")));
+  expectModelError([&] { rec::checkModel(bank, *three); }, {"c3.yaml", "'inputs'", "not trained together"});
+}
+
+TEST_F(ClassifierKinds, OverflowingDecisionsAreAnErrorNotNaN) {
+  const auto c = rec::makeClassifier(
+      write("c.yaml", edit(edit(kLda, "[0.4, -0.6, 0.2, 1.0]", "[1e308, 1e308, 1e308, 1e308]"),
+                           "[-0.3, 0.8, 0.5, -0.5]", "[1e308, 1e308, 1e308, 1e308]")));
+  try {
+    c->probabilities(Eigen::Vector4d(1, 1, 1, 1));
+    ADD_FAILURE() << "no InputError";
+  } catch (const rec::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("c.yaml"), std::string::npos) << e.what();
+  }
+}
