@@ -3,7 +3,9 @@
 
 Runs the C++ tool recognition_bench (src/tools/recognition_bench.cpp): affinity matrix of a 60-frame synthetic
 gesture + INTER_AREA resize + minmax + 50 detectors + a 50-20-4 classifier, median over repeats, for S = 10 and
-S = 32. Writes recognition.ms_per_classification (value = the S = 10 median, the target's case).
+S = 32. Writes recognition.ms_per_classification (value = the S = 10 median, the target's case), then for every
+classifier kind (classifier.h; --kind of the tool) recognition.ms_per_classification.<kind>: the same chain, S = 10,
+with that kind's classifier (rprop_mlp: 50-20-4, lda: a 4 x 50 linear function). Measured, not asserted.
 Then (unless --no-nodelet) the same through the Recognition nodelet: its processing_ms per segment
 (recognition.nodelet_processing_ms), from receiving the ENDED segment to publishing the classification."""
 import argparse
@@ -16,6 +18,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from results_file import merge, metric  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+KINDS = ('rprop_mlp', 'lda')   # the classifier kinds recognition_bench --kind builds (makeClassifier's table)
 TOOL = os.path.join(os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws')), 'devel', 'lib', 'gesture_learning', 'recognition_bench')
 
 
@@ -37,6 +40,16 @@ def main():
         print(f'[recognition] recognition_bench failed: {out.stderr}', file=sys.stderr)
         return 1
     rows = {r['S']: r for r in map(json.loads, out.stdout.strip().splitlines())}
+    per_kind = {}
+    for kind in KINDS:
+        run = subprocess.run([TOOL, '--sizes', '10', '--detectors', str(a.detectors), '--frames', str(a.frames),
+                              '--repeats', str(a.repeats), '--kind', kind], capture_output=True, text=True)
+        if run.returncode:
+            print(f'[recognition] recognition_bench --kind {kind} failed: {run.stderr}', file=sys.stderr)
+            return 1
+        per_kind[kind] = json.loads(run.stdout.strip().splitlines()[-1])
+        print(f'[recognition] kind {kind}, S = 10: median {per_kind[kind]["median_ms"]:.3f} ms per classification '
+              f'(p90 {per_kind[kind]["p90_ms"]:.3f} ms)')
     for s, r in sorted(rows.items()):
         print(f'[recognition] S = {s}: median {r["median_ms"]:.3f} ms per classification '
               f'(affinity matrix alone {r["affinity_median_ms"]:.3f} ms, p90 {r["p90_ms"]:.3f} ms; '
@@ -67,6 +80,12 @@ def main():
             s32_ms=rows[32]['median_ms'], s10_affinity_ms=rows[10]['affinity_median_ms'],
             s32_affinity_ms=rows[32]['affinity_median_ms'], frames=a.frames, detectors=a.detectors,
             repeats=a.repeats, measured_by='src/tools/recognition_bench.cpp (core, no ROS transport)')})
+        merge({f'recognition.ms_per_classification.{kind}': metric(
+            r['median_ms'], f'ms (median, segment end to class probabilities, S = 10, classifier kind {kind})',
+            'issue 22: every kind < 1 ms (measured, not asserted)', p90_ms=r['p90_ms'],
+            affinity_ms=r['affinity_median_ms'], frames=a.frames, detectors=a.detectors, repeats=a.repeats,
+            classes=4, measured_by=f'src/tools/recognition_bench.cpp --kind {kind} (core, no ROS transport)')
+            for kind, r in per_kind.items()})
     if nodelet and any(v[0] is None for v in nodelet.values()):
         return 1
     return 0  # non-zero only when nothing could be measured (run_benchmarks.py convention)
