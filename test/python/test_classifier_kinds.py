@@ -138,3 +138,18 @@ def test_overflowing_lda_decisions_are_an_error(tmp_path):
     m = classifier.read(path)
     with pytest.raises(classifier.ModelError, match=f'^{path}: .* not finite'):
         classifier.predict_proba(m, np.ones((1, 5)), source=path)
+
+
+@pytest.mark.parametrize('tool', ['evaluate_dataset', 'evolve_detectors'])
+def test_tools_refuse_an_unknown_kind_naming_the_key(tmp_path, tool):
+    import subprocess
+    import sys
+    out = ['--json', str(tmp_path / 'o.json'), '--protocol', 'kfold:2'] if tool == 'evaluate_dataset' else \
+        ['--out', str(tmp_path / 'out')]
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
+                                                       os.environ.get('PYTHONPATH', '')]))
+    p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', tool), '--data',
+                        os.path.join(DATA, 'tiny_dataset'), '--quiet', '--set', 'classifier.kind=svm'] + out,
+                       capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 1 and "--set: field 'classifier.kind'" in p.stderr and 'svm' in p.stderr, p.stderr[-2000:]
+    assert 'Traceback' not in p.stderr

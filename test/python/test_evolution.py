@@ -542,6 +542,20 @@ def test_the_pose_summary_separates_what_the_matrices_cannot(tmp_path):
     assert 'linear_pose_summary' not in without['baselines'] and 'lda_pose_summary' not in without['baselines']
 
 
+@pytest.mark.parametrize('lda_inputs', ['detectors_and_pose_summary', 'pose_summary'])
+def test_evaluate_trains_the_kind_of_the_settings(tmp_path, lda_inputs):
+    """classifier.kind=lda (as --set gives it): the recogniser of every fold is the lda, on both kinds of inputs."""
+    rng = np.random.default_rng(3)
+    folder = tmp_path / 'mirror'
+    datasets.write_dataset(str(folder), [f'{i:03d}.yaml' for i in range(16)], ['left', 'right'] * 8,
+                           [rng.random((6, 6)) for _ in range(16)])
+    _write_sequences(folder, lambda label: -1.0 if label == 'left' else 1.0, rng)
+    s = small_settings(tmp_path, pose_summary={'time_bins': 2, 'spread': False},
+                       classifier={'kind': 'lda', 'lda_inputs': lda_inputs})
+    r = evaluate.evaluate(str(folder), 'kfold:4', 1, s, progress=False)
+    assert r['classifier_kind'] == 'lda' and r['accuracy_mean'] == 1.0
+
+
 def test_the_pose_summary_without_sequences_is_a_clear_error(tmp_path):
     _write_toy_dataset(tmp_path / 'd', n=4)
     with pytest.raises(evaluate.EvaluationError, match=r'no sequences/.*time_bins is 3.*time_bins=0'):

@@ -158,3 +158,34 @@ def test_cpp_lda_matches_sklearn_predict_proba(tmp_path, names, inputs_from):
     for row, p in zip(rows, ref, strict=True):
         np.testing.assert_allclose([float(v) for v in row[3:]], p, atol=1e-6)
         assert row[2] == names[int(np.argmax(p))]
+
+
+@pytest.mark.skipif(TOOL is None, reason='classify_dataset not built (make build)')
+def test_evolve_detectors_set_kind_lda_writes_a_model_the_cpp_recogniser_reads(tmp_path):
+    """evolve_detectors --set classifier.kind=lda: the files it writes are read by classify_dataset (C++), which
+    gives the probabilities Python gives for the same matrices and sequences."""
+    import sys
+    from gesture_learning import baselines, classifier, pose_summary
+    dataset = os.path.join(DATA, 'tiny_dataset')
+    out = tmp_path / 'model'
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, 'src'), os.path.join(ROOT, '.pydeps'),
+                                                       os.environ.get('PYTHONPATH', '')]))
+    p = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'evolve_detectors'), '--data', dataset,
+                        '--out', str(out), '--quiet', '--set', 'classifier.kind=lda', '--set', 'bank.detectors=3',
+                        '--set', 'bank.generations=2', '--set', 'substrate.size=4'],
+                       capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    clf = classifier.read(str(out / 'classifier.yaml'))
+    assert clf['kind'] == 'lda' and clf['inputs'] == 3 + pose_summary.size(clf['pose_summary'])
+    with open(out / 'detectors.yaml') as f:
+        det = yaml.safe_load(f)
+    ds = read_dataset(dataset)
+    F = pose_summary.classifier_inputs(np.array([reference_detector_outputs(m, det) for m in ds.matrices]),
+                                       pose_summary.summarise_all(baselines.read_sequences(dataset, ds.files),
+                                                                  clf['pose_summary']))
+    ref = classifier.predict_proba(clf, F)
+    run = subprocess.run([TOOL, dataset, str(out / 'detectors.yaml'), str(out / 'classifier.yaml')],
+                         capture_output=True, text=True, check=True)
+    rows = [line.split(',') for line in run.stdout.strip().splitlines()[1:]]
+    assert [r[0] for r in rows] == ds.files
+    np.testing.assert_allclose([[float(v) for v in r[3:]] for r in rows], ref, atol=1e-6)
