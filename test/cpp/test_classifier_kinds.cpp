@@ -6,7 +6,7 @@
 #include "gesture_learning/recognition/synthetic.h"
 
 #include <gtest/gtest.h>
-#include "temp_dir_test.h"
+#include "model_file_test.h"
 
 #include <cmath>
 #include <string>
@@ -52,23 +52,7 @@ output_scale: [[1.0, 0.0], [1.0, 0.0]]
 probabilities: {method: softmax, temperature: 1.0}
 )";
 
-class ClassifierKinds : public gesture_learning::test_util::TempDirTest {
- protected:
-  static std::string edit(std::string text, const std::string& from, const std::string& to) {
-    const auto at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return text.replace(at, from.size(), to);
-  }
-  template <typename F>
-  void expectModelError(F f, std::initializer_list<std::string> parts) {
-    try {
-      f();
-      ADD_FAILURE() << "no ModelError";
-    } catch (const rec::ModelError& e) {
-      for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-    }
-  }
-};
+using ClassifierKinds = gesture_learning::test_util::ModelFileTest;
 
 }  // namespace
 

@@ -5,7 +5,7 @@
 #include "gesture_learning/recognition/synthetic.h"
 
 #include <gtest/gtest.h>
-#include "temp_dir_test.h"
+#include "model_file_test.h"
 #include <opencv2/ml.hpp>
 
 #include <cmath>
@@ -68,25 +68,7 @@ probabilities:
 trained_with: {method: rprop, library: opencv ANN_MLP, seed: 1}
 )";
 
-class ModelFiles : public gesture_learning::test_util::TempDirTest {
- protected:
-  // The text with the first occurrence of `from` replaced by `to`.
-  static std::string edit(std::string text, const std::string& from, const std::string& to) {
-    const auto at = text.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return text.replace(at, from.size(), to);
-  }
-  // Expects a ModelError whose message contains every one of `parts`.
-  template <typename F>
-  void expectModelError(F f, std::initializer_list<std::string> parts) {
-    try {
-      f();
-      ADD_FAILURE() << "no ModelError";
-    } catch (const rec::ModelError& e) {
-      for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-    }
-  }
-};
+using ModelFiles = gesture_learning::test_util::ModelFileTest;
 
 // OpenCV's SIGMOID_SYM exactly as its documentation writes it (the implementation uses the tanh form).
 double sigmoidSym(double u, double alpha, double beta) {
