@@ -237,6 +237,11 @@ def _dump(doc):
     lambda v: {'format': 'gesture_learning/classifier', 'version': 1, 'layers': v})))
 @no_hang
 def test_classifier_reader_loads_or_raises_model_error(doc):
+    _read_and_classify(doc)
+
+
+def _read_and_classify(doc):
+    """A classifier file of any kind is refused with a ModelError naming it, or gives finite probabilities."""
     path = _file(_dump(doc))
     try:
         m = classifier.read(path)
@@ -257,18 +262,7 @@ def test_classifier_reader_loads_or_raises_model_error(doc):
                                                                   coef=[[0.1, 0.2]] * 3), LDA_FIELDS)))
 @no_hang
 def test_lda_classifier_reader_loads_or_raises_model_error(doc):
-    path = _file(_dump(doc))
-    try:
-        m = classifier.read(path)
-    except classifier.ModelError as e:
-        assert path in str(e)
-        return
-    F = np.zeros((1, m['inputs']))
-    try:
-        p = classifier.predict_proba(m, F, path)
-    except classifier.ModelError:
-        return
-    assert p.shape == (1, len(m['class_names'])) and np.all(np.isfinite(p))
+    _read_and_classify(doc)
 
 
 @FUZZ

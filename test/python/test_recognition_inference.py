@@ -18,14 +18,7 @@ TOOL = find_tool('classify_dataset')
 
 
 def reference_probabilities(matrix, det, clf):
-    s = det['substrate_size']
-    m = np.asarray(matrix, dtype=np.float32)
-    if m.shape[0] != s:
-        m = cv2.resize(m, (s, s), interpolation=cv2.INTER_AREA)
-    lo, hi = float(m.min()), float(m.max())
-    m = np.zeros_like(m) if not hi - lo > 1e-6 else (m - np.float32(lo)) / np.float32(hi - lo)
-    x = m.astype(np.float64).ravel()
-    y = np.array([math.tanh(d['bias'] + float(np.dot(d['weights'], x))) for d in det['detectors']])
+    y = reference_detector_outputs(matrix, det)
     v = np.array([a for a, _ in clf['input_scale']]) * y + np.array([b for _, b in clf['input_scale']])
     for layer in clf['layers']:
         u = np.array(layer['weights']) @ v + np.array(layer['bias'])
