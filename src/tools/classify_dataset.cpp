@@ -3,6 +3,7 @@
 // prints CSV: file,label,predicted,<p_class...>; then the accuracy on stderr.
 // The Python evaluation can compare its own inference with this output for the same model files.
 //   rosrun gesture_learning classify_dataset <dataset_dir> <detectors.yaml> <classifier.yaml> [--split test]
+#include "gesture_learning/common/cli.h"
 #include "gesture_learning/common/dataset.h"
 #include "gesture_learning/recognition/config.h"
 #include "gesture_learning/recognition/model.h"
@@ -14,9 +15,14 @@
 
 namespace rec = gesture_learning::recognition;
 
+namespace {
+const char* kUsage = "usage: classify_dataset <dataset_dir> <detectors.yaml> <classifier.yaml> [--split S]\n";
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
   if (argc < 4) {
-    std::fprintf(stderr, "usage: classify_dataset <dataset_dir> <detectors.yaml> <classifier.yaml> [--split S]\n");
+    std::fputs(kUsage, stderr);
     return 2;
   }
   std::string split;

@@ -12,6 +12,7 @@
 //       Gesture segmentation on simulator sequences (idle render + gesture render + idle tail, see segmentEval).
 // Looking, not measuring: GL_TRACE=1 prints the per-frame energy of --segments, GL_TRACE_DIR=DIR writes debug
 // views there (every 5th frame of --segments, false heads of the robot-free frames of --eval).
+#include "gesture_learning/common/cli.h"
 #include "gesture_learning/vision/perception.h"
 
 #include <opencv2/core/utility.hpp>
@@ -298,9 +299,16 @@ int segmentEval(const std::string& detector_file, const std::string& list_file) 
   return 0;
 }
 
+const char* kUsage =
+    "usage: perception_bench --speed [--frames 300] [--threads 0]\n"
+    "       perception_bench --eval --detector-file F [--every 1] DIR...\n"
+    "       perception_bench --segments LIST.yaml --detector-file F\n"
+    "       [--config perception.yaml] with any of them\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
   bool do_speed = false, do_eval = false;
   std::string segment_list;
   int frames = 300, threads = 0, every = 1;

@@ -3,6 +3,7 @@
 //   perception_video --video FILE [--config config/perception.yaml] [--detector-type hog_svm|haar]
 //       [--detector-file F] [--out result.yaml] [--debug-video out.avi] [--debug-dir DIR] [--fps 30]
 // Writes per-frame feature graphs, LED readings and the gesture segments as YAML; exits non-zero on error.
+#include "gesture_learning/common/cli.h"
 #include "gesture_learning/vision/perception.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -14,9 +15,15 @@
 
 using namespace gesture_learning::vision;
 
+namespace {
+const char* kUsage = "usage: perception_video --video FILE [--config F] [--detector-type T] [--detector-file F] "
+                     "[--out F.yaml] [--debug-video F.avi] [--debug-dir DIR] [--fps N]\n";
+}  // namespace
+
 int main(int argc, char** argv) {
   std::string video, config, detector_type, detector_file, out, debug_video, debug_dir;
   double fps_override = 0;
+  if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) {
@@ -38,8 +45,7 @@ int main(int argc, char** argv) {
     }
   }
   if (video.empty()) {
-    std::cerr << "usage: perception_video --video FILE [--config F] [--detector-type T] [--detector-file F] "
-                 "[--out F.yaml] [--debug-video F.avi] [--debug-dir DIR] [--fps N]\n";
+    std::cerr << kUsage;
     return 2;
   }
   try {

@@ -3,6 +3,7 @@
 // Prints one JSON object per substrate size: {"S": .., "kind": .., "frames": .., "detectors": .., "median_ms": .., ...}.
 // --kind picks the classifier kind (classifier.h): rprop_mlp (a D-20-4 network) or lda (a 4 x D linear function).
 //   recognition_bench [--sizes 10,32] [--detectors 50] [--frames 60] [--repeats 300] [--seed 1] [--kind rprop_mlp]
+#include "gesture_learning/common/cli.h"
 #include "gesture_learning/recognition/model.h"
 #include "gesture_learning/recognition/synthetic.h"
 
@@ -64,9 +65,14 @@ rec::Recogniser randomModel(int s, int d, int hidden, int classes, std::uint32_t
   return rec::Recogniser(rec::AffinityParams{}, bank, c, 2);
 }
 
+
+const char* kUsage = "usage: recognition_bench [--sizes 10,32] [--detectors 50] [--frames 60] [--repeats 300] "
+                     "[--seed 1] [--kind rprop_mlp|lda]\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
   std::vector<int> sizes{10, 32};
   int detectors = 50, frames = 60, repeats = 300;
   std::uint32_t seed = 1;

@@ -7,6 +7,7 @@
 //
 // Writes DIR/learner_view.png, DIR/demonstrator_view.png and DIR/ground_truth.yaml (with --sequence: one PNG
 // pair per camera frame from the start to --time, and one ground-truth entry per frame). Exits non-zero on error.
+#include "gesture_learning/common/cli.h"
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/sim/world.h"
 
@@ -25,11 +26,12 @@ using namespace gesture_learning::sim;
 
 namespace {
 
-void usage() {
-  std::cerr << "usage: render_views --primitive NAME [--time S] --out DIR [--seed N] [--randomise] [--robot NAME]\n"
-               "       [--leds off|red|green|blue|white] [--distance M] [--perturb] [--sequence]\n"
-               "       [--config config/sim.yaml] [--urdf urdf/nao.urdf] [--primitives config/primitives.yaml]\n";
-}
+const char* kUsage =
+    "usage: render_views --primitive NAME [--time S] --out DIR [--seed N] [--randomise] [--robot NAME]\n"
+    "       [--leds off|red|green|blue|white] [--distance M] [--perturb] [--sequence]\n"
+    "       [--config config/sim.yaml] [--urdf urdf/nao.urdf] [--primitives config/primitives.yaml]\n";
+
+void usage() { std::cerr << kUsage; }  // after a bad argument: on stderr
 
 LedColour parseColour(const std::string& s) {
   if (s == "off") return LedColour::Off;
@@ -57,6 +59,7 @@ void emitBox(YAML::Emitter& y, const char* key, const ImageBox& b) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
   std::string primitive, out, robot_name, leds = "off";
   std::string config_path = packagePath("config/sim.yaml"), urdf_path = packagePath("urdf/nao.urdf"),
               primitives_path = packagePath("config/primitives.yaml");
@@ -83,7 +86,6 @@ int main(int argc, char** argv) {
       else if (a == "--config") config_path = next();
       else if (a == "--urdf") urdf_path = next();
       else if (a == "--primitives") primitives_path = next();
-      else if (a == "-h" || a == "--help") { usage(); return 0; }
       else { std::cerr << "render_views: unknown argument " << a << "\n"; usage(); return 2; }
     } catch (const std::logic_error&) {
       std::cerr << "render_views: bad number for " << a << "\n";

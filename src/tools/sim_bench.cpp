@@ -4,6 +4,7 @@
 //                                        core each, as the nodelet does), physics at the configured rate, primitives
 //                                        running back to back (headless)
 // Prints one line "key value" per measurement. Exits non-zero on error.
+#include "gesture_learning/common/cli.h"
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/sim/world.h"
 
@@ -16,9 +17,16 @@
 using namespace gesture_learning::sim;
 using Clock = std::chrono::steady_clock;
 
+namespace {
+const char* kUsage = "usage: sim_bench render|rtf [--frames N] [--seconds S] [--randomise]\n"
+                     "  render: median ms per 320x240 frame, one camera, one core\n"
+                     "  rtf: real-time factor of two robots with both cameras, primitives back to back\n";
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
   if (argc < 2) {
-    std::cerr << "usage: sim_bench render|rtf [--frames N] [--seconds S] [--randomise]\n";
+    std::cerr << kUsage;
     return 2;
   }
   const std::string mode = argv[1];

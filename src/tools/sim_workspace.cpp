@@ -3,6 +3,7 @@
 // their limits, 1 cm voxels); the margin of a point is its distance to the nearest unreached voxel (capped at 6 cm).
 // This is the search behind the rest posture (docs/SIMULATOR.md, "Reachability").
 //   sim_workspace [--samples N] [--primitive NAME]...
+#include "gesture_learning/common/cli.h"
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/sim/world.h"
 
@@ -12,14 +13,19 @@
 
 using namespace gesture_learning::sim;
 
+namespace {
+const char* kUsage = "usage: sim_workspace [--samples N] [--primitive NAME]...\n";
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
   long samples = 3000000;
   std::vector<std::string> names;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--samples" && i + 1 < argc) samples = std::stol(argv[++i]);
     else if (a == "--primitive" && i + 1 < argc) names.push_back(argv[++i]);
-    else { std::cerr << "usage: sim_workspace [--samples N] [--primitive NAME]...\n"; return 2; }
+    else { std::cerr << kUsage; return 2; }
   }
   try {
     const SimConfig cfg = loadSimConfig(packagePath("config/sim.yaml"));

@@ -3,6 +3,7 @@
 // perception output exists. Not a substitute for recorded gestures.
 //   synthetic_dataset <folder> [--gestures hit,hug,wave] [--trials 10] [--frames 30] [--noise 0.03] [--seed 1]
 //                    [--test-fraction 0] [--config config/recognition.yaml]
+#include "gesture_learning/common/cli.h"
 #include "gesture_learning/recognition/config.h"
 #include "gesture_learning/recognition/model.h"
 #include "gesture_learning/recognition/sequences.h"
@@ -16,10 +17,15 @@
 
 namespace rec = gesture_learning::recognition;
 
+namespace {
+const char* kUsage = "usage: synthetic_dataset <folder> [--gestures hit,hug,wave] [--trials N] [--frames N] "
+                     "[--noise SD] [--seed S] [--test-fraction F] [--config recognition.yaml]\n";
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
   if (argc < 2 || std::string(argv[1]).rfind("-", 0) == 0) {
-    std::fprintf(stderr, "usage: synthetic_dataset <folder> [--gestures hit,hug,wave] [--trials N] [--frames N] "
-                         "[--noise SD] [--seed S] [--test-fraction F] [--config recognition.yaml]\n");
+    std::fputs(kUsage, stderr);
     return 2;
   }
   const std::string folder = argv[1];

@@ -5,6 +5,7 @@
 //   train_subject_detector --out models/nao_detector.yaml [--window 24] [--cell 4] [--c 0.05] [--seed 1]
 //       [--min-height 8] [--every 1] DIR...
 // Exits non-zero on error.
+#include "gesture_learning/common/cli.h"
 #include "gesture_learning/vision/subject_detector.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -31,9 +32,14 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+const char* kUsage = "usage: train_subject_detector --out FILE [--window 24] [--cell 4] [--c 0.05] [--seed 1] "
+                     "[--min-height 8] [--every 1] DIR...\n"
+                     "  DIR: views written by render_views (DIR/ground_truth.yaml + PNGs)\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
   std::string out;
   std::vector<std::string> dirs;
   TrainOptions o;
@@ -62,8 +68,7 @@ int main(int argc, char** argv) {
     }
   }
   if (out.empty() || dirs.empty()) {
-    std::cerr << "usage: train_subject_detector --out FILE [--window 24] [--cell 4] [--c 0.05] [--seed 1] "
-                 "[--min-height 8] [--every 1] DIR...\n";
+    std::cerr << kUsage;
     return 2;
   }
   try {
