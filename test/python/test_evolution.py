@@ -556,11 +556,32 @@ def test_evaluate_trains_the_kind_of_the_settings(tmp_path, lda_inputs):
     assert r['classifier_kind'] == 'lda' and r['accuracy_mean'] == 1.0
 
 
+def test_a_matrix_only_dataset_falls_back_to_the_detectors_with_the_default_pose_summary(tmp_path, capsys):
+    """Issue #22 (6): a dataset without sequences/ (the thesis' data, the digits) evaluates with the default config:
+    the declared pose summary is dropped with one line saying so, and the result is the detectors-only run's."""
+    _write_toy_dataset(tmp_path / 'd', n=4)
+    declared = bank.EVOLUTION.default('pose_summary.time_bins')
+    assert declared > 0
+    r = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1,
+                          small_settings(tmp_path, pose_summary={'time_bins': declared}), progress=True)
+    err = capsys.readouterr().err
+    assert err.count('matrix-only dataset') == 1 and 'detector outputs alone' in err
+    assert r['pose_summary']['time_bins'] == 0 and 'matrix-only' in r['inputs_note']
+    off = evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, small_settings(tmp_path), progress=False)
+    assert off['inputs_note'] is None
+    assert (r['accuracy_per_seed'], r['classifier_layers']) == (off['accuracy_per_seed'], off['classifier_layers'])
+
+
 def test_the_pose_summary_without_sequences_is_a_clear_error(tmp_path):
     _write_toy_dataset(tmp_path / 'd', n=4)
-    with pytest.raises(evaluate.EvaluationError, match=r'no sequences/.*time_bins is 3.*time_bins=0'):
-        evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1, small_settings(tmp_path, pose_summary={'time_bins': 3}),
-                          progress=False)
+    other = bank.EVOLUTION.default('pose_summary.time_bins') + 1  # asked for on purpose, not the default
+    with pytest.raises(evaluate.EvaluationError, match=rf'no sequences/.*time_bins is {other}.*time_bins=0'):
+        evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1,
+                          small_settings(tmp_path, pose_summary={'time_bins': other}), progress=False)
+    with pytest.raises(evaluate.EvaluationError, match=r'no sequences/.*lda_inputs pose_summary'):
+        evaluate.evaluate(str(tmp_path / 'd'), 'kfold:2', 1,
+                          small_settings(tmp_path, pose_summary={'time_bins': 3},
+                                         classifier={'kind': 'lda', 'lda_inputs': 'pose_summary'}), progress=False)
     with pytest.raises(bank.SettingsError, match=r"pose_summary.vertices: 'left_foot'"):
         small_settings(tmp_path, pose_summary={'vertices': ['left_foot']})
 

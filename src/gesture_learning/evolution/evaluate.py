@@ -4,8 +4,10 @@ Protocols: loo (retrain everything for every held-out example), kfold:K (stratif
 fraction F), given (the dataset's split column). Each seed re-draws the folds/split (not loo/given) and re-seeds
 evolution and training; the test part of a fold never reaches evolution, classifier training or model choice.
 """
+import copy
 import json
 import os
+import sys
 import time
 from typing import Dict, List, Optional, Sequence, Tuple
 
@@ -107,6 +109,28 @@ def load_pose_summaries(folder: str, files: List[str], settings: Dict,
         raise EvaluationError(str(e)) from None
 
 
+def matrix_only_inputs(folder: str, settings: Dict, matrix_only: bool) -> Tuple[Dict, Optional[str]]:
+    """The settings to run on `folder`, and the one line that says why they differ (or None). A matrix-only dataset
+    (affinity matrices without sequences/, like the thesis' published data and the digits) cannot give the pose
+    summary: with the declared default pose summary the run falls back to the detector outputs alone (the thesis'
+    inputs) and says so; a pose summary asked for otherwise, or a classifier kind that reads the pose summary alone,
+    is refused with the reason."""
+    ps = settings['pose_summary']
+    if not matrix_only or not pose_summary.size(ps):
+        return settings, None
+    c = settings['classifier']
+    if c.get('kind') == 'lda' and c.get('lda_inputs') == 'pose_summary':
+        raise EvaluationError(f"{folder}: no sequences/ folder (a matrix-only dataset), but classifier.kind lda with "
+                              f"lda_inputs pose_summary reads the pose summary alone, which needs the feature-graph "
+                              f"sequences")
+    if ps['time_bins'] != bank_mod.EVOLUTION.default('pose_summary.time_bins'):
+        return settings, None    # asked for on purpose: load_pose_summaries refuses it, naming the setting
+    out = copy.deepcopy(settings)
+    out['pose_summary']['time_bins'] = 0
+    return out, (f'{folder} has no sequences/ folder (a matrix-only dataset): no pose summary, the classifier reads '
+                 f'the detector outputs alone (pose_summary.time_bins 0)')
+
+
 # The baselines of every run, in the order they are reported ('linear_pose_summary' and 'lda_pose_summary' only when
 # there is a pose summary, 'dtw_1nn' only when the folder has feature-graph sequences).
 BASELINES = ('knn1', 'linear', 'linear_pose_summary', 'lda_pose_summary', 'dtw_1nn')
@@ -155,6 +179,10 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
         dtw_note = None if sequences is not None else f'{folder}: no sequences/ folder (feature-graph sequences)'
     except datasets.DatasetError as e:
         sequences, dtw_note = None, str(e)
+    settings, inputs_note = matrix_only_inputs(folder, settings,
+                                               not os.path.isdir(os.path.join(folder, 'sequences')))
+    if inputs_note and progress:
+        print(f'evaluate_dataset: {inputs_note}', file=sys.stderr)
     P = load_pose_summaries(folder, ds.files, settings, sequences)
     # DTW-1NN has no training: every pair's distance once, and each fold's neighbours looked up in it (the folds of
     # all seeds reuse the same pairs)
@@ -223,7 +251,7 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
         baselines['dtw_1nn'] = {'skipped': dtw_note}
     result = {
         'dataset': os.path.abspath(folder), 'protocol': protocol, 'seeds': n_seeds, 'first_seed': first_seed,
-        'examples': len(y), 'class_names': names,
+        'examples': len(y), 'class_names': names, 'inputs_note': inputs_note,
         'accuracy_mean': float(np.mean(acc)), 'accuracy_std': float(np.std(acc)),
         'accuracy_per_seed': [float(a) for a in acc],
         'per_class_accuracy': per_class, 'confusion': cm.tolist(), 'baselines': baselines,
