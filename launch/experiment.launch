@@ -7,28 +7,28 @@
      demonstrator_manager:=demonstrator_manager gives the demonstrator's pipeline a manager of its own there
      (its camera images then cross the network; on one host everything shares one manager, zero-copy). -->
 <launch>
-  <arg name="gesture_set" default="two"/>
-  <arg name="learner" default="bayes"/>
-  <arg name="interactions" default="20"/>
-  <arg name="seed" default="1"/>
-  <arg name="gui" default="false"/>
-  <arg name="real_time_factor" default="0"/>
-  <arg name="models" default="$(find gesture_learning)/models"/>
-  <arg name="record" default="false"/>
-  <arg name="reaction_perception" default="vision"/>   <!-- vision | oracle | noisy:P -->
-  <arg name="segmentation" default="motion"/>          <!-- motion | oracle (ablation) -->
-  <arg name="results_dir" default="$(find gesture_learning)/results"/>
-  <arg name="run" default=""/>
-  <!-- the learner's persisted state: it resumes from this file when restarted (delete it for a fresh table) -->
-  <arg name="state_file" default="$(env ROS_HOME)/gesture_learning/learner_state_$(arg gesture_set)_seed$(arg seed).json"/>
-  <arg name="randomise" default="true"/>               <!-- domain randomisation of the rendering -->
-  <!-- what the simulator runs; the demonstrator and the monitor check it has the set's gestures and reactions -->
-  <arg name="primitives_file" default="$(find gesture_learning)/config/primitives.yaml"/>
-  <arg name="required" default="true"/>               <!-- the run ends when the demonstrator and monitor end -->
-  <arg name="manager" default="experiment_manager"/>
-  <arg name="demonstrator_manager" default="$(arg manager)"/>
-  <arg name="learner_host" default="localhost"/>
-  <arg name="demonstrator_host" default="localhost"/>
+  <arg name="gesture_set" default="two" doc="config/gesture_sets/NAME.yaml: the states, gestures and reactions of the run"/>
+  <arg name="learner" default="bayes" doc="learner kind: bayes, confidence_table, thompson, elimination (docs/LEARNING.md)"/>
+  <arg name="interactions" default="20" doc="interactions before the monitor writes the report and the run ends"/>
+  <arg name="seed" default="1" doc="seeds the simulator, the demonstrator and the learner"/>
+  <arg name="gui" default="false" doc="true: rviz with the robots, the recognised gestures and the feedback lights"/>
+  <arg name="real_time_factor" default="0" doc="simulated s per wall s; 0 = as fast as the lockstep allows"/>
+  <arg name="models" default="$(find gesture_learning)/models" doc="folder of the models: NAME/ and NAME_reactions/ for each gesture set, nao_detector.yaml"/>
+  <arg name="record" default="false" doc="true: rosbag of the cameras, classifications, table and events into results_dir"/>
+  <arg name="reaction_perception" default="vision" doc="how the demonstrator sees the reaction: vision | oracle | noisy:P"/>
+  <arg name="segmentation" default="motion" doc="motion (from the images) | oracle (the simulator's events; ablation only)"/>
+  <arg name="results_dir" default="$(find gesture_learning)/results" doc="where the run folder (report, figures, interactions.jsonl) is written"/>
+  <arg name="run" default="" doc="name of the run folder; empty = date, time, gesture set and seed"/>
+  <!-- under ROS_HOME, or ~/.ros where it is unset (roslaunch's own fallback): $(env ROS_HOME) would refuse to start -->
+  <arg name="state_file" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/gesture_learning/learner_state_'
+                                         + str(arg('gesture_set')) + '_seed' + str(arg('seed')) + '.json')" doc="the learner's persisted state: it resumes from it when restarted (delete it for a fresh table)"/>
+  <arg name="randomise" default="true" doc="domain randomisation of the rendering (lighting, colours, noise, camera jitter)"/>
+  <arg name="primitives_file" default="$(find gesture_learning)/config/primitives.yaml" doc="what the simulator runs; checked to hold the set's gestures and reactions"/>
+  <arg name="required" default="true" doc="true: the run ends when the demonstrator and the monitor end"/>
+  <arg name="manager" default="experiment_manager" doc="nodelet manager of the simulator, perceptions and recognisers"/>
+  <arg name="demonstrator_manager" default="$(arg manager)" doc="a manager of its own for the demonstrator's pipeline (another host); default: manager"/>
+  <arg name="learner_host" default="localhost" doc="machine of the learner node (one ROS master)"/>
+  <arg name="demonstrator_host" default="localhost" doc="machine of the demonstrator node"/>
 
   <machine name="learner_host" address="$(arg learner_host)" env-loader="$(find gesture_learning)/scripts/setup/env_loader.sh"/>
   <machine name="demonstrator_host" address="$(arg demonstrator_host)" env-loader="$(find gesture_learning)/scripts/setup/env_loader.sh"/>

@@ -5,18 +5,18 @@
      An experiment's bag (experiment.launch record:=true) also holds the robot's classifications made during the run:
      they are played on <robot>/recorded_gesture and the monitor says how many the playback reproduces. -->
 <launch>
-  <arg name="bag"/>
-  <arg name="robot" default="learner"/>            <!-- the observer: its camera was recorded -->
-  <arg name="performer" default="demonstrator"/>   <!-- whose PrimitiveEvents are the ground truth -->
-  <arg name="detectors" default=""/>               <!-- detectors.yaml (docs/MODEL_FORMATS.md) -->
-  <arg name="classifier" default=""/>              <!-- classifier.yaml -->
-  <arg name="class_names" default="[]"/>           <!-- e.g. "[hit, hug]"; [] = accept the model's names -->
-  <arg name="detector_file" default="$(find gesture_learning)/models/nao_detector.yaml"/>  <!-- subject detector -->
-  <arg name="detector_type" default="hog_svm"/>
-  <arg name="segmenter_mode" default="motion"/>    <!-- motion | oracle (from the bag's /primitive_events) -->
-  <arg name="rate" default="1.0"/>                 <!-- rosbag play rate; perception must keep up (about 1 on 2 cores) -->
-  <arg name="delay" default="2.0"/>                <!-- s before playing: the nodelets subscribe first -->
-  <arg name="manager" default="playback_manager"/>
+  <arg name="bag" doc="the recorded bag (record_gestures.launch or experiment.launch record:=true)"/>
+  <arg name="robot" default="learner" doc="the observer: its camera was recorded"/>
+  <arg name="performer" default="demonstrator" doc="whose PrimitiveEvents are the ground truth"/>
+  <arg name="detectors" default="" doc="detectors.yaml (docs/MODEL_FORMATS.md)"/>
+  <arg name="classifier" default="" doc="classifier.yaml"/>
+  <arg name="class_names" default="[]" doc="e.g. &quot;[hit, hug]&quot;; [] = accept the model's names"/>
+  <arg name="detector_file" default="$(find gesture_learning)/models/nao_detector.yaml" doc="the trained subject detector"/>
+  <arg name="detector_type" default="hog_svm" doc="hog_svm | haar"/>
+  <arg name="segmenter_mode" default="motion" doc="motion | oracle (from the bag's /primitive_events)"/>
+  <arg name="rate" default="1.0" doc="rosbag play rate; perception must keep up (about 1 on 2 cores)"/>
+  <arg name="delay" default="2.0" doc="s before playing, so that the nodelets subscribe first"/>
+  <arg name="manager" default="playback_manager" doc="nodelet manager started here"/>
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">

@@ -1,15 +1,11 @@
 <launch>
-  <!-- The Recognition nodelet of one robot, loaded into an existing nodelet manager (the one that runs that robot's
-       perception, so feature graphs travel as shared pointers). Topics, relative to the robot's namespace:
-       in  features (FeatureGraph), segment (GestureSegment);
-       out gesture (GestureClassification), gesture_marker (Marker), affinity_image (mono8, only when subscribed). -->
-  <arg name="robot" default="learner"/>
-  <arg name="manager" default="/manager"/>
-  <arg name="standalone" default="false"/>  <!-- true: start the manager $(arg manager) here as well -->
-  <arg name="detectors" default=""/>    <!-- detectors.yaml (docs/MODEL_FORMATS.md); "" = reports valid=false -->
-  <arg name="classifier" default=""/>   <!-- classifier.yaml -->
-  <arg name="class_names" default="[]"/>  <!-- e.g. "[hit, hug]": the model must list exactly these -->
-  <arg name="marker_frame" default="demonstrator/base_footprint"/>  <!-- the observed robot's frame -->
+  <arg name="robot" default="learner" doc="the observing robot's namespace"/>
+  <arg name="manager" default="/manager" doc="nodelet manager to load into"/>
+  <arg name="standalone" default="false" doc="true: start the manager here as well"/>
+  <arg name="detectors" default="" doc="detectors.yaml (docs/MODEL_FORMATS.md); empty = every segment answered valid=false"/>
+  <arg name="classifier" default="" doc="classifier.yaml"/>
+  <arg name="class_names" default="[]" doc="e.g. &quot;[hit, hug]&quot;: the model must list exactly these; [] = accept the model's"/>
+  <arg name="marker_frame" default="demonstrator/base_footprint" doc="tf frame of the text marker: the observed robot"/>
   <node if="$(arg standalone)" pkg="nodelet" type="nodelet" name="$(eval arg('manager').strip('/'))" args="manager"
         output="screen"/>
   <group ns="$(arg robot)">

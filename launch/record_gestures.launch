@@ -4,25 +4,19 @@
      perform:=reactions records the learner performing the set's reactions, seen by the demonstrator (the
      demonstrator's reaction recogniser is trained on those). -->
 <launch>
-  <arg name="gesture_set" default="two"/>   <!-- config/gesture_sets/<name>.yaml -->
-  <arg name="trials" default="20"/>
-  <arg name="seed" default="1"/>
-  <arg name="randomise" default="true"/>
-  <arg name="perform" default="gestures"/>   <!-- gestures: the demonstrator performs; reactions: the learner -->
-  <arg name="bag" default="$(find gesture_learning)/results/record_$(arg gesture_set)_$(arg perform)_seed$(arg seed).bag"/>
-  <!-- the recorder is another process: every image is serialised to it, so do not outrun it (2 is safe here) -->
-  <arg name="real_time_factor" default="2"/>
-  <arg name="pause" default="1.5"/>          <!-- s (simulated) of stillness between executions -->
-  <!-- s (simulated): when the first execution starts, if the recorder listens by then; a fixed start makes a
-       recording of the same seed repeat frame for frame -->
-  <arg name="first_start" default="8.0"/>
-  <arg name="primitives_file" default="$(find gesture_learning)/config/primitives.yaml"/>  <!-- what the simulator runs -->
-  <!-- s (wall), > 0: the simulator's action server must be up this long after start-up, else the recording ends -->
-  <arg name="server_timeout_s" default="20.0"/>
-  <!-- s (simulated), > 0: a primitive of the set taking longer (last waypoint + return) is refused at start -->
-  <arg name="longest_primitive_s" default="15.0"/>
-  <!-- s (simulated), > 0: an execution still running this long past its expected duration is cancelled (failed) -->
-  <arg name="primitive_overrun_s" default="5.0"/>
+  <arg name="gesture_set" default="two" doc="config/gesture_sets/NAME.yaml"/>
+  <arg name="trials" default="20" doc="executions of each gesture (or reaction)"/>
+  <arg name="seed" default="1" doc="seeds the order and the perturbations of the executions and the rendering"/>
+  <arg name="randomise" default="true" doc="domain randomisation of the rendering"/>
+  <arg name="perform" default="gestures" doc="gestures: the demonstrator performs; reactions: the learner"/>
+  <arg name="bag" default="$(find gesture_learning)/results/record_$(arg gesture_set)_$(arg perform)_seed$(arg seed).bag" doc="the bag written"/>
+  <arg name="real_time_factor" default="2" doc="simulated s per wall s; the recorder is another process, so do not outrun it (2 is safe)"/>
+  <arg name="pause" default="1.5" doc="s (simulated) of stillness between executions"/>
+  <arg name="first_start" default="8.0" doc="s (simulated) at which the first execution starts: a fixed start repeats a recording frame for frame"/>
+  <arg name="primitives_file" default="$(find gesture_learning)/config/primitives.yaml" doc="what the simulator runs"/>
+  <arg name="server_timeout_s" default="20.0" doc="s (wall): the simulator's action server must be up by then, else the recording ends"/>
+  <arg name="longest_primitive_s" default="15.0" doc="s (simulated): a primitive of the set taking longer is refused at start"/>
+  <arg name="primitive_overrun_s" default="5.0" doc="s (simulated): an execution running this long past its expected end is cancelled"/>
   <arg name="performer" value="$(eval 'demonstrator' if perform == 'gestures' else 'learner')"/>
   <arg name="observer" value="$(eval 'learner' if perform == 'gestures' else 'demonstrator')"/>
 

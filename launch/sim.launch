@@ -2,15 +2,15 @@
      (arg manager) to receive the camera images without a copy.
      roslaunch gesture_learning sim.launch [gui:=true] [seed:=1] [distance:=1.0] [real_time_factor:=1.0] -->
 <launch>
-  <arg name="gui" default="false"/>
-  <arg name="seed" default="1"/>
-  <arg name="distance" default="1.0"/>
-  <arg name="real_time_factor" default="1.0"/>   <!-- 0: as fast as possible -->
-  <arg name="randomise" default="false"/>
-  <arg name="manager" default="sim_manager"/>
-  <arg name="start_manager" default="true"/>     <!-- false: load into a manager someone else started -->
-  <arg name="render_unsubscribed" default="false"/>
-  <arg name="primitives_file" default="$(find gesture_learning)/config/primitives.yaml"/>  <!-- re-read when edited -->
+  <arg name="gui" default="false" doc="true: rviz with both robots and their LEDs"/>
+  <arg name="seed" default="1" doc="seed of the domain randomisation"/>
+  <arg name="distance" default="1.0" doc="m between the two robots' torsos"/>
+  <arg name="real_time_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
+  <arg name="randomise" default="false" doc="domain randomisation of the rendering"/>
+  <arg name="manager" default="sim_manager" doc="nodelet manager of the simulator"/>
+  <arg name="start_manager" default="true" doc="false: load into a manager someone else started"/>
+  <arg name="render_unsubscribed" default="false" doc="true: render the cameras even when nobody subscribes"/>
+  <arg name="primitives_file" default="$(find gesture_learning)/config/primitives.yaml" doc="the primitives, re-read when edited"/>
 
   <!-- The simulator owns the clock: everything runs on simulated time. -->
   <param name="/use_sim_time" value="true"/>

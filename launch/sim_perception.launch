@@ -4,13 +4,13 @@
        /demonstrator/...                                                                  (the demonstrator watching)
      roslaunch gesture_learning sim_perception.launch [randomise:=true] [segmenter_mode:=oracle] -->
 <launch>
-  <arg name="manager" default="sim_manager"/>
-  <arg name="seed" default="1"/>
-  <arg name="distance" default="1.0"/>
-  <arg name="randomise" default="false"/>
-  <arg name="real_time_factor" default="1.0"/>
-  <arg name="segmenter_mode" default="motion"/>
-  <arg name="detector_file" default="$(find gesture_learning)/models/nao_detector.yaml"/>
+  <arg name="manager" default="sim_manager" doc="nodelet manager of the simulator and both perceptions"/>
+  <arg name="seed" default="1" doc="seed of the domain randomisation"/>
+  <arg name="distance" default="1.0" doc="m between the two robots' torsos"/>
+  <arg name="randomise" default="false" doc="domain randomisation of the rendering"/>
+  <arg name="real_time_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
+  <arg name="segmenter_mode" default="motion" doc="motion | oracle"/>
+  <arg name="detector_file" default="$(find gesture_learning)/models/nao_detector.yaml" doc="the trained subject detector"/>
   <include file="$(find gesture_learning)/launch/sim.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="seed" value="$(arg seed)"/>

@@ -1,9 +1,9 @@
 <!-- The wiring pattern every pipeline of this package follows: producer and consumer nodelets in one manager,
      so images travel as shared pointers. copy_images:=true makes the consumer copy (to see the check fail). -->
 <launch>
-  <arg name="manager" default="wiring_manager"/>
-  <arg name="rate" default="30"/>
-  <arg name="copy_images" default="false"/>
+  <arg name="manager" default="wiring_manager" doc="nodelet manager of the two wiring nodelets"/>
+  <arg name="rate" default="30" doc="TestPattern frames per second (wall)"/>
+  <arg name="copy_images" default="false" doc="true: the consumer copies each image (to see the check catch it)"/>
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <param name="num_worker_threads" value="2"/>
   </node>
