@@ -40,6 +40,8 @@
     <arg name="randomise" value="$(arg randomise)"/>
     <arg name="primitives_file" value="$(arg primitives_file)"/>
   </include>
+  <!-- the run's simulated timeline starts when both perceptions watch, not when start-up happens to end -->
+  <param name="/simulator/start_when_watched" value="true"/>
   <node if="$(eval demonstrator_manager != manager)" machine="demonstrator_host" pkg="nodelet" type="nodelet"
         name="$(arg demonstrator_manager)" args="manager" output="screen">
     <param name="num_worker_threads" value="2"/>

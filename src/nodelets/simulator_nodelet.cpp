@@ -236,6 +236,16 @@ class SimulatorNodelet : public nodelet::Nodelet {
 
   void loop() {
     using Clock = std::chrono::steady_clock;
+    // Until both cameras are watched, time does not move: at real_time_factor 0 nothing is rendered for nobody, and
+    // the simulated seconds that would pass while the other nodes start up (a wall-clock duration) would shift the
+    // whole run's timeline from one start to the next.
+    while (options_.start_when_watched && running_ && ros::ok() &&
+           (robots_[0].image.getNumSubscribers() == 0 || robots_[1].image.getNumSubscribers() == 0)) {
+      rosgraph_msgs::Clock clock;
+      clock.clock = ros::Time(world_->time());
+      clock_pub_.publish(clock);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
     const auto wall0 = Clock::now();
     const double sim0 = world_->time();
     std::vector<std::pair<GoalHandle, ExecutePrimitiveResult>> finished;

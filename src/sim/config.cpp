@@ -61,6 +61,9 @@ common::SettingGroup simSettings(SimSettings& s) {
                              "nodelet only: simulated s per wall s; 0 = as fast as possible"});
   g.add(n.render_unsubscribed, {"render_unsubscribed", "", Range::any(),
                                 "nodelet only: render a camera nobody subscribes to"});
+  g.add(n.start_when_watched, {"start_when_watched", "", Range::any(),
+                               "nodelet only: simulated time stays at start_time until both cameras have a "
+                               "subscriber, so a run's timeline does not depend on how long start-up took"});
   g.add(n.wait_for_consumers, {"wait_for_consumers", "", Range::any(),
                                "nodelet only: lockstep; a frame is published once the in-process image consumers "
                                "are done with the last one, so load slows the simulation, never drops frames"});

@@ -14,6 +14,7 @@ namespace gesture_learning::sim {
 struct SimNodeletOptions {
   double real_time_factor = 1.0;
   bool render_unsubscribed = false;
+  bool start_when_watched = false;
   bool wait_for_consumers = true;
   bool pipelined = true;
   double consumer_timeout = 1.0;
