@@ -8,23 +8,22 @@ add_library(gesture_learning_sim
   src/sim/primitives.cpp
   src/sim/world.cpp
   src/sim/config.cpp)
-target_compile_definitions(gesture_learning_sim PRIVATE GL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(gesture_learning_sim gesture_learning_common kdl_parser orocos-kdl urdfdom_model ${BULLET_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
 add_executable(render_views src/tools/render_views.cpp)
-target_link_libraries(render_views gesture_learning_sim ${OpenCV_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_link_libraries(render_views gesture_learning_sim gesture_learning_ros ${OpenCV_LIBRARIES} ${YAML_CPP_LIBRARIES})
 install(TARGETS render_views RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS gesture_learning_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 add_executable(sim_bench src/tools/sim_bench.cpp)
-target_link_libraries(sim_bench gesture_learning_sim)
+target_link_libraries(sim_bench gesture_learning_sim gesture_learning_ros)
 install(TARGETS sim_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 list(APPEND GL_NODELET_SOURCES src/nodelets/simulator_nodelet.cpp)
 list(APPEND GL_NODELET_LIBRARIES gesture_learning_sim)
 
 add_executable(sim_workspace src/tools/sim_workspace.cpp)
-target_link_libraries(sim_workspace gesture_learning_sim)
+target_link_libraries(sim_workspace gesture_learning_sim gesture_learning_ros)
 install(TARGETS sim_workspace RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

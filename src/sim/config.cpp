@@ -1,21 +1,10 @@
 #include "gesture_learning/sim/config.h"
 
-#include <cstdlib>
 #include <stdexcept>
-
-#ifndef GL_SOURCE_DIR
-#define GL_SOURCE_DIR "."
-#endif
 
 namespace gesture_learning::sim {
 
 using common::Range;
-
-std::string packagePath(const std::string& relative) {
-  const char* env = std::getenv("GESTURE_LEARNING_DIR");
-  const std::string root = env && *env ? env : GL_SOURCE_DIR;
-  return root + "/" + relative;
-}
 
 common::SettingGroup simSettings(SimSettings& s) {
   // Ranges are checked before anything is sized or stepped by them: images up to 4096 px, rates up to 10 kHz.

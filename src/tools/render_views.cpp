@@ -8,6 +8,7 @@
 // Writes DIR/learner_view.png, DIR/demonstrator_view.png and DIR/ground_truth.yaml (with --sequence: one PNG
 // pair per camera frame from the start to --time, and one ground-truth entry per frame). Exits non-zero on error.
 #include "gesture_learning/common/cli.h"
+#include "gesture_learning/ros/settings_params.h"
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/sim/world.h"
 
@@ -61,8 +62,7 @@ void emitBox(YAML::Emitter& y, const char* key, const ImageBox& b) {
 int main(int argc, char** argv) {
   if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
   std::string primitive, out, robot_name, leds = "off";
-  std::string config_path = packagePath("config/sim.yaml"), urdf_path = packagePath("urdf/nao.urdf"),
-              primitives_path = packagePath("config/primitives.yaml");
+  std::string config_path, urdf_path, primitives_path;  // "" = the package's own (packagePath, after parsing)
   double at = -1.0, distance = -1.0;
   long seed = -1;
   bool randomise = false, perturb = false, sequence = false;
@@ -94,6 +94,9 @@ int main(int argc, char** argv) {
   }
   if (primitive.empty() || out.empty()) { usage(); return 2; }
   try {
+    if (config_path.empty()) config_path = gesture_learning::packagePath("config/sim.yaml");
+    if (urdf_path.empty()) urdf_path = gesture_learning::packagePath("urdf/nao.urdf");
+    if (primitives_path.empty()) primitives_path = gesture_learning::packagePath("config/primitives.yaml");
     SimConfig cfg = loadSimConfig(config_path);
     if (seed >= 0) cfg.seed = static_cast<std::uint32_t>(seed);
     if (randomise) cfg.randomise = true;

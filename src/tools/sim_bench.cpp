@@ -5,6 +5,7 @@
 //                                        running back to back (headless)
 // Prints one line "key value" per measurement. Exits non-zero on error.
 #include "gesture_learning/common/cli.h"
+#include "gesture_learning/ros/settings_params.h"
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/sim/world.h"
 
@@ -41,10 +42,10 @@ int main(int argc, char** argv) {
     else { std::cerr << "sim_bench: unknown argument " << a << "\n"; return 2; }
   }
   try {
-    SimConfig cfg = loadSimConfig(packagePath("config/sim.yaml"));
+    SimConfig cfg = loadSimConfig(gesture_learning::packagePath("config/sim.yaml"));
     cfg.randomise = randomise;
-    const RobotModel model = RobotModel::fromFile(packagePath("urdf/nao.urdf"));
-    const PrimitiveLibrary lib = PrimitiveLibrary::fromFile(packagePath("config/primitives.yaml"));
+    const RobotModel model = RobotModel::fromFile(gesture_learning::packagePath("urdf/nao.urdf"));
+    const PrimitiveLibrary lib = PrimitiveLibrary::fromFile(gesture_learning::packagePath("config/primitives.yaml"));
     World world(cfg, model, lib);
     std::vector<std::uint8_t> rgb(static_cast<std::size_t>(cfg.image_width) * cfg.image_height * 3), rgb2(rgb.size());
     const std::vector<std::string> gestures = lib.names("gesture"), reactions = lib.names("reaction");

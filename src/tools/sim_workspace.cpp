@@ -4,6 +4,7 @@
 // This is the search behind the rest posture (docs/SIMULATOR.md, "Reachability").
 //   sim_workspace [--samples N] [--primitive NAME]...
 #include "gesture_learning/common/cli.h"
+#include "gesture_learning/ros/settings_params.h"
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/sim/world.h"
 
@@ -28,9 +29,9 @@ int main(int argc, char** argv) {
     else { std::cerr << kUsage; return 2; }
   }
   try {
-    const SimConfig cfg = loadSimConfig(packagePath("config/sim.yaml"));
-    const RobotModel model = RobotModel::fromFile(packagePath("urdf/nao.urdf"));
-    const PrimitiveLibrary lib = PrimitiveLibrary::fromFile(packagePath("config/primitives.yaml"));
+    const SimConfig cfg = loadSimConfig(gesture_learning::packagePath("config/sim.yaml"));
+    const RobotModel model = RobotModel::fromFile(gesture_learning::packagePath("urdf/nao.urdf"));
+    const PrimitiveLibrary lib = PrimitiveLibrary::fromFile(gesture_learning::packagePath("config/primitives.yaml"));
     World world(cfg, model, lib);
     if (names.empty()) names = lib.names();
     constexpr int N = 80;          // voxels per axis, 1 cm, torso frame x, y in [-0.4, 0.4], z in [-0.35, 0.45]

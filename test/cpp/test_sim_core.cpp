@@ -13,6 +13,9 @@ using namespace gesture_learning::sim;
 
 namespace {
 
+// The package's own files, from the source tree this test was built from.
+std::string packagePath(const std::string& relative) { return std::string(GL_SOURCE_DIR) + "/" + relative; }
+
 const RobotModel& model() {
   static const RobotModel m = RobotModel::fromFile(packagePath("urdf/nao.urdf"));
   return m;

@@ -18,7 +18,7 @@ struct SimNodeletOptions {
   bool wait_for_consumers = true;
   bool pipelined = true;
   double consumer_timeout = 1.0;
-  std::string urdf_file;        // "" = the package's urdf/nao.urdf (packagePath)
+  std::string urdf_file;        // "" = the package's urdf/nao.urdf (the nodelet finds it)
   std::string primitives_file;  // "" = the package's config/primitives.yaml
 };
 
@@ -40,8 +40,5 @@ SimConfig simConfigFromYaml(const std::string& text, const std::string& source_n
 // breaking a rule between keys (camera_rate <= physics_rate, ...): what every reader checks after reading.
 void validateSimConfig(const SimConfig& c, const std::string& source);
 
-// Paths of the package's own files, found relative to this source tree (GL_SOURCE_DIR, set by CMake) or, at run
-// time, through the ROS_PACKAGE_PATH-free fallback `GESTURE_LEARNING_DIR` environment variable.
-std::string packagePath(const std::string& relative);
 
 }  // namespace gesture_learning::sim
