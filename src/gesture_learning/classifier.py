@@ -579,9 +579,9 @@ class Lda:
     @staticmethod
     def check(m: Dict, path: str) -> None:
         """The checks of the C++ reader (src/recognition/classifier.cpp readLda)."""
-        inputs_from = m.get('inputs_from', 'detectors_and_pose_summary')
+        inputs_from = m.get('inputs_from', LDA_INPUTS[0])   # absent: written before the field existed
         if inputs_from not in LDA_INPUTS:
-            raise ModelError(f"{path}: field 'inputs_from': expected 'detectors_and_pose_summary' or 'pose_summary', "
+            raise ModelError(f"{path}: field 'inputs_from': expected {' or '.join(map(repr, LDA_INPUTS))}, "
                              f"got {inputs_from!r}")
         _check_common(m, path, uses_detectors=inputs_from != 'pose_summary')
         _require(m, path, ('input_scale', 'coef', 'intercept'))

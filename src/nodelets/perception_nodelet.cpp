@@ -19,7 +19,6 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 
-#include <boost/make_shared.hpp>
 #include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>

@@ -23,7 +23,6 @@
 #include <sensor_msgs/image_encodings.h>
 #include <visualization_msgs/Marker.h>
 
-#include <boost/make_shared.hpp>
 #include <deque>
 #include <iomanip>
 #include <memory>

@@ -20,7 +20,6 @@ ImageView viewImage(const sensor_msgs::ImageConstPtr& msg) {
   } else {
     v.image = cv_bridge::toCvShare(msg, enc::BGR8);  // converted: a copy, counted as one by the audit
   }
-  v.shared = !msg->data.empty() && v.image->image.data == msg->data.data();
   return v;
 }
 

@@ -293,7 +293,6 @@ TEST(ImageView, TheEncodingsTheCoreReadsAreShared) {
   for (const auto& [e, channels] : shared) {
     const sensor_msgs::ImagePtr m = image(e, channels);
     const gl::ImageView v = gl::viewImage(m);
-    EXPECT_TRUE(v.shared) << e;
     EXPECT_EQ(v.image->image.data, m->data.data()) << e;  // the publisher's own buffer
     EXPECT_EQ(v.image->image.channels(), channels) << e;
     EXPECT_EQ(v.rgb, e == enc::RGB8 || e == enc::RGBA8) << e;
@@ -306,7 +305,6 @@ TEST(ImageView, OtherEncodingsAreConvertedToBgr8) {
   for (const auto& [e, channels, bytes] : converted) {
     const sensor_msgs::ImagePtr m = image(e, channels, bytes);
     const gl::ImageView v = gl::viewImage(m);
-    EXPECT_FALSE(v.shared) << e;
     EXPECT_NE(v.image->image.data, m->data.data()) << e;
     EXPECT_EQ(v.image->encoding, enc::BGR8) << e;
     EXPECT_EQ(v.image->image.type(), CV_8UC3) << e;

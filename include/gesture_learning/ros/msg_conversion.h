@@ -37,11 +37,11 @@ namespace gesture_learning {
 
 // An image as the vision core reads it: the publisher's own buffer for the encodings the core reads (rgb8, bgr8,
 // mono8, rgba8, bgra8; `rgb` says which channel order), any other encoding converted to bgr8 by cv_bridge (a copy,
-// which the zero-copy audit counts). Throws cv_bridge::Exception for an encoding cv_bridge cannot convert.
+// which the zero-copy audit counts: common::CopyAuditor tells the two apart by pointer). Throws
+// cv_bridge::Exception for an encoding cv_bridge cannot convert.
 struct ImageView {
   cv_bridge::CvImageConstPtr image;
-  bool rgb = false;     // channel order of image->image: RGB(A) rather than BGR(A); false for mono
-  bool shared = false;  // image->image.data is the message's own buffer
+  bool rgb = false;  // channel order of image->image: RGB(A) rather than BGR(A); false for mono
 };
 ImageView viewImage(const sensor_msgs::ImageConstPtr& msg);
 
