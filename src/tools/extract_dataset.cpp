@@ -38,6 +38,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -487,9 +488,10 @@ std::vector<rec::SegmentSpan> matchSegments(const Source& src, int min_frames, s
   return spans;
 }
 
-void writeText(const fs::path& path, const std::string& text, const std::string& what) {
+// Writes `path` through `write` (streamed: the frames CSV of a long bag is large); `what` names the option.
+void writeText(const fs::path& path, const std::function<void(std::ostream&)>& write, const std::string& what) {
   std::ofstream f(path);
-  f << text;
+  write(f);
   if (!f) throw std::runtime_error(path.string() + ": cannot write" + what);
 }
 
@@ -562,11 +564,12 @@ int main(int argc, char** argv) {
 
     rec::writeAffinityDataset(a.out, items, rc.affinity);
     if (!a.frames_csv.empty()) {
-      std::string frames = "source,seq,stamp,subject_found,head_px,motion_energy,in_gesture\n";
-      for (const auto& src : sources) frames += src.frames.str();
-      writeText(a.frames_csv, frames, " (--frames-csv)");
+      writeText(a.frames_csv, [&](std::ostream& f) {
+        f << "source,seq,stamp,subject_found,head_px,motion_energy,in_gesture\n";
+        for (const auto& src : sources) f << src.frames.str();
+      }, " (--frames-csv)");
     }
-    writeText(fs::path(a.out) / "extraction.csv", csv.str(), "");
+    writeText(fs::path(a.out) / "extraction.csv", [&](std::ostream& f) { f << csv.str(); }, "");
     writeReport(a, sources, st);
     printSummary(a, st, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return 0;
