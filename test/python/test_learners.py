@@ -272,3 +272,12 @@ def test_a_known_confusion_matrix_is_used():
     uniform = summarise(emulate(cfg(accuracy=0.5, noise='pairwise', seeds=100, iterations=300),
                                 'bayes_uniform_confusion'))
     assert known['rows_correct_mean'] > uniform['rows_correct_mean'] + 0.2, (known, uniform)
+
+
+def test_report_progress_counts_every_emulation(tmp_path, capsys):
+    """The --report progress bar ends exactly full: report_runs() matches what report() runs (a section added to
+    one and not the other fails here)."""
+    out = cli.report(str(tmp_path), str(tmp_path), seeds=2, iterations=60, progress=True)
+    assert out['runs'] == cli.report_runs()
+    err = capsys.readouterr().err
+    assert f'{cli.report_runs()}/{cli.report_runs()}' in err

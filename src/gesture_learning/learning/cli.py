@@ -7,6 +7,7 @@ import sys
 import time
 
 import numpy as np
+from tqdm import tqdm
 
 from .emulator import EmulationConfig, emulate, summarise
 from .learners import LEARNERS, PRESETS
@@ -76,9 +77,32 @@ def run_one(a):
     return 0
 
 
-def report(out_dir, images, seeds=200, iterations=500, seed=0):
-    """Every experiment of docs/LEARNING.md: returns and writes learning_results.json, draws the figures."""
+DRIFT_LEARNERS = ['confidence_table', 'thompson', 'discounted_thompson', 'elimination', 'bayes',
+                  'discounted_bayes', 'switching_bayes']
+
+
+def report_runs():
+    """How many emulations report() makes, section by section, for its progress bar (test_learners checks that
+    the bar ends exactly full, so this cannot drift from report()'s body unnoticed)."""
+    return (2 * len(THESIS_ACCURACIES) * 2                     # 1. thesis figures, two noises
+            + 2 * len(SWEEP_ACCURACIES) * (len(SWEEP_LEARNERS) + 1)  # 2. sweep + original-code table
+            + 4                                                 # 3. other base seeds
+            + len(SWEEP_LEARNERS)                               # 4. learning curves
+            + 3 * len(DRIFT_LEARNERS)                           # 5. drift
+            + 4 * 4 + 3 * 4 + 3 * 4 + 6 + 2 * 4)                # 6-9
+
+
+def report(out_dir, images, seeds=200, iterations=500, seed=0, progress=True):
+    """Every experiment of docs/LEARNING.md: returns and writes learning_results.json, draws the figures. A
+    progress bar on stderr counts the emulations (minutes at the default 200 seeds)."""
     from . import figures
+    bar = tqdm(total=report_runs(), desc='emulate_learning --report', unit='run', disable=not progress,
+               file=sys.stderr)
+
+    def emulate_counted(cfg, learner, params=None):
+        res = emulate(cfg, learner, params)
+        bar.update(1)
+        return res
     os.makedirs(out_dir, exist_ok=True)
     os.makedirs(images, exist_ok=True)
     t0 = time.perf_counter()
@@ -87,7 +111,7 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
     def run(K, P, learner, params=None, **kw):
         cfg = EmulationConfig(gestures=K, accuracy=P, iterations=kw.pop('iterations', iterations), seeds=seeds,
                               seed=seed, **kw)
-        res = emulate(cfg, learner, params)
+        res = emulate_counted(cfg, learner, params)
         s = summarise(res)
         s['learner'] = learner
         return res, s
@@ -99,7 +123,7 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
             for noise, col in (('thesis', 'Algorithm 1 noise'), ('original', 'original code')):
                 cfg = EmulationConfig(gestures=K, accuracy=P, iterations=iterations, seeds=1, seed=seed,
                                       noise=noise, trace=True)
-                r = emulate(cfg, 'confidence_table')
+                r = emulate_counted(cfg, 'confidence_table')
                 panels.append((col, f'{int(P * 100)} %', r.trace, r.mapping[0]))
         figures.confidence_traces(panels, f'Confidence table, {K} gestures x {K} reactions (thesis Fig. {fig}): '
                                   'right mappings green, wrong red',
@@ -141,7 +165,7 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
                     'target': 1.1, 'bayes': by['first_full_mapping_median'],
                     'elimination': el['first_full_mapping_median'], 'value': ratio, 'met': ratio <= 1.1})
     # the tightest target (K = 5, P = 0.5) again on other base seeds: how much is luck of the batch
-    other = [summarise(emulate(EmulationConfig(gestures=5, accuracy=0.5, iterations=iterations, seeds=seeds,
+    other = [summarise(emulate_counted(EmulationConfig(gestures=5, accuracy=0.5, iterations=iterations, seeds=seeds,
                                                seed=seed + k), 'bayes'))['rows_correct_mean'] for k in range(1, 5)]
     targets[1]['other_base_seeds'] = other
     targets[1]['mean_over_base_seeds'] = float(np.mean([targets[1]['value']] + other))
@@ -155,10 +179,8 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
     # 5. concept drift: the mapping changes after half the run (every gesture expects another reaction)
     drift = []
     series = []
-    drift_learners = ['confidence_table', 'thompson', 'discounted_thompson', 'elimination', 'bayes',
-                      'discounted_bayes', 'switching_bayes']
     for P in (0.9, 0.8, 0.7):
-        for L in drift_learners:
+        for L in DRIFT_LEARNERS:
             res, s = run(5, P, L, iterations=2 * iterations, drift_at=iterations)
             drift.append(s)
             if P == 0.8:
@@ -203,6 +225,8 @@ def report(out_dir, images, seeds=200, iterations=500, seed=0):
     out['policies'] = [run(K, P, L)[1] for K, P in ((5, 0.6), (5, 0.5))
                        for L in ('bayes', 'bayes_thompson', 'bayes_top_two', 'bayes_ids')]
 
+    bar.close()
+    out['runs'] = bar.n
     out['seconds'] = time.perf_counter() - t0
     with open(os.path.join(out_dir, 'learning_results.json'), 'w') as f:
         json.dump(out, f, indent=1)
