@@ -14,7 +14,7 @@
   <arg name="gui" default="false" doc="true: rviz with the robots, the recognised gestures and the feedback lights"/>
   <arg name="real_time_factor" default="0" doc="simulated s per wall s; 0 = as fast as the lockstep allows"/>
   <arg name="models" default="$(find gesture_learning)/models" doc="folder of the models: NAME/ and NAME_reactions/ for each gesture set, nao_detector.yaml"/>
-  <arg name="record" default="false" doc="true: rosbag of the cameras, classifications, table and events into results_dir"/>
+  <arg name="record" default="false" doc="true: rosbag (lz4) of the cameras, tf, joint states, classifications, table and events into results_dir"/>
   <arg name="reaction_perception" default="vision" doc="how the demonstrator sees the reaction: vision | oracle | noisy:P"/>
   <arg name="segmentation" default="motion" doc="motion (from the images) | oracle (the simulator's events; ablation only)"/>
   <arg name="results_dir" default="$(find gesture_learning)/results" doc="where the run folder (report, figures, interactions.jsonl) is written"/>
@@ -119,6 +119,6 @@
   </node>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="recorder"
-        args="-O $(arg results_dir)/experiment_$(arg gesture_set)_seed$(arg seed).bag /learner/camera/image_raw /demonstrator/camera/image_raw /learner/gesture /demonstrator/gesture /learner/confidence_table /primitive_events /experiment/interaction /clock /demonstrator/leds /learner/feedback_light"/>
+        args="--lz4 -O $(arg results_dir)/experiment_$(arg gesture_set)_seed$(arg seed).bag /tf /tf_static /learner/joint_states /demonstrator/joint_states /learner/camera/camera_info /demonstrator/camera/camera_info /learner/camera/image_raw /demonstrator/camera/image_raw /learner/gesture /demonstrator/gesture /learner/confidence_table /primitive_events /experiment/interaction /clock /demonstrator/leds /learner/feedback_light"/>
   <node if="$(arg gui)" pkg="rviz" type="rviz" name="experiment_rviz" args="-d $(find gesture_learning)/rviz/experiment.rviz"/>
 </launch>

@@ -40,5 +40,5 @@
     <param name="primitive_overrun_s" value="$(arg primitive_overrun_s)"/>
   </node>
   <node pkg="rosbag" type="record" name="recorder" output="log"
-        args="--lz4 -O $(arg bag) /$(arg observer)/camera/image_raw /$(arg observer)/camera/camera_info /primitive_events /clock /demonstrator/leds /learner/leds"/>
+        args="--lz4 -O $(arg bag) /tf /tf_static /learner/joint_states /demonstrator/joint_states /$(arg observer)/camera/image_raw /$(arg observer)/camera/camera_info /primitive_events /clock /demonstrator/leds /learner/leds"/>
 </launch>

@@ -30,3 +30,16 @@ def test_every_argument_is_documented(path):
     env = {k: v for k, v in os.environ.items() if k != 'ROS_HOME'}
     r = subprocess.run(['roslaunch', '--ros-args', path], capture_output=True, text=True, env=env, timeout=120)
     assert r.returncode == 0 and 'undocumented' not in r.stdout.lower(), r.stdout[-600:] + r.stderr[-600:]
+
+
+@pytest.mark.parametrize('path', sorted(glob.glob(os.path.join(ROOT, 'launch', '*.launch'))), ids=os.path.basename)
+def test_bags_are_compressed_and_carry_frames_and_joints(path):
+    """Every rosbag a launch file records is lz4-compressed and carries what replaying it in rviz or re-deriving
+    ground truth needs: /tf, /tf_static and both robots' joint states."""
+    import xml.etree.ElementTree as ET
+    for node in ET.parse(path).getroot().iter('node'):
+        if node.get('pkg') == 'rosbag' and node.get('type') == 'record':
+            args = node.get('args', '').split()
+            missing = [t for t in ('--lz4', '/tf', '/tf_static', '/learner/joint_states', '/demonstrator/joint_states')
+                       if t not in args]
+            assert not missing, f'{os.path.basename(path)}: recorder {node.get("name")} lacks {missing}'
