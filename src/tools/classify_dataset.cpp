@@ -2,6 +2,8 @@
 // affinity matrix of a dataset folder (and its sequences/<stem>.yaml when the model takes a pose summary) and
 // prints CSV: file,label,predicted,<p_class...>; then the accuracy on stderr.
 // The Python evaluation can compare its own inference with this output for the same model files.
+// A dataset with labels the model cannot answer (a two-gesture model on a ten-gesture set) is refused, naming the
+// labels, unless --allow-other-labels: then a warning, and those entries count as wrong.
 //   rosrun gesture_learning classify_dataset <dataset_dir> <detectors.yaml> <classifier.yaml> [--split test]
 #include "gesture_learning/common/cli.h"
 #include "gesture_learning/common/dataset.h"
@@ -9,14 +11,17 @@
 #include "gesture_learning/recognition/model.h"
 #include "gesture_learning/recognition/sequences.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <set>
 #include <exception>
 #include <string>
 
 namespace rec = gesture_learning::recognition;
 
 namespace {
-const char* kUsage = "usage: classify_dataset <dataset_dir> <detectors.yaml> <classifier.yaml> [--split S]\n";
+const char* kUsage =
+    "usage: classify_dataset <dataset_dir> <detectors.yaml> <classifier.yaml> [--split S] [--allow-other-labels]\n";
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -26,9 +31,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string split;
+  bool allow_other_labels = false;
   for (int i = 4; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--split" && i + 1 < argc) split = argv[++i];
+    else if (a == "--allow-other-labels") allow_other_labels = true;
     else {
       std::fprintf(stderr, "classify_dataset: unknown argument '%s'\n", a.c_str());
       return 2;
@@ -41,6 +48,20 @@ int main(int argc, char** argv) {
     const rec::Recogniser r(defaults.affinity, rec::loadDetectorBank(argv[2]), rec::makeClassifier(argv[3]),
                             defaults.min_frames);
     const bool needs_sequences = r.classifier().pose_summary.size() > 0;
+    const auto& classes = r.classifier().class_names;
+    std::set<std::string> other;
+    for (const auto& e : ds.entries)
+      if ((split.empty() || e.split == split) && std::find(classes.begin(), classes.end(), e.label) == classes.end())
+        other.insert(e.label);
+    if (!other.empty()) {
+      std::string names, known;
+      for (const auto& l : other) names += (names.empty() ? "" : ", ") + l;
+      for (const auto& l : classes) known += (known.empty() ? "" : ", ") + l;
+      const std::string what = std::string(argv[1]) + "/labels.csv: labels the model " + argv[3] +
+                               " does not have: " + names + " (its classes: " + known + ")";
+      if (!allow_other_labels) throw rec::InputError(what + "; --allow-other-labels counts them as wrong");
+      std::fprintf(stderr, "classify_dataset: warning: %s; counted as wrong\n", what.c_str());
+    }
     std::printf("file,label,predicted");
     for (const auto& n : r.classifier().class_names) std::printf(",p_%s", n.c_str());
     std::printf("\n");

@@ -182,3 +182,24 @@ def test_evolve_detectors_set_kind_lda_writes_a_model_the_cpp_recogniser_reads(t
     rows = [line.split(',') for line in run.stdout.strip().splitlines()[1:]]
     assert [r[0] for r in rows] == ds.files
     np.testing.assert_allclose([[float(v) for v in r[3:]] for r in rows], ref, atol=1e-6)
+
+
+@pytest.mark.skipif(TOOL is None, reason='classify_dataset not built (make build)')
+def test_cpp_recogniser_refuses_labels_the_model_does_not_have(tmp_path):
+    """A two-gesture model on a dataset with other gestures gave 'accuracy 0.2000' without a word: refused, naming
+    the labels; --allow-other-labels runs it with a warning and counts them as wrong."""
+    import shutil
+    dataset = str(tmp_path / 'ds')
+    shutil.copytree(os.path.join(DATA, 'tiny_dataset'), dataset)
+    with open(os.path.join(dataset, 'labels.csv')) as f:
+        text = f.read()
+    with open(os.path.join(dataset, 'labels.csv'), 'w') as f:
+        f.write(text.replace('hug_002.yaml,hug', 'hug_002.yaml,wave'))
+    args = [TOOL, dataset, os.path.join(DATA, 'detectors.yaml'), os.path.join(DATA, 'classifier.yaml')]
+    r = subprocess.run(args, capture_output=True, text=True)
+    assert r.returncode == 1
+    assert 'labels.csv' in r.stderr and 'wave' in r.stderr and 'hit, hug' in r.stderr, r.stderr
+    r = subprocess.run(args + ['--allow-other-labels'], capture_output=True, text=True)
+    assert r.returncode == 0 and 'warning' in r.stderr and 'wave' in r.stderr, r.stderr
+    rows = [line.split(',') for line in r.stdout.strip().splitlines()[1:]]
+    assert len(rows) == 6 and rows[-1][1] == 'wave'
