@@ -48,7 +48,8 @@ include(cmake/recognition.cmake)
 # The ROS side shared by the nodelets and the offline tools (extract_dataset): message conversions, image views,
 # parameter reading and layering, package paths (include/gesture_learning/ros/). Defined after the parts because
 # it converts all of their core types.
-add_library(gesture_learning_ros src/ros/msg_conversion.cpp src/ros/settings_params.cpp src/ros/wiring_settings.cpp)
+add_library(gesture_learning_ros src/ros/msg_conversion.cpp src/ros/settings_params.cpp src/ros/tool_perception.cpp
+            src/ros/wiring_settings.cpp)
 add_dependencies(gesture_learning_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(gesture_learning_ros gesture_learning_common gesture_learning_sim gesture_learning_vision
   gesture_learning_recognition ${catkin_LIBRARIES})

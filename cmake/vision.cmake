@@ -18,7 +18,7 @@ list(APPEND GL_NODELET_LIBRARIES gesture_learning_vision)
 
 # Tools: the same core over a video file; the NAO detector trainer; the perception benchmark.
 add_executable(perception_video src/tools/perception_video.cpp)
-target_link_libraries(perception_video gesture_learning_vision ${OpenCV_LIBRARIES} opencv_videoio)
+target_link_libraries(perception_video gesture_learning_ros gesture_learning_vision ${OpenCV_LIBRARIES} opencv_videoio)
 add_executable(train_subject_detector src/tools/train_subject_detector.cpp)
 target_link_libraries(train_subject_detector gesture_learning_vision ${YAML_CPP_LIBRARIES})
 add_executable(perception_bench src/tools/perception_bench.cpp)

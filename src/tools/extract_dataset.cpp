@@ -22,6 +22,7 @@
 #include "gesture_learning/recognition/sequences.h"
 #include "gesture_learning/ros/msg_conversion.h"
 #include "gesture_learning/ros/settings_params.h"
+#include "gesture_learning/ros/tool_perception.h"
 #include "gesture_learning/vision/perception.h"
 
 #include <rosbag/bag.h>
@@ -50,19 +51,18 @@ namespace rec = gesture_learning::recognition;
 namespace vis = gesture_learning::vision;
 namespace common = gesture_learning::common;
 using gesture_learning::ImageView;
-using gesture_learning::ParamLeaves;
 using gesture_learning::common::FeatureGraphSequence;
 using gesture_learning::packagePath;
-using gesture_learning::readLayeredSettings;
 using gesture_learning::viewImage;
 
 namespace {
 
 struct Args {
   std::vector<std::string> bags;
-  std::string video, segments_csv, out, segmentation = "motion", camera = "/learner/camera/image_raw";
+  std::string video, segments_csv, out, camera = "/learner/camera/image_raw";
   std::string performer = "demonstrator", events = "/primitive_events";
-  std::string perception_config, recognition_config, detector, detector_type = "hog_svm";
+  gesture_learning::ToolPerceptionArgs perception;  // the flags and defaults perception_video shares
+  std::string recognition_config;
   std::string frames_csv;  // optional per-frame log (motion energy, segmentation state): why a gesture was missed
   double fps = 0;
   // Bag images stamped earlier are skipped. The recorder subscribes at a time that varies from run to run, and
@@ -117,14 +117,11 @@ Args parseArgs(int argc, char** argv) {
     else if (k == "--segments") a.segments_csv = v;
     else if (k == "--fps") a.fps = std::stod(v);
     else if (k == "--out") a.out = v;
-    else if (k == "--segmentation") a.segmentation = v;
+    else if (gesture_learning::parseToolPerceptionFlag(k, v, a.perception)) continue;
     else if (k == "--camera") a.camera = v;
     else if (k == "--performer") a.performer = v;
     else if (k == "--events") a.events = v;
-    else if (k == "--perception-config") a.perception_config = v;
     else if (k == "--recognition-config") a.recognition_config = v;
-    else if (k == "--detector") a.detector = v;
-    else if (k == "--detector-type") a.detector_type = v;
     else if (k == "--frames-csv") a.frames_csv = v;
     else if (k == "--from") a.from = std::stod(v);
     else throw std::invalid_argument("unknown argument " + k);
@@ -135,34 +132,16 @@ Args parseArgs(int argc, char** argv) {
   if (a.from > 0 && !a.video.empty()) throw std::invalid_argument("--from applies to --bag only");
   if (!a.video.empty() && a.segments_csv.empty())
     throw std::invalid_argument("--video needs --segments CSV (start,end,label: the ground truth)");
-  if (a.segmentation != "motion" && a.segmentation != "oracle")
-    throw std::invalid_argument("--segmentation must be motion or oracle, not '" + a.segmentation + "'");
-  if (a.perception_config.empty()) a.perception_config = packagePath("config/perception.yaml");
   if (a.recognition_config.empty()) a.recognition_config = packagePath("config/recognition.yaml");
-  if (a.detector.empty() && a.detector_type == "hog_svm") a.detector = packagePath("models/nao_detector.yaml");
   return a;
 }
 
-// The options as the Perception nodelet gets them from perception.launch: the config file, then the detector file,
-// detector type and segmentation mode set on top as <param>s, through the same layering and parameter reader.
+// The options as the Perception nodelet gets them from perception.launch (ros/tool_perception.h), with the
+// performer as the oracle segmenter's robot.
 vis::PerceptionOptions perceptionOptions(const Args& a, const std::string& oracle_robot) {
-  if (!fs::exists(a.perception_config)) throw std::runtime_error(a.perception_config + ": no such perception config");
-  ParamLeaves launch_params = {{"detector/type", XmlRpc::XmlRpcValue(a.detector_type)},
-                               {"segmenter/mode", XmlRpc::XmlRpcValue(a.segmentation)}};
-  if (!a.detector.empty()) {
-    if (!fs::exists(a.detector)) throw std::runtime_error(a.detector + ": no such detector file (--detector)");
-    launch_params.emplace_back("detector/hog_svm_file", XmlRpc::XmlRpcValue(a.detector));
-  }
-  if (a.segmentation == "oracle") launch_params.emplace_back("segmenter/oracle_robot", XmlRpc::XmlRpcValue(oracle_robot));
-  vis::PerceptionOptions o;
-  common::SettingGroup settings = vis::perceptionSettings(o);
-  readLayeredSettings(a.perception_config, launch_params, "extract_dataset options", settings);
-  try {
-    vis::validate(o);
-  } catch (const common::SettingError& e) {
-    throw common::SettingError(a.perception_config + " with the extract_dataset options: " + e.what());
-  }
-  return o;
+  gesture_learning::ToolPerceptionArgs p = a.perception;
+  p.oracle_robot = oracle_robot;
+  return gesture_learning::toolPerceptionOptions(p, "extract_dataset");
 }
 
 class Progress {
@@ -283,7 +262,7 @@ Source readBag(const std::string& path, const Args& a) {
                              " (wrong --performer?)");
 
   vis::Perception perception(perceptionOptions(a, a.performer));
-  if (a.segmentation == "oracle") {
+  if (a.perception.segmentation == "oracle") {
     std::stable_sort(events.begin(), events.end(), [](const auto& x, const auto& y) {
       return x.header.stamp < y.header.stamp;
     });
@@ -372,7 +351,7 @@ Source readVideo(const Args& a) {
   src.executions = readSegmentsCsv(a.segments_csv);
   const std::string robot = "video";
   vis::Perception perception(perceptionOptions(a, robot));
-  if (a.segmentation == "oracle")
+  if (a.perception.segmentation == "oracle")
     for (const auto& x : src.executions) {
       perception.addPrimitiveEvent(robot, x.label, true, x.start);
       perception.addPrimitiveEvent(robot, x.label, false, x.end);
@@ -504,7 +483,7 @@ void writeReport(const Args& a, const std::vector<Source>& sources, const Stats&
   y << "inputs" << "[";
   for (const auto& s : sources) y << s.name;
   y << "]";
-  y << "segmentation" << a.segmentation << "camera" << (a.video.empty() ? a.camera : a.video) << "performer"
+  y << "segmentation" << a.perception.segmentation << "camera" << (a.video.empty() ? a.camera : a.video) << "performer"
     << a.performer;
   std::size_t images = 0, found = 0, gaps = 0, rejected = 0;
   for (const auto& s : sources) {

@@ -1,9 +1,12 @@
 // perception_video: runs the perception core (the same code as the Perception nodelet) over a video file.
 //
-//   perception_video --video FILE [--config config/perception.yaml] [--detector-type hog_svm|haar]
-//       [--detector-file F] [--out result.yaml] [--debug-video out.avi] [--debug-dir DIR] [--fps 30]
+//   perception_video --video FILE [--perception-config F] [--detector F] [--detector-type hog_svm|haar]
+//       [--out result.yaml] [--debug-video out.avi] [--debug-dir DIR] [--fps 30]
+// The perception flags and their defaults are extract_dataset's (ros/tool_perception.h): the shipped config and NAO
+// detector, as perception.launch loads them.
 // Writes per-frame feature graphs, LED readings and the gesture segments as YAML; exits non-zero on error.
 #include "gesture_learning/common/cli.h"
+#include "gesture_learning/ros/tool_perception.h"
 #include "gesture_learning/vision/perception.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -16,14 +19,18 @@
 using namespace gesture_learning::vision;
 
 namespace {
-const char* kUsage = "usage: perception_video --video FILE [--config F] [--detector-type T] [--detector-file F] "
-                     "[--out F.yaml] [--debug-video F.avi] [--debug-dir DIR] [--fps N]\n";
+const std::string usage() {
+  return std::string("usage: perception_video --video FILE [--out F.yaml] [--debug-video F.avi] [--debug-dir DIR] "
+                     "[--fps N]\n") + gesture_learning::kToolPerceptionUsage;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string video, config, detector_type, detector_file, out, debug_video, debug_dir;
+  std::string video, out, debug_video, debug_dir;
+  gesture_learning::ToolPerceptionArgs perception_args;
   double fps_override = 0;
-  if (gesture_learning::common::printHelp(argc, argv, kUsage)) return 0;
+  const std::string kUsage = usage();
+  if (gesture_learning::common::printHelp(argc, argv, kUsage.c_str())) return 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) {
@@ -31,10 +38,13 @@ int main(int argc, char** argv) {
       return 2;
     }
     const std::string v = argv[++i];
+    try {
+      if (gesture_learning::parseToolPerceptionFlag(a, v, perception_args)) continue;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "perception_video: " << e.what() << "\n";
+      return 2;
+    }
     if (a == "--video") video = v;
-    else if (a == "--config") config = v;
-    else if (a == "--detector-type") detector_type = v;
-    else if (a == "--detector-file") detector_file = v;
     else if (a == "--out") out = v;
     else if (a == "--debug-video") debug_video = v;
     else if (a == "--debug-dir") debug_dir = v;
@@ -48,11 +58,13 @@ int main(int argc, char** argv) {
     std::cerr << kUsage;
     return 2;
   }
+  if (perception_args.segmentation == "oracle") {
+    std::cerr << "perception_video: --segmentation oracle needs the performer's PrimitiveEvents, which a video has "
+                 "not; use extract_dataset --bag\n";
+    return 2;
+  }
   try {
-    PerceptionOptions o = config.empty() ? PerceptionOptions{} : loadOptionsFile(config);
-    if (!detector_type.empty()) o.detector.type = detector_type;
-    if (!detector_file.empty()) o.detector.hog_svm_file = detector_file;
-    Perception perception(o);
+    Perception perception(gesture_learning::toolPerceptionOptions(perception_args, "perception_video"));
     cv::VideoCapture cap(video);
     if (!cap.isOpened()) throw std::runtime_error(video + ": cannot open video");
     double fps = fps_override > 0 ? fps_override : cap.get(cv::CAP_PROP_FPS);

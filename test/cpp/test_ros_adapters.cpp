@@ -4,6 +4,7 @@
 // settings and the package's paths.
 #include "gesture_learning/ros/msg_conversion.h"
 #include "gesture_learning/ros/settings_params.h"
+#include "gesture_learning/ros/tool_perception.h"
 #include "gesture_learning/ros/wiring_settings.h"
 #include "gesture_learning/vision/options.h"
 #include "temp_dir_test.h"
@@ -382,24 +383,61 @@ gl::ParamLeaves launchedParams(const std::string& launch, const std::string& arg
 std::string table(vision::PerceptionOptions& o) { return common::settingsTable(vision::perceptionSettings(o)); }
 
 TEST_F(Layering, TheToolsLayeringIsWhatPerceptionLaunchGivesTheNodelet) {
-  // extract_dataset layers config/perception.yaml and its options as perception.launch does; both must give the
-  // nodelet's settings exactly.
+  // extract_dataset and perception_video (toolPerceptionOptions) layer config/perception.yaml and their flags as
+  // perception.launch does; both must give the nodelet's settings exactly, with the launch file's defaults and
+  // with every flag set.
   const std::string detector = kSource + "/models/nao_detector.yaml";
-  const gl::ParamLeaves launched = launchedParams(
-      "launch/perception.launch", "manager:=/m detector_type:=haar segmenter_mode:=oracle detector_file:=" + detector);
-  ASSERT_FALSE(launched.empty());
-  vision::PerceptionOptions nodelet, tool;
-  common::SettingGroup ng = vision::perceptionSettings(nodelet);
-  gl::readSettingsParams(launched, "launched", ng);
-  common::SettingGroup tg = vision::perceptionSettings(tool);
-  gl::readLayeredSettings(kSource + "/config/perception.yaml",
-                          {{"detector/type", XmlRpcValue(std::string("haar"))},
-                           {"segmenter/mode", XmlRpcValue(std::string("oracle"))},
-                           {"detector/hog_svm_file", XmlRpcValue(detector)}},
-                          "tool options", tg);
-  EXPECT_EQ(table(tool), table(nodelet));
-  EXPECT_EQ(nodelet.detector.type, "haar");
-  EXPECT_EQ(nodelet.segmenter.mode, "oracle");
+  struct Case {
+    std::string launch_args;
+    gl::ToolPerceptionArgs tool;
+  };
+  gl::ToolPerceptionArgs set_all;
+  set_all.config = kSource + "/config/perception.yaml";
+  set_all.detector = detector;
+  set_all.detector_type = "haar";
+  set_all.segmentation = "oracle";
+  set_all.oracle_robot = "demonstrator";
+  for (const Case& c : {Case{"manager:=/m", {}},
+                        Case{"manager:=/m detector_type:=haar segmenter_mode:=oracle detector_file:=" + detector,
+                             set_all}}) {
+    gl::ParamLeaves launched = launchedParams("launch/perception.launch", c.launch_args);
+    ASSERT_FALSE(launched.empty());
+    if (c.tool.segmentation == "oracle")
+      launched.emplace_back("segmenter/oracle_robot", XmlRpcValue(std::string("demonstrator")));
+    vision::PerceptionOptions nodelet;
+    common::SettingGroup ng = vision::perceptionSettings(nodelet);
+    gl::readSettingsParams(launched, "launched", ng);
+    vision::PerceptionOptions tool = gl::toolPerceptionOptions(c.tool, "tool");
+    EXPECT_EQ(table(tool), table(nodelet)) << c.launch_args;
+  }
+  vision::PerceptionOptions defaults = gl::toolPerceptionOptions({}, "tool");
+  EXPECT_EQ(defaults.detector.type, "hog_svm");
+  EXPECT_EQ(defaults.segmenter.mode, "motion");
+  EXPECT_EQ(std::filesystem::path(defaults.detector.hog_svm_file).filename(), "nao_detector.yaml");
+}
+
+TEST_F(Layering, TheToolsFlagsAreCheckedAndNamed) {
+  gl::ToolPerceptionArgs a;
+  EXPECT_TRUE(gl::parseToolPerceptionFlag("--detector-type", "haar", a));
+  EXPECT_EQ(a.detector_type, "haar");
+  EXPECT_FALSE(gl::parseToolPerceptionFlag("--out", "x", a));
+  EXPECT_THROW(gl::parseToolPerceptionFlag("--segmentation", "oracel", a), std::invalid_argument);
+  a.detector = (dir_ / "missing_detector.yaml").string();
+  try {
+    gl::toolPerceptionOptions(a, "tool");
+    FAIL() << "a missing detector file was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing_detector.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--detector"), std::string::npos) << e.what();
+  }
+  gl::ToolPerceptionArgs bad;
+  bad.config = write("bad.yaml", "segmenter:\n  mdoe: oracle\n");
+  try {
+    gl::toolPerceptionOptions(bad, "perception_video");
+    FAIL() << "a misspelt key was accepted";
+  } catch (const common::SettingError& e) {
+    EXPECT_NE(std::string(e.what()).find("segmenter/mdoe"), std::string::npos) << e.what();
+  }
 }
 
 TEST(WiringSettings, DeclaredAndRangeChecked) {

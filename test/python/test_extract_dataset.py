@@ -172,3 +172,35 @@ def test_video_with_a_segments_csv(tmp_path):
         f.write('begin,stop\n1,2\n')
     r = run('--video', video, '--segments', segments, '--out', out)
     assert r.returncode == 1 and 'header start,end,label' in r.stderr
+
+
+def test_perception_video_has_the_defaults_of_extract_dataset(tmp_path):
+    """perception_video stopped without --detector-file although models/nao_detector.yaml ships, and read built-in
+    options without --config: both tools now take one set of flags and perception.launch's defaults, so the same
+    video gives the same per-frame subject detections in both."""
+    cv2 = pytest.importorskip('cv2')
+    yaml = pytest.importorskip('yaml')
+    video_tool = find_tool('perception_video')
+    if video_tool is None:
+        pytest.skip('perception_video not built (make build)')
+    video, segments = str(tmp_path / 'v.avi'), str(tmp_path / 'v.csv')
+    rng = np.random.default_rng(7)
+    w = cv2.VideoWriter(video, cv2.VideoWriter_fourcc(*'MJPG'), FPS, (320, 240))
+    for i in range(int(6 * FPS)):
+        w.write(cv2.cvtColor(frame(i / FPS, rng), cv2.COLOR_RGB2BGR))
+    w.release()
+    with open(segments, 'w') as f:
+        f.write('start,end,label\n' + ''.join(f'{s},{e},{label}\n' for label, s, e in EXECUTIONS if e < 6))
+    out = str(tmp_path / 'o')
+    r = run('--video', video, '--segments', segments, '--out', out)
+    assert r.returncode == 0, r.stderr
+    with open(os.path.join(out, 'extraction.yaml')) as f:
+        text = f.read()
+    found = yaml.safe_load(text[text.index('\n') + 1:] if text.startswith('%YAML') else text)['subject_found']
+    frames = str(tmp_path / 'frames.yaml')
+    r = subprocess.run([video_tool, '--video', video, '--out', frames], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert f'subject found in {found},' in r.stdout, (found, r.stdout)
+    r = subprocess.run([video_tool, '--video', video, '--segmentation', 'oracle'], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 2 and 'extract_dataset --bag' in r.stderr
