@@ -7,7 +7,7 @@ namespace gesture_learning::recognition {
 common::FeatureGraphSequence selectSegment(const common::FeatureGraphSequence& stream, double start, double end) {
   common::FeatureGraphSequence out;
   for (const auto& g : stream)
-    if (g.stamp >= start && g.stamp <= end) out.push_back(g);
+    if (inSegment(g.stamp, start, end)) out.push_back(g);
   return out;
 }
 
@@ -26,9 +26,9 @@ bool SegmentBuffer::add(common::FeatureGraph graph) {
 common::FeatureGraphSequence SegmentBuffer::take(double start, double end) const {
   common::FeatureGraphSequence out;
   // The buffer is in time order: skip to the first graph at or after start.
-  auto it = std::lower_bound(graphs_.begin(), graphs_.end(), start,
-                             [](const common::FeatureGraph& g, double t) { return g.stamp < t; });
-  for (; it != graphs_.end() && it->stamp <= end; ++it) out.push_back(*it);
+  auto it = std::lower_bound(graphs_.begin(), graphs_.end(), stampNs(start) - kSameInstantNs,
+                             [](const common::FeatureGraph& g, std::int64_t t) { return stampNs(g.stamp) < t; });
+  for (; it != graphs_.end() && inSegment(it->stamp, start, end); ++it) out.push_back(*it);
   return out;
 }
 

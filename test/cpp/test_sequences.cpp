@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -14,6 +16,7 @@
 
 namespace rec = gesture_learning::recognition;
 namespace fs = std::filesystem;
+namespace common = gesture_learning::common;
 using gesture_learning::common::DatasetError;
 
 namespace {
@@ -184,4 +187,35 @@ TEST(SegmentBuffer, CutsTheSameFramesLiveAndOffline) {
     EXPECT_NE(std::string(e.what()).find("'late'"), std::string::npos) << e.what();
   }
   EXPECT_THROW(rec::cutSegments(stream, {{12.0, 11.0, "reversed", "wave", ""}}), rec::InputError);
+}
+
+TEST(SegmentBuffer, TheSameInstantsCutTheSameFramesFromABagAndAVideo) {
+  // One recording at 30 Hz reaches the cut twice: from its bag (ros::Time: whole seconds + whole nanoseconds) and
+  // from a video of it (frame number / fps), with boundaries read from a CSV printed with 10 significant digits. Compared as
+  // raw doubles, boundary frames fell on different sides (17 of 40 segments one frame apart); in nanoseconds not.
+  common::FeatureGraphSequence bag, video;
+  for (int k = 0; k < 600; ++k) {
+    common::FeatureGraph g;
+    const double t = k / 30.0;
+    const std::int64_t ns = std::llround(t * 1e9);
+    g.stamp = static_cast<double>(ns / 1000000000) + static_cast<double>(ns % 1000000000) * 1e-9;  // toSec()
+    bag.push_back(g);
+    g.stamp = t;
+    video.push_back(g);
+  }
+  int differing_raw = 0;
+  for (int s = 1; s + 40 < 600; s += 7) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.10g,%.10g", bag[s].stamp, bag[s + 40].stamp);
+    double start = 0, end = 0;
+    ASSERT_EQ(std::sscanf(text, "%lf,%lf", &start, &end), 2);
+    const auto a = rec::selectSegment(bag, start, end), b = rec::selectSegment(video, start, end);
+    EXPECT_EQ(a.size(), 41u) << text;
+    EXPECT_EQ(b.size(), 41u) << text;
+    int raw_a = 0, raw_b = 0;  // what the raw comparison kept
+    for (const auto& g : bag) raw_a += g.stamp >= start && g.stamp <= end;
+    for (const auto& g : video) raw_b += g.stamp >= start && g.stamp <= end;
+    differing_raw += raw_a != raw_b;
+  }
+  EXPECT_GT(differing_raw, 0) << "the fixture no longer shows the floating-point disagreement it guards against";
 }
