@@ -12,5 +12,6 @@ add_rostest(test/rostest/sim_perception.test DEPENDENCIES test_perception_wiring
 add_rostest(test/rostest/sim_lockstep.test DEPENDENCIES test_perception_wiring)  # the simulator never outruns perception
 # Issue #20 (6): mono8, bgra8 and 16UC1 frames in an rgb8 stream; the manager must survive (it used to SIGSEGV)
 add_rostest(test/rostest/perception_mixed_encodings.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
+add_rostest(test/rostest/perception_standalone.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
 # Issue #20 (6): a Perception nodelet with a wrong-type setting is refused; the manager and its other nodelets run on
 add_rostest(test/rostest/perception_bad_settings.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})

@@ -8,7 +8,7 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 LOADER = os.path.join(ROOT, 'test', 'cpp', 'launch_nodelet_params.py')   # loads a file as roslaunch does, runs nothing
-REQUIRED = {'perception.launch': ['manager:=/manager'], 'playback.launch': ['bag:=/tmp/none.bag']}
+REQUIRED = {'playback.launch': ['bag:=/tmp/none.bag']}
 
 
 @pytest.mark.parametrize('path', sorted(glob.glob(os.path.join(ROOT, 'launch', '*.launch'))), ids=os.path.basename)

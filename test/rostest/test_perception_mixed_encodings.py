@@ -26,7 +26,8 @@ from gesture_learning.msg import FeatureGraph
 from gesture_learning.ros import rostest_runner
 
 PKG = 'gesture_learning'
-MANAGER = '/mixed_manager'
+MANAGER = '/mixed_manager'   # defaults; perception_standalone.test sets ~manager, ~image and ~cycles
+IMAGE = '/camera/image_raw'
 W, H = 320, 240  # = the declared working_width (perception): frames are used as they come, not resized
 SEED = 20
 # One cycle: each odd frame followed by colour frames. 30 cycles = 30 mono8 -> rgb8 transitions (the crash needed
@@ -97,12 +98,15 @@ def to_msg(rgb, encoding, stamp):
 
 class MixedEncodings(unittest.TestCase):
     def setUp(self):
+        global MANAGER, CYCLES
+        MANAGER = rospy.get_param('~manager', MANAGER)
+        CYCLES = int(rospy.get_param('~cycles', CYCLES))
         self.cond = threading.Condition()
         self.stamps = set()     # stamps of the feature graphs received
         self.errors = []        # the manager's error log lines
         rospy.Subscriber('/features', FeatureGraph, self.on_graph, queue_size=50)
         rospy.Subscriber('/rosout', Log, self.on_log, queue_size=200)
-        self.pub = rospy.Publisher('/camera/image_raw', Image, queue_size=5)
+        self.pub = rospy.Publisher(rospy.get_param('~image', IMAGE), Image, queue_size=5)
 
     def on_graph(self, msg):
         with self.cond:
