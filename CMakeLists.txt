@@ -69,6 +69,7 @@ set(GL_PYTHON_SCRIPTS
   scripts/make_digits_dataset
   scripts/perform_gestures
   scripts/playback_monitor
+  scripts/sweep
   scripts/train_nao_detector
   test/rostest/test_closed_loop.py
   test/rostest/test_experiment_faults.py

@@ -4,46 +4,33 @@ over simulator seeds. Per run: was the mapping learnt within --within interactio
 real-time factor of the whole loop (two cameras at 30 Hz); the reaction latency (end of the demonstrator's gesture
 to the start of the learner's reaction, simulated time). Merges experiment.* into bench/results.json."""
 import argparse
-import json
 import math
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ros_launch import free_port  # noqa: E402
 from results_file import merge, metric  # noqa: E402
 
 from gesture_learning import gesture_sets  # noqa: E402
+from gesture_learning.experiment import sweep  # noqa: E402
+from gesture_learning.learning.learners import LEARNERS  # noqa: E402
+from gesture_learning.learning.settings import LEARNING  # noqa: E402
 
 
-def run(gesture_set, seed, interactions, folder):
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f'http://127.0.0.1:{port}')
-    name = f'{gesture_set}-seed{seed}'
-    state = os.path.join(folder, f'state-{name}.json')
-    t0 = time.time()
-    try:
-        subprocess.run(['roslaunch', '-p', str(port), 'gesture_learning', 'experiment.launch',
-                        f'gesture_set:={gesture_set}', f'seed:={seed}', f'interactions:={interactions}',
-                        'real_time_factor:=0', f'results_dir:={folder}', f'run:={name}', f'state_file:={state}'],
-                       env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=60 * interactions)
-    except subprocess.TimeoutExpired:
-        pass  # counted below as a run without a report
-    try:
-        with open(os.path.join(folder, name, 'summary.json')) as f:
-            data = json.load(f)
-        summary = data['summary']
-        summary['problems'] = data.get('health', {}).get('problems', [])
-    except (OSError, ValueError, KeyError) as e:
-        print(f'[experiment] {name}: no report ({e}); counted as not learnt', flush=True)
+def summary_of(result):
+    """The per-run figures of a sweep result (gesture_learning.experiment.sweep); a run without a report counts as
+    not learnt."""
+    if result['report'] is None:
+        print(f'[experiment] {result["name"]}: {result["error"]}; counted as not learnt', flush=True)
         summary = {'first_stable_full_mapping': None, 'green_rate': 0.0, 'recognition_accuracy': 0.0,
                    'reaction_perception_accuracy': None, 'real_time_factor': float('nan'),
-                   'reaction_latency_ms_median': float('nan'), 'problems': [f'no report: {e}']}
-    summary['wall_s'] = time.time() - t0
+                   'reaction_latency_ms_median': float('nan'), 'problems': [result['error']]}
+    else:
+        summary = dict(result['report']['summary'])
+        summary['problems'] = result['report'].get('health', {}).get('problems', [])
+    summary['wall_s'] = result['wall_s']
     return summary
 
 
@@ -54,13 +41,20 @@ def main():
     ap.add_argument('--seeds', type=int, default=10, help='simulator seeds 1..N')
     ap.add_argument('--interactions', type=int, default=14)
     ap.add_argument('--within', type=int, default=10, help='learnt (and kept) within this many interactions')
+    ap.add_argument('--learner', default=LEARNING.default('learner.kind'), choices=sorted(LEARNERS))
     ap.add_argument('--out', default=None, help='keep the runs here (default: a temporary folder)')
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument('--workers', type=int, default=1,
+                       help='runs at once (each loop takes a core: more than 1 changes the real-time factor measured)')
+    where.add_argument('--scheduler', default=None, help='address of a dask-scheduler: every run is a Dask task')
     a = ap.parse_args()
     # absolute: roslaunch runs the monitor in ROS_HOME, where a relative folder would end up
     folder = os.path.abspath(a.out) if a.out else tempfile.mkdtemp(prefix='gl_bench_experiment_')
+    plan = sweep.plan([a.gesture_set], [a.learner], range(1, a.seeds + 1), a.interactions)
     runs = []
-    for seed in range(1, a.seeds + 1):
-        s = run(a.gesture_set, seed, a.interactions, folder)
+    for seed, result in zip(range(1, a.seeds + 1), sweep.sweep(plan, folder, workers=a.workers,
+                                                                scheduler=a.scheduler)):
+        s = summary_of(result)
         learnt = s['first_stable_full_mapping']
         runs.append(s)
         read_right = s['reaction_perception_accuracy']  # None: no reaction was shown

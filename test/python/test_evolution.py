@@ -1,5 +1,4 @@
 """Detector evolution (HyperNEAT + novelty search), the RPROP classifier and the evaluation tool, on tiny configs."""
-import contextlib
 import json
 import os
 import re
@@ -16,7 +15,7 @@ from gesture_learning import classifier, datasets, pose_summary, preprocessing
 from gesture_learning.evolution import bank, cppn, evaluate, state
 from gesture_learning.evolution.evolve import EvolutionInterrupted, make_neat_config, private_random
 from gesture_learning.evolution.novelty import NoveltyArchive, fisher_separation, novelty_scores
-from package_tools import built_tool
+from package_tools import built_tool, dask_cluster
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(ROOT, 'config', 'evolution.yaml')
@@ -289,48 +288,10 @@ class _HangBudget:
         return max(0.0, min(max(HANG_FLOOR_S, HANG_FACTOR * measured_s), self.end - time.monotonic()))
 
 
-@contextlib.contextmanager
 def _dask_cluster(tmp_path, budget, measured_s):
-    """A scheduler and one worker process from distributed's dask-scheduler / dask-worker, as a user starts them for
-    --scheduler ADDRESS; yields (address, seconds the scheduler took to write its address), and stops (and reaps)
-    both whatever happens, within 2 * REAP_S. The wait for the scheduler is budget.guard(measured_s). An in-process
-    LocalCluster with a second Client on it hung in 3 of 11 runs (2026-12-17; stacks: idle worker threads, the client
-    waiting in as_completed); real processes are what users run, and what this test is about. Their output:
-    tmp_path/dask.log."""
-    sched_file = tmp_path / 'scheduler.json'
-    env = _tool_env()  # the worker imports this package
-    procs = []
-    with open(tmp_path / 'dask.log', 'w') as log:
-        try:
-            t0 = time.monotonic()
-            procs.append(subprocess.Popen([sys.executable, '-m', 'distributed.cli.dask_scheduler', '--host',
-                                           '127.0.0.1', '--port', '0', '--no-dashboard', '--scheduler-file',
-                                           str(sched_file), '--idle-timeout', '600'],
-                                          stdout=log, stderr=subprocess.STDOUT, env=env))
-            wait_s = budget.guard(measured_s)
-            address = None
-            while address is None:
-                try:                                   # written non-atomically: retry until it parses
-                    address = json.loads(sched_file.read_text())['address']
-                except (OSError, ValueError, KeyError):
-                    if time.monotonic() - t0 > wait_s or procs[0].poll() is not None:
-                        raise RuntimeError(f'dask-scheduler did not start within {wait_s:.0f} s: '
-                                           f'{_dask_log(tmp_path)}') from None
-                    time.sleep(0.2)
-            started_s = time.monotonic() - t0
-            procs.append(subprocess.Popen([sys.executable, '-m', 'distributed.cli.dask_worker', address,
-                                           '--nthreads', '2', '--nworkers', '1', '--no-nanny', '--no-dashboard'],
-                                          stdout=log, stderr=subprocess.STDOUT, env=env))
-            yield address, started_s
-        finally:
-            for p in reversed(procs):
-                p.terminate()
-            for p in procs:
-                try:
-                    p.wait(timeout=REAP_S)
-                except subprocess.TimeoutExpired:
-                    p.kill()
-                    p.wait()
+    """package_tools.dask_cluster with one worker, logging to tmp_path/dask.log; the wait for the scheduler is
+    budget.guard(measured_s)."""
+    return dask_cluster(tmp_path / 'dask.log', budget.guard(measured_s), _tool_env(), workers=1, reap_s=REAP_S)
 
 
 def _dask_log(tmp_path):
