@@ -6,6 +6,8 @@
 //       [--recognition-config config/recognition.yaml] [--frames-csv FILE] [--from SECONDS]
 //   rosrun gesture_learning extract_dataset --video FILE --segments CSV --out DIR [--fps N] [same options]
 //       (CSV: header `start,end,label`, seconds from the first frame; the ground truth of the video)
+//   rosrun gesture_learning extract_dataset --bag B --segments CSV --out DIR [same options]
+//       (a bag of a real camera, without PrimitiveEvents: CSV times are the bag's image stamps, seconds)
 //
 // Every image goes through vision::Perception::process(), the very code the Perception nodelet runs, with the
 // options loaded the way the nodelet gets them (config/perception.yaml, then detector/hog_svm_file and
@@ -92,7 +94,8 @@ struct Source {  // one recording (bag or video) after perception
 };
 
 const char* kUsage =
-    "usage: extract_dataset (--bag B [--bag B2 ...] | --video FILE --segments CSV [--fps N]) --out DIR\n"
+    "usage: extract_dataset (--bag B [--bag B2 ...] | --bag B --segments CSV | --video FILE --segments CSV [--fps N])\n"
+    "         --out DIR\n"
     "         [--segmentation motion|oracle] [--camera TOPIC] [--performer ROBOT] [--events TOPIC]\n"
     "         [--perception-config F] [--detector F] [--detector-type hog_svm|haar] [--recognition-config F]\n"
     "         [--frames-csv F (per frame: subject found, head px, motion energy, in gesture)]\n"
@@ -132,6 +135,8 @@ Args parseArgs(int argc, char** argv) {
   if (a.from > 0 && !a.video.empty()) throw std::invalid_argument("--from applies to --bag only");
   if (!a.video.empty() && a.segments_csv.empty())
     throw std::invalid_argument("--video needs --segments CSV (start,end,label: the ground truth)");
+  if (!a.segments_csv.empty() && a.bags.size() > 1)
+    throw std::invalid_argument("--segments CSV labels one recording: give one --bag with it");
   if (a.recognition_config.empty()) a.recognition_config = packagePath("config/recognition.yaml");
   return a;
 }
@@ -203,6 +208,8 @@ std::vector<Execution> finishedExecutions(const std::map<std::uint32_t, Executio
   return out;
 }
 
+std::vector<Execution> readSegmentsCsv(const std::string& path);
+
 Source readBag(const std::string& path, const Args& a) {
   if (!fs::exists(path)) throw std::runtime_error(path + ": no such bag");
   rosbag::Bag bag;
@@ -232,14 +239,31 @@ Source readBag(const std::string& path, const Args& a) {
   if (!has_camera)
     throw std::runtime_error(path + ": no topic " + a.camera + " (image topics in the bag:" +
                              (image_topics.empty() ? std::string(" none") : image_topics) + "); use --camera");
-  if (!has_events)
-    throw std::runtime_error(path + ": no topic " + a.events + " (the ground truth PrimitiveEvents); use --events");
+  // A bag of a real camera has no PrimitiveEvents: its ground truth comes from --segments, in the bag's image
+  // time, as for a video.
+  const bool labels_from_csv = !a.segments_csv.empty();
+  if (!has_events && !labels_from_csv)
+    throw std::runtime_error(path + ": no topic " + a.events +
+                             " (the ground truth PrimitiveEvents); use --events, or --segments CSV for a bag without them");
 
   // Ground truth first (a cheap pass): the labels, and in oracle mode the segmentation input, fed before any image
   // so the result does not depend on how events and images interleaved in the recording.
   std::map<std::uint32_t, Execution> by_id;
   std::vector<gesture_learning::PrimitiveEvent> events;
-  {
+  if (labels_from_csv) {
+    src.executions = readSegmentsCsv(a.segments_csv);
+    for (const auto& x : src.executions) {  // the oracle segmenter's input, as PrimitiveEvents would give it
+      gesture_learning::PrimitiveEvent e;
+      e.robot = a.performer;
+      e.primitive = x.label;
+      e.execution_id = x.id;
+      for (const bool started : {true, false}) {
+        e.phase = started ? gesture_learning::PrimitiveEvent::STARTED : gesture_learning::PrimitiveEvent::ENDED;
+        e.header.stamp = ros::Time(started ? x.start : x.end);
+        events.push_back(e);
+      }
+    }
+  } else {
     rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{a.events}));
     for (const rosbag::MessageInstance& m : view) {
       auto e = m.instantiate<gesture_learning::PrimitiveEvent>();
@@ -256,7 +280,7 @@ Source readBag(const std::string& path, const Args& a) {
       }
     }
   }
-  src.executions = finishedExecutions(by_id, path);
+  if (!labels_from_csv) src.executions = finishedExecutions(by_id, path);
   if (src.executions.empty())
     throw std::runtime_error(path + ": no complete execution of robot '" + a.performer + "' on " + a.events +
                              " (wrong --performer?)");

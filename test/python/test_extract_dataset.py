@@ -37,8 +37,9 @@ def frame(t, rng):
     return img
 
 
-def write_bag(path, camera='/learner/camera/image_raw', duration=10.0, first=0.0):
-    """`first`: the recorder's first image (s); earlier frames are drawn (same noise after it) but not written."""
+def write_bag(path, camera='/learner/camera/image_raw', duration=10.0, first=0.0, with_events=True):
+    """`first`: the recorder's first image (s); earlier frames are drawn (same noise after it) but not written.
+    with_events False: a real camera's bag, images only."""
     rng = np.random.default_rng(7)
     with rosbag.Bag(path, 'w') as bag:
         events = []
@@ -47,7 +48,7 @@ def write_bag(path, camera='/learner/camera/image_raw', duration=10.0, first=0.0
                        (e, 'demonstrator', label, msgs.PrimitiveEvent.ENDED, k)]
         events += [(5.0, 'learner', 'evade', msgs.PrimitiveEvent.STARTED, 1),
                    (5.5, 'learner', 'evade', msgs.PrimitiveEvent.ENDED, 1)]
-        for t, robot, label, phase, k in sorted(events):
+        for t, robot, label, phase, k in sorted(events) if with_events else []:
             ev = msgs.PrimitiveEvent(robot=robot, primitive=label, phase=phase, execution_id=k, success=True)
             ev.header.stamp = rospy.Time.from_sec(t)
             bag.write('/primitive_events', ev, ev.header.stamp)
@@ -126,6 +127,29 @@ def test_from_skips_the_images_before_it_so_a_later_recorder_start_gives_the_sam
     assert filecmp.dircmp(os.path.join(a, 'sequences'), os.path.join(b, 'sequences')).diff_files == []
     r = run('--bag', bag, '--out', str(tmp_path / 'c'), '--from', '-1')
     assert r.returncode == 2 and '--from must be >= 0' in r.stderr
+
+
+def test_a_bag_without_events_takes_its_ground_truth_from_a_segments_csv(bag, tmp_path):
+    """A real camera's bag has no PrimitiveEvents (#24 point 5): --segments gives its ground truth in the bag's
+    image time, and the dataset is the one the same events would give."""
+    plain = str(tmp_path / 'camera_only.bag')
+    write_bag(plain, with_events=False)
+    segments = str(tmp_path / 'labels.csv')
+    with open(segments, 'w') as f:
+        f.write('start,end,label\n' + ''.join(f'{s},{e},{label}\n' for label, s, e in EXECUTIONS))
+    r = run('--bag', plain, '--out', str(tmp_path / 'x'))
+    assert r.returncode == 1 and '--segments CSV for a bag without them' in r.stderr, r.stderr
+    a, b = str(tmp_path / 'events'), str(tmp_path / 'csv')
+    for args, out in ((['--bag', bag], a), (['--bag', plain, '--segments', segments], b)):
+        r = run(*args, '--out', out, '--segmentation', 'oracle')
+        assert r.returncode == 0, r.stderr
+    assert [row[1] for row in labels(b)] == ['hit', 'hug', 'hit'] and labels(a) == labels(b)
+    for name in os.listdir(a):
+        if name.endswith('.yaml') and name != 'extraction.yaml':
+            assert filecmp.cmp(os.path.join(a, name), os.path.join(b, name), shallow=False), name
+    assert filecmp.dircmp(os.path.join(a, 'sequences'), os.path.join(b, 'sequences')).diff_files == []
+    r = run('--bag', plain, '--bag', bag, '--segments', segments, '--out', str(tmp_path / 'y'))
+    assert r.returncode == 2 and 'give one --bag' in r.stderr
 
 
 def test_missing_bag_is_a_clear_error(tmp_path):
