@@ -65,6 +65,7 @@ set(GL_PYTHON_SCRIPTS
   scripts/evaluate_dataset
   scripts/evolve_detectors
   scripts/experiment_monitor
+  scripts/export_detector_frames
   scripts/generate_nao_urdf
   scripts/make_digits_dataset
   scripts/perform_gestures
