@@ -22,9 +22,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), 'src'))
 from results_file import merge, metric  # noqa: E402
-from gesture_learning.vision.renders import ROOT, primitive_duration, render, render_grid, tool  # noqa: E402
+from gesture_learning.package_paths import tool  # noqa: E402
+from gesture_learning.vision.renders import primitive_duration, render, render_grid  # noqa: E402
 
-DETECTOR = os.path.join(ROOT, 'models', 'nao_detector.yaml')
+DETECTOR = os.path.join(os.path.dirname(HERE), 'models', 'nao_detector.yaml')   # the source tree's (bench/ is not installed)
 
 
 def run_json(cmd):

@@ -6,20 +6,19 @@ learner (its gestures) and models/<name>_reactions/ for the demonstrator (its re
 import os
 from typing import List
 
-from gesture_learning import yaml_text
+from gesture_learning import package_paths, yaml_text
 
-FOLDER = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'config',
-                                       'gesture_sets'))
+FOLDER = 'config/gesture_sets'    # in the package (package_paths: the source tree or the install space)
 REACTIONS_SUFFIX = '_reactions'   # models/<set>_reactions/: the demonstrator's recogniser of the set's reactions
 
 
 def names() -> List[str]:
     """Every gesture set, by name (config/gesture_sets/<name>.yaml), sorted."""
-    return sorted(f[:-len('.yaml')] for f in os.listdir(FOLDER) if f.endswith('.yaml'))
+    return sorted(f[:-len('.yaml')] for f in os.listdir(package_paths.path(FOLDER)) if f.endswith('.yaml'))
 
 
 def path(name: str) -> str:
-    return os.path.join(FOLDER, f'{name}.yaml')
+    return package_paths.path(os.path.join(FOLDER, f'{name}.yaml'))
 
 
 def read(name: str) -> dict:

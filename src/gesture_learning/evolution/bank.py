@@ -14,12 +14,11 @@ import yaml
 from .. import classifier, model_files, pose_summary, preprocessing
 from . import cppn
 from .evolve import detector_seed, evolve_detector, make_neat_config
-from gesture_learning import settings, yaml_text
+from gesture_learning import package_paths, settings, yaml_text
 from gesture_learning.settings import Group, Range, Setting, closed, closed_open, open_closed
 
 DETECTORS_FORMAT = 'gesture_learning/detectors'
-HERE = os.path.dirname(os.path.abspath(__file__))
-DEFAULT_CONFIG = os.path.normpath(os.path.join(HERE, '..', '..', '..', 'config', 'evolution.yaml'))
+DEFAULT_CONFIG = 'config/evolution.yaml'   # the package's own (package_paths: source tree or install space)
 
 # Upper bounds: substrate.size as the C++ detector reader (model.cpp, substrate_size 1..1024; evolution needs >= 2
 # points per axis); pose_summary.time_bins as pose_summary.MAX_TIME_BINS; rprop_dw0 as RpropSoftmaxMLP.STEP_MAX;
@@ -129,7 +128,7 @@ def load_settings(path: Optional[str] = None, overrides: Optional[Dict] = None) 
     """Settings dict with defaults, plus 'neat_ini' (the NEAT config text) resolved relative to the file.
     Errors name the file, or '--set' for a field that an override gave. The file is read as YAML 1.2
     (yaml_text.load): no launch file loads it as ROS parameters."""
-    path = path or DEFAULT_CONFIG
+    path = path or package_paths.path(DEFAULT_CONFIG)
     given = settings.load_yaml(path)
     if given is not None and not isinstance(given, dict):
         raise SettingsError(f'{path}: the file must be a mapping, got {type(given).__name__}')

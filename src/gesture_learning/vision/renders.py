@@ -2,23 +2,15 @@
 training labels and for measuring accuracy, never by perception at run time)."""
 import os
 import subprocess
+from typing import Optional
 
-from gesture_learning import yaml_text
-
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-
-
-def tool(name: str) -> str:
-    """Path of a C++ tool of this package in the workspace's devel space."""
-    ws = os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws'))
-    path = os.path.join(ws, 'devel', 'lib', 'gesture_learning', name)
-    if not os.access(path, os.X_OK):
-        raise FileNotFoundError(f'{path}: not built (run make build)')
-    return path
+from gesture_learning import package_paths, yaml_text
 
 
-def primitive_duration(name: str, primitives_file: str = os.path.join(ROOT, 'config', 'primitives.yaml')) -> float:
-    """Seconds from a primitive's start to its return to rest: last waypoint time + return time, x time_scale."""
+def primitive_duration(name: str, primitives_file: Optional[str] = None) -> float:
+    """Seconds from a primitive's start to its return to rest: last waypoint time + return time, x time_scale.
+    primitives_file: the package's config/primitives.yaml when not given."""
+    primitives_file = primitives_file or package_paths.path('config/primitives.yaml')
     with open(primitives_file) as f:
         lib = yaml_text.load(f)
     try:
@@ -32,7 +24,7 @@ def primitive_duration(name: str, primitives_file: str = os.path.join(ROOT, 'con
 def render(out: str, primitive: str, seed: int, distance: float, leds: str = 'off', seconds: float = 2.0,
            randomise: bool = True) -> str:
     """Renders a --sequence of both cameras while `primitive` runs; returns the output folder."""
-    cmd = [tool('render_views'), '--primitive', primitive, '--time', f'{seconds:.3f}', '--sequence',
+    cmd = [package_paths.tool('render_views'), '--primitive', primitive, '--time', f'{seconds:.3f}', '--sequence',
            '--seed', str(seed), '--distance', f'{distance}', '--leds', leds, '--out', out]
     if randomise:
         cmd.append('--randomise')
