@@ -17,9 +17,10 @@
   <arg name="record" default="false" doc="true: rosbag (lz4) of the cameras, tf, joint states, classifications, table and events into results_dir"/>
   <arg name="reaction_perception" default="vision" doc="how the demonstrator sees the reaction: vision | oracle | noisy:P"/>
   <arg name="segmentation" default="motion" doc="motion (from the images) | oracle (the simulator's events; ablation only)"/>
-  <arg name="results_dir" default="$(find gesture_learning)/results" doc="where the run folder (report, figures, interactions.jsonl) is written"/>
+  <!-- results and state under ROS_HOME, or ~/.ros where it is unset (roslaunch's own fallback), never in the package
+       (an install's share folder is not the user's): $(env ROS_HOME) would refuse to start where it is unset -->
+  <arg name="results_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/gesture_learning/results')" doc="where the run folder (report, figures, interactions.jsonl) is written"/>
   <arg name="run" default="" doc="name of the run folder; empty = date, time, gesture set and seed"/>
-  <!-- under ROS_HOME, or ~/.ros where it is unset (roslaunch's own fallback): $(env ROS_HOME) would refuse to start -->
   <arg name="state_file" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/gesture_learning/learner_state_'
                                          + str(arg('gesture_set')) + '_seed' + str(arg('seed')) + '.json')" doc="the learner's persisted state: it resumes from it when restarted (delete it for a fresh table)"/>
   <arg name="randomise" default="true" doc="domain randomisation of the rendering (lighting, colours, noise, camera jitter)"/>

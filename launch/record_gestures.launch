@@ -9,7 +9,8 @@
   <arg name="seed" default="1" doc="seeds the order and the perturbations of the executions and the rendering"/>
   <arg name="randomise" default="true" doc="domain randomisation of the rendering"/>
   <arg name="perform" default="gestures" doc="gestures: the demonstrator performs; reactions: the learner"/>
-  <arg name="bag" default="$(find gesture_learning)/results/record_$(arg gesture_set)_$(arg perform)_seed$(arg seed).bag" doc="the bag written"/>
+  <!-- in ROS_HOME (~/.ros where it is unset), which roslaunch's log folder makes sure exists; never in the package -->
+  <arg name="bag" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/record_' + arg('gesture_set') + '_' + arg('perform') + '_seed' + str(arg('seed')) + '.bag')" doc="the bag written"/>
   <arg name="real_time_factor" default="2" doc="simulated s per wall s; the recorder is another process, so do not outrun it (2 is safe)"/>
   <arg name="pause" default="1.5" doc="s (simulated) of stillness between executions"/>
   <arg name="first_start" default="8.0" doc="s (simulated) at which the first execution starts: a fixed start repeats a recording frame for frame"/>
