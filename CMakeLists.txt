@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.10)
 project(gesture_learning)
+# The libraries are named gesture_learning_<part> literally, as catkin_package exports them and other packages and
+# the docs name them: ${PROJECT_NAME}_<part> would hide every use from grep.
+#catkin_lint: ignore literal_project_name
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -8,10 +11,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# sorted (catkin_lint -W2), as every list below
 set(GL_CATKIN_COMPONENTS
-  roscpp rospy nodelet pluginlib std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
-  rosgraph_msgs actionlib actionlib_msgs cv_bridge image_transport tf2_ros urdf kdl_parser rosbag roslib)
-find_package(catkin REQUIRED COMPONENTS ${GL_CATKIN_COMPONENTS} message_generation)
+  actionlib actionlib_msgs cv_bridge geometry_msgs kdl_parser nodelet pluginlib rosbag rosgraph_msgs roscpp roslib
+  rospy sensor_msgs std_msgs tf2_ros urdf visualization_msgs)
+set(GL_CATKIN_BUILD_COMPONENTS ${GL_CATKIN_COMPONENTS} message_generation)
+list(SORT GL_CATKIN_BUILD_COMPONENTS)
+find_package(catkin REQUIRED COMPONENTS ${GL_CATKIN_BUILD_COMPONENTS})
 find_package(Bullet REQUIRED)   # CMake's FindBullet: absolute paths (Bullet's own config has relative ones)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect ml video)
 find_package(Eigen3 REQUIRED)
@@ -20,18 +26,20 @@ find_package(yaml-cpp REQUIRED)
 catkin_python_setup()
 
 add_message_files(FILES
-  FeatureVertex.msg FeatureEdge.msg FeatureGraph.msg GestureSegment.msg GestureClassification.msg
-  FeedbackLight.msg LedState.msg PrimitiveEvent.msg ConfidenceTable.msg CopyStats.msg Interaction.msg)
+  ConfidenceTable.msg CopyStats.msg FeatureEdge.msg FeatureGraph.msg FeatureVertex.msg FeedbackLight.msg
+  GestureClassification.msg GestureSegment.msg Interaction.msg LedState.msg PrimitiveEvent.msg)
 add_service_files(FILES SetLeds.srv)
 add_action_files(FILES ExecutePrimitive.action)
-generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs actionlib_msgs)
+generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs sensor_msgs std_msgs)
 
+set(GL_CATKIN_EXPORTED_COMPONENTS ${GL_CATKIN_COMPONENTS} message_runtime)
+list(SORT GL_CATKIN_EXPORTED_COMPONENTS)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES gesture_learning_common gesture_learning_sim gesture_learning_vision gesture_learning_recognition
     gesture_learning_ros gesture_learning_nodelets
-  CATKIN_DEPENDS ${GL_CATKIN_COMPONENTS} message_runtime
-  DEPENDS BULLET OpenCV EIGEN3 YAML_CPP)
+  CATKIN_DEPENDS ${GL_CATKIN_EXPORTED_COMPONENTS}
+  DEPENDS BULLET EIGEN3 OpenCV YAML_CPP)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
   ${EIGEN3_INCLUDE_DIR} ${YAML_CPP_INCLUDE_DIR})
@@ -54,6 +62,7 @@ add_dependencies(gesture_learning_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catk
 target_link_libraries(gesture_learning_ros gesture_learning_common gesture_learning_sim gesture_learning_vision
   gesture_learning_recognition ${catkin_LIBRARIES})
 
+list(SORT GL_NODELET_SOURCES)
 add_library(gesture_learning_nodelets ${GL_NODELET_SOURCES})
 add_dependencies(gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(gesture_learning_nodelets ${GL_NODELET_LIBRARIES} ${catkin_LIBRARIES})
@@ -78,16 +87,18 @@ set(GL_PYTHON_SCRIPTS
 include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS gesture_learning_common gesture_learning_ros gesture_learning_nodelets
+install(TARGETS gesture_learning_common gesture_learning_nodelets gesture_learning_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-# roslaunch <machine env-loader=...>: remote hosts run nodes in the environment of scripts/setup/env.sh
-install(PROGRAMS scripts/setup/env_loader.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(FILES scripts/setup/env.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY launch config urdf rviz models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# roslaunch <machine env-loader=...>: launch files name it as $(find gesture_learning)/scripts/setup/env_loader.sh,
+# so it goes where that resolves in an install (share/); installed, it sources the prefix's setup.bash. env.sh is a
+# checkout's own (its ROS_HOME is in the checkout's workspace): not installed.
+#catkin_lint: ignore_once wrong_bin_install_destination
+install(PROGRAMS scripts/setup/env_loader.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts/setup)
+install(DIRECTORY config launch models rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

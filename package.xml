@@ -20,7 +20,6 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>std_msgs</depend>
-  <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>visualization_msgs</depend>
@@ -28,21 +27,21 @@
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
   <depend>cv_bridge</depend>
-  <depend>image_transport</depend>
   <depend>tf2_ros</depend>
   <depend>urdf</depend>
   <depend>kdl_parser</depend>
   <depend>rosbag</depend>
   <depend>roslib</depend>
+  <exec_depend>rosgraph</exec_depend>
 
   <build_depend>bullet</build_depend>
   <build_export_depend>bullet</build_export_depend>
   <exec_depend>bullet</exec_depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
+  <exec_depend>opencv-data</exec_depend>
   <depend>yaml-cpp</depend>
 
-  <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
@@ -50,12 +49,17 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
   <exec_depend>python3-sklearn</exec_depend>
-  <exec_depend>python3-dask</exec_depend>
   <exec_depend>python3-distributed</exec_depend>
+  <exec_depend>python3-threadpoolctl</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
+  <!-- PyPI only (rosdep: pip); scripts/setup/install_deps.sh puts it in the checkout's .pydeps/ -->
+  <exec_depend>python3-neat-python-pip</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

@@ -3,13 +3,13 @@
 # later part copies and the nodelets' ROS parameter reader of those settings.
 add_library(gesture_learning_common
   src/common/dataset.cpp
-  src/common/legacy_yaml.cpp
-  src/common/text_file.cpp
-  src/common/yaml_file.cpp
-  src/common/image_provenance.cpp
   src/common/feature_graph.cpp
+  src/common/image_provenance.cpp
+  src/common/legacy_yaml.cpp
   src/common/settings.cpp
-  src/common/settings_yaml.cpp)
+  src/common/settings_yaml.cpp
+  src/common/text_file.cpp
+  src/common/yaml_file.cpp)
 target_link_libraries(gesture_learning_common ${OpenCV_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
 list(APPEND GL_NODELET_SOURCES

@@ -1,13 +1,13 @@
 # The recognition part: its ROS-free core library, its nodelets (appended to GL_NODELET_SOURCES) and its tools.
 add_library(gesture_learning_recognition
   src/recognition/affinity.cpp
-  src/recognition/model.cpp
   src/recognition/classifier.cpp
-  src/recognition/pose_summary.cpp
   src/recognition/config.cpp
+  src/recognition/model.cpp
+  src/recognition/pose_summary.cpp
+  src/recognition/segment_buffer.cpp
   src/recognition/sequences.cpp
-  src/recognition/synthetic.cpp
-  src/recognition/segment_buffer.cpp)
+  src/recognition/synthetic.cpp)
 target_link_libraries(gesture_learning_recognition gesture_learning_common ${OpenCV_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
 list(APPEND GL_NODELET_SOURCES src/nodelets/recognition_nodelet.cpp)
@@ -24,7 +24,7 @@ add_executable(classify_dataset src/tools/classify_dataset.cpp)
 target_link_libraries(classify_dataset gesture_learning_recognition)
 add_executable(check_files src/tools/check_files.cpp)
 target_link_libraries(check_files gesture_learning_recognition)
-install(TARGETS gesture_learning_recognition dtw_baseline recognition_bench synthetic_dataset classify_dataset check_files
+install(TARGETS check_files classify_dataset dtw_baseline gesture_learning_recognition recognition_bench synthetic_dataset
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

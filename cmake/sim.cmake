@@ -2,12 +2,12 @@
 # Core: urdfdom + kdl_parser (robot model), Bullet (collision world), own renderer, yaml-cpp (config, primitives).
 # kdl_parser links roscpp libraries transitively, but the core code calls no ROS API.
 add_library(gesture_learning_sim
-  src/sim/robot_model.cpp
-  src/sim/renderer.cpp
+  src/sim/config.cpp
   src/sim/ik.cpp
   src/sim/primitives.cpp
-  src/sim/world.cpp
-  src/sim/config.cpp)
+  src/sim/renderer.cpp
+  src/sim/robot_model.cpp
+  src/sim/world.cpp)
 target_link_libraries(gesture_learning_sim gesture_learning_common kdl_parser orocos-kdl urdfdom_model ${BULLET_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
 add_executable(render_views src/tools/render_views.cpp)

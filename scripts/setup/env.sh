@@ -22,5 +22,9 @@ if [ -f "$GL_WS/devel/setup.bash" ]; then
   unset _gl_nounset
 fi
 export PYTHONPATH="$GL_ROOT/.pydeps${PYTHONPATH:+:$PYTHONPATH}"
+# roswtf and roslib.manifest still read ROS_ROOT (KeyError where unset), the rosbuild-era folder of the `ros`
+# package, which Debian does not ship (roswtf's fallback, /usr/share/ros, does not exist). They only need a folder
+# named ros: /etc/ros, Debian's ROS configuration folder, which holds no package, so no package lookup changes.
+[ -d "${ROS_ROOT:-}" ] || export ROS_ROOT=/etc/ros
 # Bind the master and nodes to this host unless the user says otherwise (launch/README: more than one machine).
 export ROS_IP="${ROS_IP:-127.0.0.1}"

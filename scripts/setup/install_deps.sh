@@ -1,5 +1,7 @@
 #!/bin/bash
-# Installs everything gesture_learning needs on Debian 12, idempotently.
+# Installs everything gesture_learning needs on Debian 12, idempotently: what rosdep resolves package.xml's keys to
+# (make test's rosdep check fails when this list falls behind; `rviz` resolves to rviz and librviz-dev), plus the
+# tools of the make targets.
 # Debian packages via apt-get (skipped when all are present); the one PyPI package
 # (neat-python: Debian has none) into a project-local folder, .pydeps/, that
 # /usr/bin/python3 sees through PYTHONPATH set by scripts/setup/env.sh.
@@ -8,18 +10,18 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 
 DEBIAN_PACKAGES=(
   build-essential cmake
-  ros-core-dev ros-core-python-dev rosbash catkin-lint
+  ros-core-dev ros-core-python-dev rosbash catkin-lint python3-rosdep2
   libnodeletlib-dev libnodeletlib-tools python3-nodelet pluginlib-dev libnodelet-topic-tools-dev
   librosbag-dev python3-rosbag librostest-dev python3-rostest
   libcv-bridge-dev python3-cv-bridge libimage-transport-dev libcamera-info-manager-dev
   libactionlib-dev python3-actionlib libactionlib-msgs-dev python3-actionlib-msgs
-  libtf2-ros-dev python3-tf2-ros libtf2-eigen-dev ros-robot-state-publisher
-  liburdf-dev liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev libstd-srvs-dev
+  libtf2-ros-dev python3-tf2-ros libtf2-eigen-dev
+  liburdf-dev liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
   libbullet-dev libbullet-extras-dev libopencv-dev opencv-data libeigen3-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev
   python3-numpy python3-scipy python3-matplotlib python3-yaml python3-opencv python3-sklearn
-  python3-dask python3-distributed python3-tqdm python3-hypothesis python3-pytest python3-pip
-  rviz xvfb imagemagick x11-apps iproute2
+  python3-distributed python3-threadpoolctl python3-tqdm python3-rospkg python3-hypothesis python3-pytest python3-pip
+  rviz librviz-dev xvfb imagemagick x11-apps iproute2
 )
 NEAT_PYTHON_VERSION=${NEAT_PYTHON_VERSION:-2.0.0}
 
