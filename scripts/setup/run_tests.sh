@@ -1,5 +1,6 @@
 #!/bin/bash
-# Runs every test: gtest and rostest through catkin, then pytest, and prints one closing line
+# Runs every test: gtest and rostest through catkin, then pytest, then the install-space check (check_install.py),
+# and prints one closing line
 # "N passed, N failed[, N skipped]" that counts all of them, as the last line. It cannot say "0 failed" for tests
 # that did not run: a failed `catkin_make run_tests` (a test target that did not build, make killed) and a pytest
 # that ended with anything but 0 or 1 are recorded as failed cases, and every result file the tree promises (one per
@@ -15,8 +16,10 @@ summarise=("/usr/bin/python3" "$GL_ROOT/scripts/setup/summarise_tests.py")
 record_failure() { "${summarise[@]}" --record-failure "$results/gesture_learning/$1" "$2" "$3"; }
 
 cd "$GL_WS" || exit 1
-echo "[test] gtest + rostest (catkin_make run_tests)"
-catkin_make -j"${GL_JOBS:-2}" run_tests > "$GL_WS/test.log" 2>&1
+echo "[test] gtest + rostest (catkin_make run_tests_gesture_learning_{gtest,rostest})"
+# Not the whole run_tests: it also holds pytest (cmake/python_tests.cmake, for plain `catkin_make run_tests`), which
+# runs below with its own time limit, so that it runs and counts once.
+catkin_make -j"${GL_JOBS:-2}" run_tests_gesture_learning_gtest run_tests_gesture_learning_rostest > "$GL_WS/test.log" 2>&1
 catkin_rc=$?
 grep -E "^\[ *(RUN|  FAILED|       OK) *\]|FAILURE|\[ROSTEST\]|Ran [0-9]+ test" "$GL_WS/test.log" | grep -vE "^\[ RUN" | tail -80
 # run_tests exits 0 when tests fail (their XML says so), and non-zero only when make itself failed: then the targets
@@ -38,6 +41,14 @@ case $pytest_rc in
     "pytest stopped after ${GL_PYTEST_LIMIT_S:-600} s: the tests after the one running then are not counted";;
   *) record_failure pytest_exit.xml pytest "pytest did not finish (exit $pytest_rc): some tests are not counted";;
 esac
+
+echo "[test] install space (check_install.py)"
+# catkin_make install into a fresh prefix, then the simulator, an experiment and evaluate_dataset from there alone.
+# It writes its own JUnit file (install_check.xml); a check that ended without one is recorded as failed.
+/usr/bin/python3 "$GL_ROOT/scripts/setup/check_install.py" --junit "$results/gesture_learning/install_check.xml"
+install_rc=$?
+[ -f "$results/gesture_learning/install_check.xml" ] || record_failure install_check.xml install_check \
+  "check_install.py ended (exit $install_rc) without writing its results"
 
 echo "[test] catkin_test_results"
 catkin_test_results "$results" | tail -3

@@ -3,9 +3,9 @@
 closing line 'N passed, N failed' (', N skipped' when any were skipped), last, after every explanation.
 
 The count cannot say "0 failed" for tests that never ran: with --expect-from ROOT, every result file the tree
-promises (one per gtest file test/cpp/test_*.cpp, one per rostest launch test/rostest/*.test, and pytest's) must
-exist, and each missing one counts as a failure. A rostest whose own test wrote no results (it crashed, or timed
-out before writing) counts as a failure too. Exits 1 when anything failed or nothing ran."""
+promises (one per gtest file test/cpp/test_*.cpp, one per rostest launch test/rostest/*.test, pytest's and the
+install check's) must exist, and each missing one counts as a failure. A rostest whose own test wrote no results (it
+crashed, or timed out before writing) counts as a failure too. Exits 1 when anything failed or nothing ran."""
 import argparse
 import pathlib
 import re
@@ -18,7 +18,7 @@ def expected_results(root):
     root = pathlib.Path(root)
     names = [f'gtest-{p.stem}.xml' for p in sorted((root / 'test' / 'cpp').glob('test_*.cpp'))]
     names += [f'rostest-test_rostest_{p.stem}.xml' for p in sorted((root / 'test' / 'rostest').glob('*.test'))]
-    return names + ['pytest.xml']
+    return names + ['pytest.xml', 'install_check.xml']   # install_check.xml: run_tests.sh's check_install.py
 
 
 def _parse(path):

@@ -53,12 +53,14 @@ def _run(folder, tree=None):
 
 @pytest.fixture
 def complete(tmp_path):
-    """A tree with one gtest and one rostest, and a results folder holding all three expected files, all passing."""
+    """A tree with one gtest and one rostest, and a results folder holding every expected file, all passing (the
+    install check's with no case, so that the counts below are the other files')."""
     tree, results = _tree(tmp_path / 'pkg'), tmp_path / 'results'
     results.mkdir()
     _suite(results / 'gtest-test_a.xml', [('one', None), ('two', None)])
     _rostest(results, 'b', 'b_test')
     _suite(results / 'pytest.xml', [('p', None)])
+    _suite(results / 'install_check.xml', [])
     return tree, results
 
 
@@ -177,5 +179,5 @@ def test_the_expected_list_is_what_cmake_registers():
     cmake = '\n'.join(p.read_text() for p in (ROOT / 'cmake').glob('*.cmake'))
     registered = {f'gtest-{m}.xml' for m in re.findall(r'^(?:gl|catkin)_add_gtest\((\w+) ', cmake, re.M)}
     registered |= {f'rostest-test_rostest_{m}.xml' for m in re.findall(r'test/rostest/(\w+)\.test', cmake)}
-    registered.add('pytest.xml')
+    registered |= {'pytest.xml', 'install_check.xml'}    # both written by scripts/setup/run_tests.sh
     assert set(summarise.expected_results(ROOT)) == registered
