@@ -29,16 +29,17 @@ grep -E "^\[ *(RUN|  FAILED|       OK) *\]|FAILURE|\[ROSTEST\]|Ran [0-9]+ test" 
 
 cd "$GL_ROOT" || exit 1
 echo "[test] pytest"
-# A test that hangs dumps every thread's stack after GL_PYTEST_STACKS_S, and the whole suite (about 2 min) is
-# stopped after GL_PYTEST_LIMIT_S, so `make test` always ends and says why.
-timeout -k 30 "${GL_PYTEST_LIMIT_S:-600}" /usr/bin/python3 -m pytest -q -p no:cacheprovider \
+# A test that hangs dumps every thread's stack after GL_PYTEST_STACKS_S, and the whole suite is stopped after
+# GL_PYTEST_LIMIT_S, so `make test` always ends and says why. The limit is a hang guard, not a speed target: the
+# suite takes about 4 min on an idle 2-core machine and went past 10 min at a load of 15 (2026-12-18).
+timeout -k 30 "${GL_PYTEST_LIMIT_S:-1500}" /usr/bin/python3 -m pytest -q -p no:cacheprovider \
   -o faulthandler_timeout="${GL_PYTEST_STACKS_S:-300}" test/python --junitxml="$results/gesture_learning/pytest.xml"
 pytest_rc=$?
 case $pytest_rc in
   0|1) ;;  # its XML holds every case, passed or failed
   5) record_failure pytest_exit.xml pytest "pytest collected no tests (exit 5)";;
   124|137) record_failure pytest_exit.xml pytest \
-    "pytest stopped after ${GL_PYTEST_LIMIT_S:-600} s: the tests after the one running then are not counted";;
+    "pytest stopped after ${GL_PYTEST_LIMIT_S:-1500} s: the tests after the one running then are not counted";;
   *) record_failure pytest_exit.xml pytest "pytest did not finish (exit $pytest_rc): some tests are not counted";;
 esac
 
