@@ -79,6 +79,7 @@ set(GL_PYTHON_SCRIPTS
   scripts/make_digits_dataset
   scripts/perform_gestures
   scripts/playback_monitor
+  scripts/record_bag
   scripts/sweep
   scripts/train_nao_detector
   test/rostest/test_closed_loop.py

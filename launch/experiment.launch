@@ -119,7 +119,7 @@
     <param name="primitives_file" value="$(arg primitives_file)"/>
   </node>
 
-  <node if="$(arg record)" pkg="rosbag" type="record" name="recorder"
+  <node if="$(arg record)" pkg="gesture_learning" type="record_bag" name="recorder"
         args="--lz4 -O $(arg results_dir)/experiment_$(arg gesture_set)_seed$(arg seed).bag /tf /tf_static /learner/joint_states /demonstrator/joint_states /learner/camera/camera_info /demonstrator/camera/camera_info /learner/camera/image_raw /demonstrator/camera/image_raw /learner/gesture /demonstrator/gesture /learner/confidence_table /primitive_events /experiment/interaction /clock /demonstrator/leds /learner/feedback_light"/>
   <node if="$(arg gui)" pkg="rviz" type="rviz" name="experiment_rviz" args="-d $(find gesture_learning)/rviz/experiment.rviz"/>
 </launch>

@@ -40,6 +40,6 @@
     <param name="longest_primitive_s" value="$(arg longest_primitive_s)"/>
     <param name="primitive_overrun_s" value="$(arg primitive_overrun_s)"/>
   </node>
-  <node pkg="rosbag" type="record" name="recorder" output="log"
+  <node pkg="gesture_learning" type="record_bag" name="recorder" output="log"
         args="--lz4 -O $(arg bag) /tf /tf_static /learner/joint_states /demonstrator/joint_states /$(arg observer)/camera/image_raw /$(arg observer)/camera/camera_info /primitive_events /clock /demonstrator/leds /learner/leds"/>
 </launch>

@@ -35,11 +35,21 @@ def test_every_argument_is_documented(path):
 @pytest.mark.parametrize('path', sorted(glob.glob(os.path.join(ROOT, 'launch', '*.launch'))), ids=os.path.basename)
 def test_bags_are_compressed_and_carry_frames_and_joints(path):
     """Every rosbag a launch file records is lz4-compressed and carries what replaying it in rviz or re-deriving
-    ground truth needs: /tf, /tf_static and both robots' joint states."""
+    ground truth needs: /tf, /tf_static and both robots' joint states. Through record_bag, which makes the bag's
+    folder first (rosbag record fails on a missing one)."""
     import xml.etree.ElementTree as ET
     for node in ET.parse(path).getroot().iter('node'):
-        if node.get('pkg') == 'rosbag' and node.get('type') == 'record':
+        if (node.get('pkg'), node.get('type')) in (('rosbag', 'record'), ('gesture_learning', 'record_bag')):
             args = node.get('args', '').split()
             missing = [t for t in ('--lz4', '/tf', '/tf_static', '/learner/joint_states', '/demonstrator/joint_states')
                        if t not in args]
             assert not missing, f'{os.path.basename(path)}: recorder {node.get("name")} lacks {missing}'
+
+
+def test_record_bag_makes_the_folder_rosbag_would_not(tmp_path):
+    """record_bag creates the -O file's folder, then is rosbag record (here asked for its --help, which exits)."""
+    folder = tmp_path / 'results' / 'run'
+    r = subprocess.run(['/usr/bin/python3', os.path.join(ROOT, 'scripts', 'record_bag'), '-O',
+                        str(folder / 'x.bag'), '--help'], capture_output=True, text=True, timeout=60)
+    assert folder.is_dir()
+    assert 'rosbag record' in r.stdout + r.stderr, r.stdout + r.stderr
