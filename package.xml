@@ -23,6 +23,7 @@
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>trajectory_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>

@@ -7,6 +7,7 @@ add_library(gesture_learning_sim
   src/sim/primitives.cpp
   src/sim/renderer.cpp
   src/sim/robot_model.cpp
+  src/sim/trajectory.cpp
   src/sim/world.cpp)
 target_link_libraries(gesture_learning_sim gesture_learning_common kdl_parser orocos-kdl urdfdom_model ${BULLET_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
@@ -27,3 +28,7 @@ list(APPEND GL_NODELET_LIBRARIES gesture_learning_sim)
 add_executable(sim_workspace src/tools/sim_workspace.cpp)
 target_link_libraries(sim_workspace gesture_learning_sim gesture_learning_ros)
 install(TARGETS sim_workspace RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+add_executable(export_primitive src/tools/export_primitive.cpp)
+target_link_libraries(export_primitive gesture_learning_sim gesture_learning_ros ${YAML_CPP_LIBRARIES})
+install(TARGETS export_primitive RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -181,6 +181,23 @@ geometry_msgs::Transform toTransform(const Eigen::Isometry3d& t) {
   return m;
 }
 
+trajectory_msgs::JointTrajectory toMsg(const sim::JointTrajectory& trajectory, const ros::Time& start) {
+  trajectory_msgs::JointTrajectory m;
+  m.header.stamp = start;
+  m.joint_names = trajectory.joint_names;
+  for (const sim::TrajectoryPoint& p : trajectory.points) {
+    if (p.positions.size() != m.joint_names.size() || (!p.velocities.empty() && p.velocities.size() != m.joint_names.size()))
+      throw std::invalid_argument("joint trajectory of '" + trajectory.primitive + "': a point at t=" +
+                                  std::to_string(p.time) + " s has not one value per joint");
+    trajectory_msgs::JointTrajectoryPoint q;
+    q.positions = p.positions;
+    q.velocities = p.velocities;
+    q.time_from_start = ros::Duration(p.time);
+    m.points.push_back(std::move(q));
+  }
+  return m;
+}
+
 visualization_msgs::Marker toLedMarker(sim::LedColour colour, const std::string& head_frame, int id,
                                        const ros::Time& stamp) {
   visualization_msgs::Marker m;

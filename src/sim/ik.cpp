@@ -9,6 +9,21 @@
 
 namespace gesture_learning::sim {
 
+const std::vector<std::string>& armIkJoints(const std::string& arm) {
+  static const std::vector<std::string> left{"LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll"};
+  static const std::vector<std::string> right{"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll"};
+  if (arm == "LArm") return left;
+  if (arm == "RArm") return right;
+  throw std::invalid_argument("unknown arm '" + arm + "' (LArm or RArm)");
+}
+
+const std::string& armTipLink(const std::string& arm) {
+  static const std::string left = "l_gripper", right = "r_gripper";
+  if (arm == "LArm") return left;
+  if (arm == "RArm") return right;
+  throw std::invalid_argument("unknown arm '" + arm + "' (LArm or RArm)");
+}
+
 ArmIk::ArmIk(const RobotModel& model, const std::string& base_link, const std::string& tip_link,
              const std::vector<std::string>& active)
     : model_(&model) {

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -13,6 +14,22 @@
 namespace gesture_learning::sim {
 
 double unitUniform(std::uint32_t bits) { return static_cast<double>(bits) / 4294967296.0; }
+
+double smoothstep(double s) {
+  s = std::min(1.0, std::max(0.0, s));
+  return s * s * (3.0 - 2.0 * s);
+}
+
+Eigen::Vector3d Track::valueAt(double tau, const Eigen::Vector3d& origin) const {
+  Eigen::Vector3d from = origin;
+  double t_from = 0.0;
+  for (const Waypoint& w : waypoints) {
+    if (tau <= w.t) return from + (w.value - from) * smoothstep((tau - t_from) / (w.t - t_from));
+    from = w.value;
+    t_from = w.t;
+  }
+  return waypoints.empty() ? origin : waypoints.back().value;
+}
 
 double Primitive::peakTime() const {
   double t = 0.0;

@@ -40,11 +40,6 @@ struct World::Body {
 
 namespace {
 
-double smoothstep(double s) {
-  s = std::min(1.0, std::max(0.0, s));
-  return s * s * (3.0 - 2.0 * s);
-}
-
 double gaussian(std::mt19937& rng) {  // Box-Muller on our own uniform: identical across standard libraries
   const double u1 = std::max(1e-12, unitUniform(rng())), u2 = unitUniform(rng());
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
@@ -69,9 +64,6 @@ Eigen::Isometry3f fromBullet(const btTransform& t) {
   return e;
 }
 
-const std::vector<std::string> kArmActive[2] = {{"LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll"},
-                                                {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll"}};
-
 }  // namespace
 
 const std::vector<std::string>& World::robotNames() {
@@ -85,6 +77,20 @@ int World::robotIndex(const std::string& name) const {
   return -1;
 }
 
+std::vector<double> restPosture(const SimConfig& config, const RobotModel& model) {
+  std::vector<double> rest(model.joints().size(), 0.0);
+  for (const auto& kv : config.rest_posture) {
+    const int j = model.jointIndex(kv.first);
+    if (j < 0) throw std::runtime_error("SimConfig.rest_posture: unknown joint '" + kv.first + "'");
+    rest[static_cast<std::size_t>(j)] = kv.second;
+  }
+  const int head = model.jointIndex("HeadPitch");
+  if (head < 0) throw std::runtime_error("robot description lacks joint 'HeadPitch'");
+  rest[static_cast<std::size_t>(head)] = config.head_pitch;
+  model.clampToLimits(rest);
+  return rest;
+}
+
 World::World(const SimConfig& config, const RobotModel& model, const PrimitiveLibrary& primitives)
     : config_(config), model_(model), primitives_(&primitives), bullet_(std::make_unique<Bullet>()) {
   if (!(config_.physics_rate > 0 && config_.camera_rate > 0 && config_.distance > 0.2))
@@ -93,17 +99,8 @@ World::World(const SimConfig& config, const RobotModel& model, const PrimitiveLi
     if (model_.jointIndex(j) < 0) throw std::runtime_error(std::string("robot description lacks joint '") + j + "'");
   if (model_.linkIndex("CameraTop_optical_frame") < 0 || model_.linkIndex("torso") < 0)
     throw std::runtime_error("robot description lacks link 'torso' or 'CameraTop_optical_frame'");
-  arms_["LArm"] = std::make_unique<ArmIk>(model_, "torso", "l_gripper", kArmActive[0]);
-  arms_["RArm"] = std::make_unique<ArmIk>(model_, "torso", "r_gripper", kArmActive[1]);
-
-  rest_.assign(model_.joints().size(), 0.0);
-  for (const auto& kv : config_.rest_posture) {
-    const int j = model_.jointIndex(kv.first);
-    if (j < 0) throw std::runtime_error("SimConfig.rest_posture: unknown joint '" + kv.first + "'");
-    rest_[static_cast<std::size_t>(j)] = kv.second;
-  }
-  rest_[static_cast<std::size_t>(model_.jointIndex("HeadPitch"))] = config_.head_pitch;
-  model_.clampToLimits(rest_);
+  for (const char* a : {"LArm", "RArm"}) arms_[a] = std::make_unique<ArmIk>(model_, "torso", armTipLink(a), armIkJoints(a));
+  rest_ = sim::restPosture(config_, model_);
   time_ = config_.start_time;
 
   std::mt19937 rng(config_.seed);
@@ -359,17 +356,8 @@ void World::control(Robot& r, int index) {
     for (std::size_t ti = 0; ti < p.tracks.size(); ++ti) {
       const Track& tr = p.tracks[ti];
       // segment: from (0, start) through the waypoints; hold the last one
-      Eigen::Vector3d from = tr.isBase() || tr.relative ? Eigen::Vector3d::Zero() : e.start_xyz[tr.effector];
-      double t_from = 0.0;
-      Eigen::Vector3d value = tr.waypoints.back().value;
-      for (const Waypoint& w : tr.waypoints) {
-        if (tau <= w.t) {
-          value = from + (w.value - from) * smoothstep((tau - t_from) / (w.t - t_from));
-          break;
-        }
-        from = w.value;
-        t_from = w.t;
-      }
+      const Eigen::Vector3d value =
+          tr.valueAt(tau, tr.isBase() || tr.relative ? Eigen::Vector3d::Zero() : e.start_xyz[tr.effector]);
       if (tr.isBase()) {
         // base pose relative to where the primitive started, expressed in the start frame of the robot
         const double x0 = e.q_start[static_cast<std::size_t>(bx)], y0 = e.q_start[static_cast<std::size_t>(by)];

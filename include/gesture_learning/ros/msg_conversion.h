@@ -14,6 +14,7 @@
 #include "gesture_learning/common/copy_auditor.h"
 #include "gesture_learning/common/feature_graph.h"
 #include "gesture_learning/recognition/model.h"
+#include "gesture_learning/sim/trajectory.h"
 #include "gesture_learning/sim/world.h"
 #include "gesture_learning/vision/feedback_light.h"
 #include "gesture_learning/vision/segmenter.h"
@@ -23,6 +24,7 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
+#include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/Marker.h>
 
 #include <Eigen/Geometry>
@@ -70,6 +72,9 @@ sensor_msgs::CameraInfoPtr toCameraInfo(const sim::PinholeCamera& camera, const 
 sensor_msgs::JointStatePtr toJointState(const std::vector<std::string>& names, const std::vector<double>& positions,
                                         const ros::Time& stamp);
 geometry_msgs::Transform toTransform(const Eigen::Isometry3d& pose);
+// A primitive's joint trajectory as a robot driver takes it; stamp 0 (the default) means "start when received".
+// Velocities are copied when the core computed them; accelerations and efforts stay empty.
+trajectory_msgs::JointTrajectory toMsg(const sim::JointTrajectory& trajectory, const ros::Time& start = ros::Time());
 // The rviz sphere that shows a robot's chest LEDs, above its head frame; off is drawn grey so it stays visible.
 visualization_msgs::Marker toLedMarker(sim::LedColour colour, const std::string& head_frame, int id,
                                        const ros::Time& stamp);

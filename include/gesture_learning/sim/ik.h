@@ -25,6 +25,11 @@ struct IkResult {
   int iterations = 0;
 };
 
+// The NAO arm joints the IK moves ("LArm": LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll; the wrist and the
+// hand keep their value) and the effector link ("l_gripper"), per arm. Throw std::invalid_argument for another name.
+const std::vector<std::string>& armIkJoints(const std::string& arm);
+const std::string& armTipLink(const std::string& arm);
+
 class ArmIk {
  public:
   // base_link: frame the targets are in ("torso"); tip_link: the effector ("l_gripper").

@@ -22,7 +22,14 @@ struct Track {
   bool relative = true;           // arm: offsets from the effector position at the start (thesis/NAOqi style)
   std::vector<Waypoint> waypoints;
   bool isBase() const { return effector == "base"; }
+  // The track's value tau s after the start, the path the simulator follows and the exported trajectory samples:
+  // from `origin` at 0 through the waypoints, easing in and out between them (smoothstep), holding the last.
+  // origin: zero for relative and base tracks (offsets from the start), the effector's start for absolute ones.
+  Eigen::Vector3d valueAt(double tau, const Eigen::Vector3d& origin) const;
 };
+
+// 3s^2 - 2s^3 on s clamped to [0, 1]: zero velocity at both ends, so the motion stops at every waypoint.
+double smoothstep(double s);
 
 // The longest a primitive's waypoint time or return may be (s, after time_scale): shipped primitives last at
 // most 4 s and the fault tests use up to 1000 s; a file that says 1e9 would keep the robot busy for ever.

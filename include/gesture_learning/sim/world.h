@@ -46,6 +46,10 @@ struct SimConfig {
   std::map<std::string, double> rest_posture;   // joint name -> rad; joints not listed: 0
 };
 
+// The posture every primitive starts and ends in: config.rest_posture, HeadPitch at config.head_pitch, 0 elsewhere,
+// clamped into the limits; one value per model joint. Throws std::runtime_error for a joint the model lacks.
+std::vector<double> restPosture(const SimConfig& config, const RobotModel& model);
+
 struct PrimitiveEventData {
   std::string robot, primitive;
   bool started = true;                // false = ended
