@@ -58,6 +58,7 @@
   <exec_depend>python3-neat-python-pip</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>tf</test_depend>  <!-- its roswtf rules, run by test/rostest/test_sim_frames.py -->
   <test_depend>rosunit</test_depend>
   <test_depend>rosnode</test_depend>
   <test_depend>roslaunch</test_depend>

@@ -7,18 +7,12 @@
   <material name="black"><color rgba="0.03 0.03 0.03 1"/></material>
   <material name="led"><color rgba="0.42 0.47 0.58 1"/></material>
   <material name="accent"><color rgba="0.30 0.45 0.75 1"/></material>
-  <link name="odom">
-  </link>
-  <link name="base_x_link">
-  </link>
-  <link name="base_y_link">
-  </link>
   <link name="base_footprint">
   </link>
-  <joint name="base_x" type="prismatic"><parent link="odom"/><child link="base_x_link"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/><limit lower="-3" upper="3" velocity="0.6" effort="100"/></joint>
-  <joint name="base_y" type="prismatic"><parent link="base_x_link"/><child link="base_y_link"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" velocity="0.6" effort="100"/></joint>
-  <joint name="base_yaw" type="revolute"><parent link="base_y_link"/><child link="base_footprint"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-3.14159" upper="3.14159" velocity="2.0" effort="100"/></joint>
-  <joint name="base_to_torso" type="fixed"><parent link="base_footprint"/><child link="torso"/><origin xyz="0 0 0.333" rpy="0 0 0"/></joint>
+  <joint name="base_footprint_joint" type="fixed"><parent link="base_footprint"/><child link="base_link"/><origin xyz="0 0 0.333" rpy="0 0 0"/></joint>
+  <link name="base_link">
+  </link>
+  <joint name="base_link_fixedjoint" type="fixed"><parent link="base_link"/><child link="torso"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
   <link name="torso">
     <visual><origin xyz="-0.006 0 0.062" rpy="0 0 0"/><geometry><box size="0.078 0.128 0.082"/></geometry><material name="white"/></visual>
     <collision><origin xyz="-0.006 0 0.062" rpy="0 0 0"/><geometry><box size="0.078 0.128 0.082"/></geometry></collision>

@@ -3,7 +3,8 @@
 // and ~pipelined), and publishes, per robot <r> in {demonstrator, learner}:
 //   /<r>/camera/image_raw, /<r>/camera/camera_info (30 Hz sim time; images are fresh shared_ptrs, registered in
 //   ImageProvenance and never touched after publish, so consumers in the same manager get them without a copy),
-//   /<r>/joint_states, /<r>/leds (LedState), tf (frames "<r>/<link>"), /<r>/robot_description (parameter);
+//   /<r>/joint_states, /<r>/leds (LedState), tf (frames "<r>/<link>": moving joints and <r>/odom ->
+//   <r>/base_footprint on /tf, fixed joints and world -> <r>/odom once on /tf_static), /<r>/robot_description;
 // and /clock, /primitive_events (ground truth), /led_markers (rviz). Serves /<r>/execute_primitive
 // (ExecutePrimitive action: a goal that arrives while one runs is rejected, never queued or preempting) and
 // /<r>/set_leds (SetLeds). Bad requests get a clear result; the simulation keeps running. The primitives file is
@@ -92,7 +93,12 @@ class SimulatorNodelet : public nodelet::Nodelet {
       primitives_ = std::make_unique<sim::PrimitiveFile>(
           primitives.empty() ? packagePath("config/primitives.yaml") : primitives);
       world_ = std::make_unique<sim::World>(c, *model_, primitives_->library());
-      for (const auto& joint : model_->joints()) joint_names_.push_back(joint.name);
+      // joint_states carry the robot's joints, as a NAO's do; the planar base is the tf odom -> base_footprint
+      for (std::size_t j = 0; j < model_->joints().size(); ++j) {
+        if (model_->joints()[j].planar_base) continue;
+        joint_names_.push_back(model_->joints()[j].name);
+        joint_indices_.push_back(j);
+      }
     } catch (const std::exception& e) {
       NODELET_FATAL("Simulator: cannot start: %s", e.what());
       return;
@@ -119,15 +125,25 @@ class SimulatorNodelet : public nodelet::Nodelet {
       io.set_leds = rnh.advertiseService<SetLeds::Request, SetLeds::Response>(
           "set_leds", boost::bind(&SimulatorNodelet::onSetLeds, this, r, boost::placeholders::_1, boost::placeholders::_2));
     }
-    // The robots' start poses never change: world -> <robot>/odom is static.
+    // What never moves goes to /tf_static once (latched; REP 105/120): world -> <robot>/odom (the start poses) and
+    // every fixed joint of the description (base_footprint -> base_link -> torso, the camera, the legs).
     std::vector<geometry_msgs::TransformStamped> statics;
+    const auto& links = model_->links();
     for (int r = 0; r < 2; ++r) {
+      const std::string& robot = robots_[static_cast<std::size_t>(r)].name;
       geometry_msgs::TransformStamped t;
       t.header.stamp = ros::Time(world_->time());
       t.header.frame_id = "world";
-      t.child_frame_id = robots_[static_cast<std::size_t>(r)].name + "/odom";
+      t.child_frame_id = robot + "/" + sim::PlanarBase::kOdom;
       t.transform = toTransform(world_->startPose(r));
       statics.push_back(t);
+      for (const auto& link : links) {
+        if (link.parent < 0 || link.joint >= 0 || link.planar_base) continue;
+        t.header.frame_id = robot + "/" + links[static_cast<std::size_t>(link.parent)].name;
+        t.child_frame_id = robot + "/" + link.name;
+        t.transform = toTransform(sim::toEigen(link.segment.pose(0.0)));
+        statics.push_back(t);
+      }
     }
     static_tf_.sendTransform(statics);
     NODELET_INFO("Simulator: %s and %s %.2f m apart, physics %.0f Hz, cameras %dx%d at %.0f Hz, real-time factor %.2f%s",
@@ -369,17 +385,23 @@ class SimulatorNodelet : public nodelet::Nodelet {
     world_->renderCameras(pixels);   // straight into the messages (no copy), both cameras at once
     for (int r = 0; r < 2; ++r) {
       RobotIo& io = robots_[static_cast<std::size_t>(r)];
-      // joint states and tf (frames "<robot>/<link>", parents before children)
+      // joint states and tf of the moving joints (frames "<robot>/<link>"; the fixed ones are on /tf_static), and
+      // the planar base as one transform odom -> base_footprint, as a robot's odometry publishes it
       const auto& q = world_->jointPositions(r);
-      io.joints.publish(toJointState(joint_names_, q, stamp));
+      std::vector<double> positions;
+      for (std::size_t j : joint_indices_) positions.push_back(q[j]);
+      io.joints.publish(toJointState(joint_names_, positions, stamp));
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = stamp;
+      t.header.frame_id = io.name + "/" + sim::PlanarBase::kOdom;
+      t.child_frame_id = io.name + "/" + sim::PlanarBase::kFootprint;
+      t.transform = toTransform(model_->linkPose(q, model_->footprintLink()));
+      tfs.push_back(t);
       for (std::size_t l = 0; l < links.size(); ++l) {
-        if (links[l].parent < 0) continue;
-        const double qi = links[l].joint >= 0 ? q[static_cast<std::size_t>(links[l].joint)] : 0.0;
-        geometry_msgs::TransformStamped t;
-        t.header.stamp = stamp;
+        if (links[l].parent < 0 || links[l].joint < 0 || links[l].planar_base) continue;
         t.header.frame_id = io.name + "/" + links[static_cast<std::size_t>(links[l].parent)].name;
         t.child_frame_id = io.name + "/" + links[l].name;
-        t.transform = toTransform(sim::toEigen(links[l].segment.pose(qi)));
+        t.transform = toTransform(sim::toEigen(links[l].segment.pose(q[static_cast<std::size_t>(links[l].joint)])));
         tfs.push_back(t);
       }
       const sim::LedColour led = world_->leds(r);
@@ -403,7 +425,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<sim::PrimitiveFile> primitives_;
   std::unique_ptr<sim::World> world_;
   std::vector<RobotIo> robots_;
-  std::vector<std::string> joint_names_;  // the model's, in the order of World::jointPositions
+  std::vector<std::string> joint_names_;  // the robot's joints (not the planar base), in the model's order
+  std::vector<std::size_t> joint_indices_;   // their indices in World::jointPositions
   std::mutex mutex_;
   std::thread thread_;
   std::atomic<bool> running_{false};

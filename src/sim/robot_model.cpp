@@ -3,6 +3,7 @@
 #include <kdl_parser/kdl_parser.hpp>
 #include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -51,8 +52,27 @@ RobotModel RobotModel::fromString(const std::string& xml, const std::string& sou
   if (!urdf) throw std::runtime_error("robot description " + source + ": not a valid URDF (urdfdom could not parse it)");
   RobotModel m;
   m.xml_ = xml;
-  if (!kdl_parser::treeFromUrdfModel(*urdf, m.tree_))
+  KDL::Tree robot;
+  if (!kdl_parser::treeFromUrdfModel(*urdf, robot))
     throw std::runtime_error("robot description " + source + ": kdl_parser could not build a kinematic tree");
+  for (const char* name : {PlanarBase::kOdom, "base_x_link", "base_y_link", "base_x", "base_y", "base_yaw"})
+    if (urdf->getLink(name) || urdf->getJoint(name))
+      throw std::runtime_error("robot description " + source + ": '" + name +
+                               "' belongs to the simulator's planar base (robot_model.h), not to the robot");
+  // The planar base, then the robot below base_footprint (KDL's addTree hangs the root's children on the hook).
+  const std::map<std::string, JointLimits> base_limits{
+      {"base_x", {"base_x", -3.0, 3.0, 0.6, true, true}},
+      {"base_y", {"base_y", -3.0, 3.0, 0.6, true, true}},
+      {"base_yaw", {"base_yaw", -M_PI, M_PI, 2.0, false, true}}};
+  m.tree_ = KDL::Tree(PlanarBase::kOdom);
+  m.tree_.addSegment(KDL::Segment("base_x_link", KDL::Joint("base_x", KDL::Joint::TransX)), PlanarBase::kOdom);
+  m.tree_.addSegment(KDL::Segment("base_y_link", KDL::Joint("base_y", KDL::Joint::TransY)), "base_x_link");
+  m.tree_.addSegment(KDL::Segment(PlanarBase::kFootprint, KDL::Joint("base_yaw", KDL::Joint::RotZ)), "base_y_link");
+  const std::string root = urdf->getRoot()->name;
+  if (root != PlanarBase::kFootprint)
+    m.tree_.addSegment(KDL::Segment(root, KDL::Joint(root + "_on_footprint", KDL::Joint::None)), PlanarBase::kFootprint);
+  if (!m.tree_.addTree(robot, root))
+    throw std::runtime_error("robot description " + source + ": cannot attach its root '" + root + "' to the planar base");
 
   // Walk the KDL tree root-first so parents come before children (forward kinematics in one pass).
   std::function<void(const KDL::SegmentMap::const_iterator&, int)> walk = [&](const KDL::SegmentMap::const_iterator& it,
@@ -62,7 +82,13 @@ RobotModel RobotModel::fromString(const std::string& xml, const std::string& sou
     info.parent = parent;
     info.segment = it->second.segment;
     const KDL::Joint& j = info.segment.getJoint();
-    if (parent >= 0 && j.getType() != KDL::Joint::None) {
+    const auto base = base_limits.find(j.getName());
+    info.planar_base = info.name == PlanarBase::kOdom || base != base_limits.end();
+    if (base != base_limits.end()) {
+      info.joint = static_cast<int>(m.joints_.size());
+      m.joint_index_[base->first] = info.joint;
+      m.joints_.push_back(base->second);
+    } else if (parent >= 0 && j.getType() != KDL::Joint::None) {
       urdf::JointConstSharedPtr uj = urdf->getJoint(j.getName());
       if (!uj || !uj->limits)
         throw std::runtime_error("robot description " + source + ": joint '" + j.getName() + "' has no <limit>");
@@ -123,7 +149,7 @@ RobotModel RobotModel::fromString(const std::string& xml, const std::string& sou
       m.visuals_.push_back(s);
     }
   }
-  if (m.links_.size() < 2 || m.joints_.empty())
+  if (m.joints_.size() <= base_limits.size())
     throw std::runtime_error("robot description " + source + ": no movable joints");
   return m;
 }

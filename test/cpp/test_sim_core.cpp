@@ -57,6 +57,24 @@ TEST(Kinematics, ZeroPoseMatchesNaoV5Numbers) {
   expectNear(linkIn(q, "CameraTop_frame", "Head"), {0.05871, 0, 0.06364});
 }
 
+TEST(Kinematics, Rep120FramesAndThePlanarBase) {
+  const RobotModel& m = model();
+  std::vector<double> q(m.joints().size(), 0.0);
+  expectNear(linkIn(q, "base_link", "base_footprint"), {0, 0, 0.333});
+  EXPECT_TRUE(m.linkPose(q, m.linkIndex("base_link")).isApprox(m.linkPose(q, m.linkIndex("torso"))));
+  // base_x, base_y, base_yaw are the simulator's, above the URDF's root, and flagged so
+  for (const char* j : {"base_x", "base_y", "base_yaw"})
+    EXPECT_TRUE(m.joints()[static_cast<std::size_t>(m.jointIndex(j))].planar_base) << j;
+  EXPECT_FALSE(m.joints()[static_cast<std::size_t>(m.jointIndex("HeadYaw"))].planar_base);
+  EXPECT_EQ(m.xml().find("base_x"), std::string::npos);
+  q[static_cast<std::size_t>(m.jointIndex("base_x"))] = 0.25;
+  q[static_cast<std::size_t>(m.jointIndex("base_yaw"))] = M_PI / 2;
+  const Eigen::Isometry3d foot = m.linkPose(q, m.footprintLink());
+  expectNear(foot.translation(), {0.25, 0, 0});
+  expectNear(foot.linear() * Eigen::Vector3d::UnitX(), {0, 1, 0});
+  expectNear(linkIn(q, "torso", "odom"), {0.25, 0, 0.333});
+}
+
 TEST(Kinematics, JointsTurnAboutTheNaoAxes) {
   const RobotModel& m = model();
   std::vector<double> q(m.joints().size(), 0.0);
@@ -249,6 +267,22 @@ TEST(BadInput, MalformedUrdfIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("broken.urdf"), std::string::npos) << e.what();
   }
   EXPECT_THROW(RobotModel::fromFile("/nonexistent/nao.urdf"), std::runtime_error);
+  // the planar base's names belong to the simulator: a description that uses them is refused, named
+  try {
+    RobotModel::fromString("<robot name='x'><link name='odom'/><link name='a'/><joint name='j' type='revolute'>"
+                           "<parent link='odom'/><child link='a'/><limit lower='-1' upper='1' velocity='1' effort='1'/>"
+                           "</joint></robot>", "odom.urdf");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'odom' belongs to the simulator's planar base"), std::string::npos) << e.what();
+  }
+  // a root that is not base_footprint hangs below it
+  const RobotModel other = RobotModel::fromString(
+      "<robot name='x'><link name='base_link'/><link name='a'/><joint name='j' type='revolute'><parent link='base_link'/>"
+      "<child link='a'/><origin xyz='0 0 0.5'/><limit lower='-1' upper='1' velocity='1' effort='1'/></joint></robot>", "x.urdf");
+  const std::vector<double> q(other.joints().size(), 0.0);
+  EXPECT_NEAR(other.linkPose(q, other.linkIndex("a")).translation().z(), 0.5, 1e-12);
+  EXPECT_EQ(other.links()[static_cast<std::size_t>(other.linkIndex("base_link"))].parent, other.footprintLink());
 }
 
 TEST(BadInput, MalformedPrimitivesAreClearErrors) {

@@ -16,8 +16,12 @@ def test_committed_urdf_is_the_generated_one():
 def test_urdf_has_the_nao_v5_joints_and_the_leds():
     text = nao_urdf()
     for joint in ['HeadYaw', 'HeadPitch', 'LShoulderPitch', 'LShoulderRoll', 'LElbowYaw', 'LElbowRoll', 'LWristYaw',
-                  'LHand', 'RShoulderPitch', 'RShoulderRoll', 'RElbowYaw', 'RElbowRoll', 'RWristYaw', 'RHand',
-                  'base_x', 'base_y', 'base_yaw']:
+                  'LHand', 'RShoulderPitch', 'RShoulderRoll', 'RElbowYaw', 'RElbowRoll', 'RWristYaw', 'RHand']:
         assert f'<joint name="{joint}"' in text, joint
+    # REP 120 frames; the simulator's planar base (base_x, base_y, base_yaw) is its own, not the robot's
+    assert '<joint name="base_link_fixedjoint" type="fixed"><parent link="base_link"/><child link="torso"/>' in text
+    assert '<parent link="base_footprint"/><child link="base_link"/>' in text
+    for name in ['odom', 'base_x', 'base_y', 'base_yaw']:
+        assert f'name="{name}"' not in text, name
     for led in ['led_eye_l', 'led_eye_r', 'led_chest']:
         assert f'name="{led}"' in text, led

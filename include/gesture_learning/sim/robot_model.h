@@ -33,6 +33,7 @@ struct JointLimits {
   double lower = 0, upper = 0;   // rad or m
   double velocity = 0;           // rad/s or m/s
   bool prismatic = false;
+  bool planar_base = false;      // base_x, base_y, base_yaw: the simulator's drive, not a joint of the robot
 };
 
 struct LinkInfo {
@@ -40,11 +41,24 @@ struct LinkInfo {
   int parent = -1;               // index of the parent link, -1 for the root
   int joint = -1;                // index into joints() of the joint from the parent, -1 if fixed
   KDL::Segment segment;          // joint + tip frame relative to the parent link
+  bool planar_base = false;      // odom, base_x_link, base_y_link, base_footprint: above the URDF's links
+};
+
+// The planar base the simulator moves a robot by (the thesis' "approach", "evade"; the feet slide instead of
+// walking): three joints above the description's root, odom -> base_x_link (base_x, along x) -> base_y_link
+// (base_y, along y) -> base_footprint (base_yaw, about z). They are not in the URDF, which describes the robot as
+// a real NAO's does (its root on the floor, base_footprint): a real robot's odometry is the tf odom ->
+// base_footprint, and so is the simulator's (the three joints composed), so no robot_description reader sees
+// joints a NAO does not have. Limits: +-3 m at 0.6 m/s, +-pi at 2 rad/s.
+struct PlanarBase {
+  static constexpr const char* kOdom = "odom";
+  static constexpr const char* kFootprint = "base_footprint";
 };
 
 class RobotModel {
  public:
-  // Throws std::runtime_error naming the file and what is wrong with it.
+  // Throws std::runtime_error naming the file and what is wrong with it. The URDF's root hangs below the planar
+  // base (PlanarBase): it is base_footprint itself when the URDF's root has that name, else a child of it.
   static RobotModel fromFile(const std::string& path);
   static RobotModel fromString(const std::string& xml, const std::string& source_name = "<string>");
 
@@ -56,6 +70,9 @@ class RobotModel {
 
   int linkIndex(const std::string& name) const;    // -1 if absent
   int jointIndex(const std::string& name) const;   // -1 if absent
+
+  // Index of the link base_footprint (the planar base's last link).
+  int footprintLink() const { return linkIndex(PlanarBase::kFootprint); }
 
   // Pose of every link in the root (odom) frame for joint positions q (size joints().size()).
   void linkPoses(const std::vector<double>& q, std::vector<Eigen::Isometry3d>& poses) const;

@@ -53,17 +53,14 @@ def nao_urdf() -> str:
     for m, rgba in MATERIALS.items():
         _out.append(f'  <material name="{m}"><color rgba="{rgba}"/></material>\n')
 
-    # Planar base: the NAO walks in the thesis' scenario ("approach", "evade"); here the feet slide, driven
-    # kinematically through three joints relative to the robot's start pose (odom).
-    link('odom')
-    link('base_x_link')
-    link('base_y_link')
+    # Root on the floor, as a real NAO's odometry has it (REP 120): base_footprint between the feet, base_link fixed
+    # to the torso as nao_description has it. The simulator slides the feet through a planar base of its own above
+    # base_footprint (sim/robot_model.h) and publishes it as the tf odom -> base_footprint, like a robot's odometry.
     link('base_footprint')
-    joint('base_x', 'prismatic', 'odom', 'base_x_link', axis='1 0 0', lim=(-3, 3, 0.6, 100))
-    joint('base_y', 'prismatic', 'base_x_link', 'base_y_link', axis='0 1 0', lim=(-3, 3, 0.6, 100))
-    joint('base_yaw', 'revolute', 'base_y_link', 'base_footprint', axis='0 0 1', lim=(-3.14159, 3.14159, 2.0, 100))
     TORSO_Z = 0.333  # hip 0.085 + thigh 0.100 + tibia 0.1029 + ankle-sole 0.04511, legs straight
-    joint('base_to_torso', 'fixed', 'base_footprint', 'torso', xyz=f'0 0 {TORSO_Z}')
+    joint('base_footprint_joint', 'fixed', 'base_footprint', 'base_link', xyz=f'0 0 {TORSO_Z}')
+    link('base_link')
+    joint('base_link_fixedjoint', 'fixed', 'base_link', 'torso')
 
     link('torso',
          vis(('box', 0.078, 0.128, 0.082), '-0.006 0 0.062') +              # chest (white shell)
