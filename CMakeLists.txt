@@ -36,7 +36,8 @@ set(GL_CATKIN_EXPORTED_COMPONENTS ${GL_CATKIN_COMPONENTS} message_runtime)
 list(SORT GL_CATKIN_EXPORTED_COMPONENTS)
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES gesture_learning_common gesture_learning_sim gesture_learning_vision gesture_learning_recognition
+  LIBRARIES gesture_learning_common gesture_learning_sim gesture_learning_robot gesture_learning_vision
+    gesture_learning_recognition
     gesture_learning_ros gesture_learning_nodelets
   CATKIN_DEPENDS ${GL_CATKIN_EXPORTED_COMPONENTS}
   DEPENDS BULLET EIGEN3 OpenCV YAML_CPP)
@@ -50,6 +51,7 @@ set(GL_NODELET_SOURCES "")
 set(GL_NODELET_LIBRARIES "")
 include(cmake/common.cmake)
 include(cmake/sim.cmake)
+include(cmake/robot.cmake)
 include(cmake/vision.cmake)
 include(cmake/recognition.cmake)
 
@@ -59,7 +61,8 @@ include(cmake/recognition.cmake)
 add_library(gesture_learning_ros src/ros/msg_conversion.cpp src/ros/settings_params.cpp src/ros/tool_perception.cpp
             src/ros/wiring_settings.cpp)
 add_dependencies(gesture_learning_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
-target_link_libraries(gesture_learning_ros gesture_learning_common gesture_learning_sim gesture_learning_vision
+target_link_libraries(gesture_learning_ros gesture_learning_common gesture_learning_sim gesture_learning_robot
+  gesture_learning_vision
   gesture_learning_recognition ${catkin_LIBRARIES})
 
 list(SORT GL_NODELET_SOURCES)
@@ -105,6 +108,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   include(cmake/common_tests.cmake)
   include(cmake/sim_tests.cmake)
+  include(cmake/robot_tests.cmake)
   include(cmake/vision_tests.cmake)
   include(cmake/recognition_tests.cmake)
   include(cmake/learning_tests.cmake)

@@ -198,6 +198,27 @@ trajectory_msgs::JointTrajectory toMsg(const sim::JointTrajectory& trajectory, c
   return m;
 }
 
+sim::JointTrajectory fromMsg(const trajectory_msgs::JointTrajectory& msg) {
+  sim::JointTrajectory t;
+  t.joint_names = msg.joint_names;
+  for (const auto& p : msg.points) {
+    sim::TrajectoryPoint q;
+    q.time = p.time_from_start.toSec();
+    q.positions = p.positions;
+    q.velocities = p.velocities;
+    t.points.push_back(std::move(q));
+  }
+  return t;
+}
+
+robot::JointSample fromMsg(const sensor_msgs::JointState& msg) {
+  robot::JointSample s;
+  s.time = msg.header.stamp.toSec();
+  s.names = msg.name;
+  s.positions = msg.position;
+  return s;
+}
+
 visualization_msgs::Marker toLedMarker(sim::LedColour colour, const std::string& head_frame, int id,
                                        const ros::Time& stamp) {
   visualization_msgs::Marker m;

@@ -200,6 +200,33 @@ TEST(MsgConversion, CameraInfoIsTheIdealPinhole) {
   EXPECT_DOUBLE_EQ(info->R[0] + info->R[4] + info->R[8], 3.0);
 }
 
+TEST(MsgConversion, JointTrajectoryRoundTrip) {
+  gesture_learning::sim::JointTrajectory t;
+  t.primitive = "hit";
+  t.joint_names = {"LShoulderPitch", "LElbowRoll"};
+  t.points = {{0.0, {1.0, -0.5}, {0.0, 0.0}}, {0.25, {1.1, -0.7}, {}}};
+  const trajectory_msgs::JointTrajectory m = gl::toMsg(t, ros::Time(5.0));
+  EXPECT_EQ(m.header.stamp, ros::Time(5.0));
+  EXPECT_EQ(m.joint_names, t.joint_names);
+  ASSERT_EQ(m.points.size(), 2u);
+  EXPECT_EQ(m.points[1].time_from_start, ros::Duration(0.25));
+  EXPECT_TRUE(m.points[1].velocities.empty());
+  const gesture_learning::sim::JointTrajectory back = gl::fromMsg(m);
+  EXPECT_EQ(back.joint_names, t.joint_names);
+  EXPECT_DOUBLE_EQ(back.points[1].time, 0.25);
+  EXPECT_EQ(back.points[1].positions, t.points[1].positions);
+  t.points[1].positions.pop_back();   // not one value per joint: refused, naming the primitive
+  EXPECT_THROW(gl::toMsg(t), std::invalid_argument);
+  sensor_msgs::JointState js;
+  js.header.stamp = ros::Time(3.5);
+  js.name = {"HeadYaw"};
+  js.position = {0.25};
+  const gesture_learning::robot::JointSample s = gl::fromMsg(js);
+  EXPECT_DOUBLE_EQ(s.time, 3.5);
+  EXPECT_EQ(s.names, js.name);
+  EXPECT_EQ(s.positions, js.position);
+}
+
 TEST(MsgConversion, JointState) {
   const sensor_msgs::JointStatePtr js = gl::toJointState({"HeadYaw", "HeadPitch"}, {0.25, -0.5}, ros::Time(2.0));
   ASSERT_EQ(js->name.size(), 2u);

@@ -14,6 +14,7 @@
 #include "gesture_learning/common/copy_auditor.h"
 #include "gesture_learning/common/feature_graph.h"
 #include "gesture_learning/recognition/model.h"
+#include "gesture_learning/robot/trajectory_tracker.h"
 #include "gesture_learning/sim/trajectory.h"
 #include "gesture_learning/sim/world.h"
 #include "gesture_learning/vision/feedback_light.h"
@@ -75,6 +76,10 @@ geometry_msgs::Transform toTransform(const Eigen::Isometry3d& pose);
 // A primitive's joint trajectory as a robot driver takes it; stamp 0 (the default) means "start when received".
 // Velocities are copied when the core computed them; accelerations and efforts stay empty.
 trajectory_msgs::JointTrajectory toMsg(const sim::JointTrajectory& trajectory, const ros::Time& start = ros::Time());
+// A trajectory as a driver receives it, unchecked: robot::checkTrajectory says whether it can be executed.
+sim::JointTrajectory fromMsg(const trajectory_msgs::JointTrajectory& msg);
+// A robot's joint state as the bridge's tracker reads it (positions only; names and positions as sent).
+robot::JointSample fromMsg(const sensor_msgs::JointState& msg);
 // The rviz sphere that shows a robot's chest LEDs, above its head frame; off is drawn grey so it stays visible.
 visualization_msgs::Marker toLedMarker(sim::LedColour colour, const std::string& head_frame, int id,
                                        const ros::Time& stamp);
