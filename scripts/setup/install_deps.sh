@@ -15,7 +15,7 @@ DEBIAN_PACKAGES=(
   librosbag-dev python3-rosbag librostest-dev python3-rostest
   libcv-bridge-dev python3-cv-bridge libimage-transport-dev libcamera-info-manager-dev
   libactionlib-dev python3-actionlib libactionlib-msgs-dev python3-actionlib-msgs
-  libtf2-ros-dev python3-tf2-ros libtf2-eigen-dev python3-tf
+  libtf2-ros-dev python3-tf2-ros libtf2-eigen-dev python3-tf tf-tools
   libtrajectory-msgs-dev python3-trajectory-msgs
   liburdf-dev liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
   libbullet-dev libbullet-extras-dev libopencv-dev opencv-data libeigen3-dev libyaml-cpp-dev
