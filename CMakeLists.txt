@@ -27,8 +27,8 @@ catkin_python_setup()
 
 add_message_files(FILES
   ConfidenceTable.msg CopyStats.msg FeatureEdge.msg FeatureGraph.msg FeatureVertex.msg FeedbackLight.msg
-  GestureClassification.msg GestureSegment.msg Interaction.msg LedState.msg PrimitiveEvent.msg)
-add_service_files(FILES SetLeds.srv)
+  GestureClassification.msg GestureSegment.msg Interaction.msg LedState.msg PendingDecisions.msg PrimitiveEvent.msg)
+add_service_files(FILES Decide.srv SetLeds.srv)
 add_action_files(FILES ExecutePrimitive.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs sensor_msgs std_msgs)
 

@@ -3,6 +3,7 @@
 # later part copies and the nodelets' ROS parameter reader of those settings.
 add_library(gesture_learning_common
   src/common/dataset.cpp
+  src/common/decision_barrier.cpp
   src/common/feature_graph.cpp
   src/common/image_provenance.cpp
   src/common/legacy_yaml.cpp

@@ -7,6 +7,7 @@ endmacro()
 
 gl_add_gtest(test_dataset_io test/cpp/test_dataset_io.cpp gesture_learning_common)
 gl_add_gtest(test_image_provenance test/cpp/test_image_provenance.cpp gesture_learning_common)
+gl_add_gtest(test_decision_barrier test/cpp/test_decision_barrier.cpp gesture_learning_common)
 
 add_rostest_gtest(test_zero_copy_wiring test/rostest/zero_copy_wiring.test test/rostest/test_copy_stats.cpp)
 add_dependencies(test_zero_copy_wiring ${${PROJECT_NAME}_EXPORTED_TARGETS} gesture_learning_nodelets)

@@ -1,5 +1,9 @@
 # The learner's state (thesis §7.1): how much it trusts each reaction for each perceived gesture.
-Header header
+uint8 STARTED=0            # the learner node came up (fresh or resumed)
+uint8 UPDATED=1            # after a feedback update
+uint8 LIGHT_OFF=2          # the other robot's light went off: the table an interaction ends with
+Header header              # stamp: simulated time of the light it follows (STARTED: the clock)
+uint8 event                # why it was published: STARTED, UPDATED or LIGHT_OFF
 string learner             # learner kind, e.g. "confidence_table", "thompson"
 string[] gestures          # row names
 string[] reactions         # column names

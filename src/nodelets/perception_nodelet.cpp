@@ -9,6 +9,7 @@
 #include "gesture_learning/CopyStats.h"
 #include "gesture_learning/PrimitiveEvent.h"
 #include "gesture_learning/common/copy_auditor.h"
+#include "gesture_learning/common/decision_barrier.h"
 #include "gesture_learning/ros/msg_conversion.h"
 #include "gesture_learning/ros/settings_params.h"
 #include "gesture_learning/vision/perception.h"
@@ -125,7 +126,14 @@ class PerceptionNodelet : public nodelet::Nodelet {
       return;
     }
     features_pub_.publish(toMsg(r.graph, image->header));
-    for (const auto& e : r.segments) segment_pub_.publish(toMsg(e, image->header));
+    for (const auto& e : r.segments) {
+      // A finished segment will be classified, and its viewer owes a decision on it: opened here, inside the
+      // lockstep (before this frame is marked done), so the simulator cannot step past it before the answer comes.
+      if (e.phase == vision::SegmentEvent::Phase::Ended)
+        common::DecisionBarrier::instance().observe(common::DecisionBarrier::segmentKey(image->header.frame_id, e.id),
+                                                    e.stamp);
+      segment_pub_.publish(toMsg(e, image->header));
+    }
     light_pub_.publish(toMsg(r.light, image->header));
     if (debug_pub_.getNumSubscribers() > 0) {  // drawing costs time: only for someone who looks
       auto debug = cv_bridge::CvImage(image->header, enc::BGR8, vision::drawDebug(r)).toImageMsg();

@@ -7,10 +7,15 @@
 //   <r>/base_footprint on /tf, fixed joints and world -> <r>/odom once on /tf_static), /<r>/robot_description;
 // and /clock, /primitive_events (ground truth), /led_markers (rviz). Serves /<r>/execute_primitive
 // (ExecutePrimitive action: a goal that arrives while one runs is rejected, never queued or preempting) and
-// /<r>/set_leds (SetLeds). Bad requests get a clear result; the simulation keeps running. The primitives file is
-// re-read at each goal when it changed on disk.
+// /<r>/set_leds (SetLeds); both take a start_at in simulated time. Bad requests get a clear result; the simulation
+// keeps running. The primitives file is re-read at each goal when it changed on disk. With ~hold_for_decisions, the
+// decision barrier (common/decision_barrier.h): the clock stops before a step while a decision due by then is
+// pending; ~decide (Decide) answers and opens decisions, ~pending_decisions (latched) says which it waits for.
+#include "gesture_learning/Decide.h"
 #include "gesture_learning/ExecutePrimitiveAction.h"
+#include "gesture_learning/PendingDecisions.h"
 #include "gesture_learning/SetLeds.h"
+#include "gesture_learning/common/decision_barrier.h"
 #include "gesture_learning/common/image_provenance.h"
 #include "gesture_learning/ros/msg_conversion.h"
 #include "gesture_learning/ros/settings_params.h"
@@ -74,6 +79,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
     // lives here, not in sim::World: the world starts primitives when told; *when* a goal arrives is an artefact of
     // ROS and wall-clock delays, which this adapter absorbs so that the simulated timeline does not depend on them.
     std::optional<GoalHandle> scheduled;
+    struct LedChange {
+      sim::LedColour colour;
+      double duration, start_at;
+    };
+    std::optional<LedChange> scheduled_leds;   // the same for a SetLeds with a start_at still ahead
     int last_led = -1;
   };
 
@@ -146,6 +156,14 @@ class SimulatorNodelet : public nodelet::Nodelet {
       }
     }
     static_tf_.sendTransform(statics);
+    pending_pub_ = pnh.advertise<PendingDecisions>("pending_decisions", 1, true);
+    decide_srv_ = pnh.advertiseService("decide", &SimulatorNodelet::onDecide, this);
+    auto& barrier = common::DecisionBarrier::instance();
+    // An observation (a perception's frame) is stamped with a frame the world may already be one frame past
+    // (pipelined lockstep); its decision is due two frames after it, before the world can get there.
+    barrier.configure(options_.hold_for_decisions ? 2.0 / c.camera_rate : 0.0);
+    barrier.open("start", world_->time());   // the closed loop starts when its first node says so
+    publishPending(barrier.pending());
     NODELET_INFO("Simulator: %s and %s %.2f m apart, physics %.0f Hz, cameras %dx%d at %.0f Hz, real-time factor %.2f%s",
                  robots_[0].name.c_str(), robots_[1].name.c_str(), c.distance, c.physics_rate, c.image_width,
                  c.image_height, c.camera_rate, options_.real_time_factor, options_.real_time_factor <= 0 ? " (as fast as possible)" : "");
@@ -159,6 +177,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     std::string error;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      warnIfLate("goal '" + goal->name + "' for " + io.name, goal->start_at.toSec());
       // The primitives file is re-read when it changed, so edits apply without a restart; a malformed edit
       // refuses the goal with the parse error and the simulator carries on.
       const std::string file_error = primitives_->refresh();
@@ -245,9 +264,107 @@ class SimulatorNodelet : public nodelet::Nodelet {
       return true;
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    world_->setLeds(r, colour, req.duration.toSec());
+    RobotIo& io = robots_[static_cast<std::size_t>(r)];
+    warnIfLate("set_leds for " + io.name, req.start_at.toSec());
+    const RobotIo::LedChange change{colour, req.duration.toSec(), req.start_at.toSec()};
+    if (change.start_at <= world_->time() + 0.5 * world_->dt()) {
+      world_->setLeds(r, colour, change.duration);
+      io.scheduled_leds.reset();
+    } else {
+      io.scheduled_leds = change;   // a later request replaces it: the LEDs show one colour at a time
+    }
     res.success = true;
     return true;
+  }
+
+  // A command for a time already past, with the barrier on: its sender did not hold a decision open until it was
+  // sent (or answered it too early), so it takes effect late, at a time that depends on the machine's load.
+  void warnIfLate(const std::string& what, double start_at) const {
+    if (start_at <= 0 || !common::DecisionBarrier::instance().enabled()) return;
+    if (start_at < world_->time() - 0.5 * world_->dt())
+      NODELET_WARN("Simulator: %s at t=%.4f s arrived at t=%.4f s, late: this run is not repeatable (a decision was "
+                   "answered before its command was sent, or none was pending)", what.c_str(), start_at,
+                   world_->time());
+  }
+
+  bool onDecide(Decide::Request& req, Decide::Response& res) {
+    auto& barrier = common::DecisionBarrier::instance();
+    std::string problems;
+    for (const auto& key : req.answered)
+      if (!barrier.answer(key) && barrier.enabled()) problems += "'" + key + "' was not pending; ";
+    if (req.due.size() != req.opened.size()) {
+      res.success = false;
+      res.message = problems + "opened and due differ in length (" + std::to_string(req.opened.size()) + " vs " +
+                    std::to_string(req.due.size()) + "); nothing opened";
+      return true;
+    }
+    double now = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      now = world_->time();
+    }
+    for (std::size_t i = 0; i < req.opened.size(); ++i) {
+      if (req.due[i].toSec() < now)
+        problems += "'" + req.opened[i] + "' is due at t=" + std::to_string(req.due[i].toSec()) +
+                    " s, already past (t=" + std::to_string(now) + " s); ";
+      barrier.open(req.opened[i], req.due[i].toSec());
+    }
+    if (problems.find("already past") != std::string::npos)
+      NODELET_WARN("Simulator: decide: %s: this run is not repeatable", problems.c_str());
+    res.success = problems.empty();
+    res.message = problems;
+    return true;
+  }
+
+  static bool onlyStart(const std::vector<common::PendingDecision>& due) {
+    return due.size() == 1 && due.front().key == "start";
+  }
+
+  void publishPending(const std::vector<common::PendingDecision>& due) {
+    PendingDecisions msg;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      msg.header.stamp = ros::Time(world_->time());
+    }
+    for (const auto& d : due) {
+      msg.keys.push_back(d.key);
+      msg.due.push_back(ros::Time(d.due));
+    }
+    pending_pub_.publish(msg);
+  }
+
+  // Before a step: waits while a decision due at or before that step is pending (the step nearest its due time
+  // may be taken only once it is answered, so commands for that time are in). A decision still pending after
+  // decision_timeout_s is dropped: its node died or hangs, and the run goes on, no longer repeatable.
+  void holdForDecisions() {
+    auto& barrier = common::DecisionBarrier::instance();
+    if (!barrier.enabled()) return;
+    double before = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      before = world_->time() + 1.5 * world_->dt();
+    }
+    bool waited = false;
+    bool clear = barrier.wait(before, options_.decision_timeout_s, [this] { return !running_ || !ros::ok(); },
+                                    [&](const std::vector<common::PendingDecision>& due) {
+                                      waited = true;
+                                      publishPending(due);
+                                      rosgraph_msgs::Clock clock;   // the clock stands, and says where
+                                      clock.clock = ros::Time(before - 1.5 * world_->dt());
+                                      clock_pub_.publish(clock);
+                                    });
+    // The start waits for as long as the first node takes to come up (as start_when_watched does); any other
+    // decision for decision_timeout_s.
+    while (!clear && running_ && ros::ok() && onlyStart(barrier.dueBefore(before)))
+      clear = barrier.wait(before, options_.decision_timeout_s, [this] { return !running_ || !ros::ok(); },
+                           [&](const std::vector<common::PendingDecision>& due) { publishPending(due); });
+    if (!clear && running_ && ros::ok()) {
+      std::string keys;
+      for (const auto& d : barrier.drop(before)) keys += " " + d.key;
+      NODELET_WARN("Simulator: no answer to the pending decision(s)%s after %.0f s (wall, decision_timeout_s): "
+                   "dropped; this run is no longer repeatable", keys.c_str(), options_.decision_timeout_s);
+    }
+    if (waited) publishPending({});
   }
 
   void loop() {
@@ -270,6 +387,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
       std::vector<sim::PrimitiveEventData> events;
       bool frame = false;
       double now = 0;
+      holdForDecisions();
+      if (!running_ || !ros::ok()) break;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         world_->step();
@@ -287,6 +406,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
           result.start = ros::Time(st.start);
           result.end = ros::Time(st.end);
           result.duration = result.end - result.start;
+          // Opened before the step ends, so the world does not step on before the client has the result.
+          const std::string& key = io.goal->getGoal()->result_decision;
+          if (!key.empty()) common::DecisionBarrier::instance().open(key, now);
           finished.emplace_back(*io.goal, result);
           io.goal.reset();
         }
@@ -322,6 +444,10 @@ class SimulatorNodelet : public nodelet::Nodelet {
   void startScheduled(std::vector<std::pair<GoalHandle, ExecutePrimitiveResult>>& finished) {
     for (int r = 0; r < 2; ++r) {
       RobotIo& io = robots_[static_cast<std::size_t>(r)];
+      if (io.scheduled_leds && io.scheduled_leds->start_at <= world_->time() + 0.5 * world_->dt()) {
+        world_->setLeds(r, io.scheduled_leds->colour, io.scheduled_leds->duration);
+        io.scheduled_leds.reset();
+      }
       if (!io.scheduled || !isDue(*io.scheduled->getGoal())) continue;
       const GoalHandle gh = *io.scheduled;
       io.scheduled.reset();
@@ -432,7 +558,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::atomic<bool> running_{false};
   sim::SimNodeletOptions options_;  // pacing and lockstep (sim/config.h, declared in simSettings())
   std::uint64_t frames_ = 0;
-  ros::Publisher clock_pub_, events_pub_, markers_pub_;
+  ros::Publisher clock_pub_, events_pub_, markers_pub_, pending_pub_;
+  ros::ServiceServer decide_srv_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
 };

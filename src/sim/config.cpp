@@ -61,6 +61,15 @@ common::SettingGroup simSettings(SimSettings& s) {
                       "(one frame of latency, as a real camera has)"});
   g.add(n.consumer_timeout, {"consumer_timeout", "s wall", Range::openClosed(0, 3600),
                              "nodelet only: longest wait for one consumer and frame before the simulator moves on"});
+  g.add(n.hold_for_decisions, {"hold_for_decisions", "", Range::any(),
+                               "nodelet only: the decision barrier (docs/SIMULATOR.md, Decisions): the clock stops "
+                               "before a step while a decision due by then is pending, and stays at start_time until "
+                               "the decision 'start' is answered, so the closed loop's nodes act at simulated times "
+                               "that do not depend on the machine's load"});
+  g.add(n.decision_timeout_s, {"decision_timeout_s", "s wall", Range::openClosed(0, 86400),
+                               "nodelet only, with hold_for_decisions: longest wait for one pending decision; then "
+                               "it is dropped with a warning (its node died or hangs; the run is no longer "
+                               "repeatable)"});
   g.add(n.urdf_file, {"urdf_file", "", Range::any(),
                       "nodelet only: the robot model; \"\" = the package's urdf/nao.urdf"});
   g.add(n.primitives_file, {"primitives_file", "", Range::any(),

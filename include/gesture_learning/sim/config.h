@@ -18,6 +18,8 @@ struct SimNodeletOptions {
   bool wait_for_consumers = true;
   bool pipelined = true;
   double consumer_timeout = 1.0;
+  bool hold_for_decisions = false;
+  double decision_timeout_s = 20.0;
   std::string urdf_file;        // "" = the package's urdf/nao.urdf (the nodelet finds it)
   std::string primitives_file;  // "" = the package's config/primitives.yaml
 };
