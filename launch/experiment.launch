@@ -43,6 +43,8 @@
   </include>
   <!-- the run's simulated timeline starts when both perceptions watch, not when start-up happens to end -->
   <param name="/simulator/start_when_watched" value="true"/>
+  <!-- and every node acts at simulated times the simulator has not passed: same seed, same run, however loaded -->
+  <param name="/simulator/hold_for_decisions" value="true"/>
   <node if="$(eval demonstrator_manager != manager)" machine="demonstrator_host" pkg="nodelet" type="nodelet"
         name="$(arg demonstrator_manager)" args="manager" output="screen">
     <param name="num_worker_threads" value="2"/>

@@ -23,8 +23,9 @@ class Interaction:
     table_best: Dict[str, Optional[str]]  # learner's best reaction per gesture after its update
     gesture_end: float = float('nan')      # simulated s: end of the demonstrator's gesture
     reaction_start: float = float('nan')   # simulated s: start of the learner's reaction
-    wall_time: float = float('nan')        # wall s since the run started, at the end of the interaction
-    sim_time: float = float('nan')         # simulated s since the run started, at the end of the interaction
+    wall_time: float = float('nan')        # wall s since the run started, at the end of the interaction (not in
+                                           # interactions.jsonl: it depends on the machine)
+    sim_time: float = float('nan')         # simulated s from the first gesture's start to this interaction's light
     reaction_confidence: float = float('nan')  # the demonstrator's recogniser's probability for reaction_perceived
 
     @property
@@ -94,9 +95,13 @@ def write_report(folder: str, interactions: List[Interaction], expected: Dict[st
     problems = health.get('problems', [])
     summary = summarise(interactions, expected)
     gestures = list(expected)
+    # Simulated quantities only: the same seed gives the same bytes on any machine, however loaded (the wall
+    # time of each interaction goes into summary.json's real-time factor instead).
     with open(os.path.join(folder, 'interactions.jsonl'), 'w') as f:
         for it in interactions:
-            f.write(json.dumps(dataclasses.asdict(it)) + '\n')
+            record = dataclasses.asdict(it)
+            del record['wall_time']
+            f.write(json.dumps(record) + '\n')
     with open(os.path.join(folder, 'summary.json'), 'w') as f:
         json.dump({'summary': summary, 'parameters': parameters, 'health': health}, f, indent=2)
 

@@ -28,9 +28,19 @@ EXPERIMENT = Group('experiment', [
             'the reaction is seen right)'),
     Setting('experiment.pause_between', 'float', 1.0, 's (simulated)', closed(0, DAY), 'idle time between '
             'interactions (lets segmentation close)'),
-    Setting('experiment.start_settle', 'float', 2.0, 's (simulated)', closed(0, DAY), "from both perceptions' "
-            "first feature graph to the first gesture: longer than perception's background warm-up "
-            '(motion/warmup_s)'),
+    Setting('experiment.feedback_latency', 'float', 0.2, 's (simulated)', closed(0, 60), 'from the decision stamp '
+            "of the segment in which the demonstrator saw the reaction to its light: a declared latency, so the "
+            "light comes at the same simulated time however fast its node ran (at least two camera frames: the "
+            "simulator's decision margin, docs/SIMULATOR.md)"),
+    Setting('experiment.decide_service', 'text', '/simulator/decide', doc="the simulator's Decide service: the "
+            'demonstrator answers the decision each of its gestures, its reaction timeouts and the learner\'s '
+            'segments it sees open (docs/SIMULATOR.md, Decisions)'),
+    Setting('experiment.pending_decisions_topic', 'text', '/simulator/pending_decisions', doc='PendingDecisions in: '
+            'what the simulator waits for (the demonstrator decides "no reaction" only when it waits for its '
+            'timeout)'),
+    Setting('experiment.start_settle', 'float', 2.0, 's (simulated)', closed(0, DAY), "from the simulated start "
+            "(the simulator's start_time; without its decision barrier: both perceptions' first feature graph) to "
+            "the first gesture: longer than perception's background warm-up (motion/warmup_s)"),
     Setting('experiment.startup_retry_s', 'float', 5.0, 's (wall)', open_closed(0, DAY), 'at start-up, subscribe again '
             'to a topic that sent nothing for this long (a connection can close as it opens; rospy does not '
             'reopen it)'),

@@ -36,14 +36,19 @@ class SegmentGate:
             self._lights[-1][1] = stamp
         self._lit = lit
 
-    def admits(self, segment_start: Optional[float]) -> Tuple[bool, str]:
+    def admits(self, segment_start: Optional[float], at: Optional[float] = None) -> Tuple[bool, str]:
         """(True, '') for a segment that may be a gesture; (False, why) otherwise. A classification without
-        segment times (None) is not gated."""
+        segment times (None) is not gated. `at`: judge as of that time (lights that came on later do not count,
+        even when they were seen already), so the answer does not depend on how far the lights were read."""
         if segment_start is None:
             return True, ''
         if self.moving_until is not None and segment_start < self.moving_until:
             return False, 'its segment began while this robot was moving'
         for onset, off in self._lights:
+            if at is not None and onset > at:
+                continue
+            if at is not None and off is not None and off > at:
+                off = None
             if segment_start >= onset - self.light_settle and (off is None or segment_start < off + self.light_settle):
                 return False, "its segment began while the other robot's light changed"
         return True, ''

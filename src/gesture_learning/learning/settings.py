@@ -58,6 +58,14 @@ LEARNING = Group('learning', [
     Setting('node.feedback_timeout', 'float', 20.0, 's', open_closed(0, DAY), 'after the reaction ends; no light by '
             'then: the interaction is dropped'),
     Setting('node.action_timeout', 'float', 60.0, 's', open_closed(0, DAY), 'for the reaction primitive to finish'),
+    Setting('node.reaction_latency', 'float', 0.2, 's (simulated)', closed(0, 60), "from a gesture segment's "
+            'decision stamp to the start of the reaction to it: a declared latency, so the reaction starts at the '
+            "same simulated time however fast this node ran (at least two camera frames: the simulator's decision "
+            'margin, docs/SIMULATOR.md)'),
+    Setting('node.decide_service', 'text', '/simulator/decide', doc="the simulator's Decide service: this node "
+            'answers the decision each gesture segment and each of its reactions opens'),
+    Setting('node.decision_wait_s', 'float', 10.0, 's (wall)', open_closed(0, DAY), 'longest wait for the lights up '
+            "to a gesture's stamp, or for the simulator to take a goal, before judging or answering without them"),
     Setting('node.ego_motion_settle', 'float', 0.5, 's', closed(0, 3600), 'after its own reaction, during which new '
             'segments are its own motion'),
     Setting('node.light_settle', 'float', 0.5, 's', closed(0, 3600), "after the other robot's light went off (and "

@@ -90,6 +90,9 @@ class ExperimentMonitor:
         self.lock = threading.Lock()
         self.records = []
         self.pending = None             # Interaction msg waiting for the learner's table update
+        self.feedback_duration = exp['feedback_duration']
+        self.pending_grace_s = exp['gesture_timeout']
+        self.first_start = None         # simulated start of the first gesture: the run's simulated origin
         self.recognitions = []          # learner's GestureClassifications
         self.reactions = []             # learner's PrimitiveEvent STARTED (ground truth)
         self.table = None
@@ -206,7 +209,12 @@ class ExperimentMonitor:
     def on_table(self, msg):
         with self.lock:
             self.table = msg
-            self.problem(self.health.learner_table(rospy.Time.now().to_sec(), msg.updates))
+            if msg.event != ConfidenceTable.LIGHT_OFF:   # a start, or an update: counted by RunHealth
+                self.problem(self.health.learner_table(rospy.Time.now().to_sec(), msg.updates))
+            # the learner publishes its table again when it sees the light go off: that one is the interaction's
+            elif self.pending and msg.header.stamp >= self.pending[0].header.stamp + \
+                    rospy.Duration(self.feedback_duration):
+                self.finalise()
 
     def on_event(self, msg):
         with self.lock:
@@ -219,8 +227,8 @@ class ExperimentMonitor:
                 self.stopped_late(self.running.pop(key, None), msg)
             if msg.robot == self.learner_robot and msg.phase == PrimitiveEvent.STARTED:
                 self.reactions.append(msg)
-            if msg.robot == self.demonstrator_robot and msg.phase == PrimitiveEvent.STARTED and self.pending:
-                self.finalise()  # the next gesture starts: the learner's update of the last one is in
+            if msg.robot == self.demonstrator_robot and msg.phase == PrimitiveEvent.STARTED and self.first_start is None:
+                self.first_start = msg.header.stamp.to_sec()
 
     def on_interaction(self, msg):
         with self.lock:
@@ -234,8 +242,10 @@ class ExperimentMonitor:
             for p in self.health.tick(rospy.Time.now().to_sec()):
                 self.problem(p)
             self.check_overruns(rospy.Time.now().to_sec())
-            # the last interaction: give the learner a moment (simulated) to publish its updated table
-            if self.pending and rospy.Time.now() - self.pending[1] > rospy.Duration(1.5):
+            # The interaction is recorded with the learner's table as it stands when the light goes off (it
+            # publishes it then, see on_table); a learner that never saw the light: a while after the light ended.
+            if self.pending and rospy.Time.now() - self.pending[0].header.stamp > \
+                    rospy.Duration(self.feedback_duration + self.pending_grace_s):
                 self.finalise()
             if len(self.records) >= self.interactions and not self.done.is_set():
                 self.done.set()
@@ -293,7 +303,9 @@ class ExperimentMonitor:
         # rest pose (its segmenter ends a gesture when the motion has all but stopped), so before `end`: the
         # latency is then negative. It never reacts during the gesture's main part (it is idle, waiting).
         reaction = next((e for e in self.reactions if e.header.stamp >= start), None)
-        now = rospy.Time.now().to_sec()
+        # the run's times are simulated and taken from stamps, so that the record is the same however loaded the
+        # machine was (wall_time is kept for the real-time factor in summary.json, not in interactions.jsonl)
+        origin = self.first_start if self.first_start is not None else start.to_sec()
         record = Record(
             index=msg.index, state=msg.state, gesture_shown=msg.gesture,
             gesture_recognised=(rec.label if rec and rec.valid else None),
@@ -301,7 +313,7 @@ class ExperimentMonitor:
             reaction=reaction.primitive if reaction else None, reaction_perceived=msg.reaction_seen or None,
             light='green' if msg.right else 'red', table_best=best_per_gesture(self.table),
             gesture_end=end.to_sec(), reaction_start=reaction.header.stamp.to_sec() if reaction else float('nan'),
-            wall_time=time.time() - self.wall0, sim_time=now - (self.sim0 if self.sim0 is not None else now),
+            wall_time=time.time() - self.wall0, sim_time=msg.header.stamp.to_sec() - origin,
             reaction_confidence=msg.reaction_confidence)
         self.records.append(record)
         self.recognitions = [r for r in self.recognitions if r.segment.end > end]

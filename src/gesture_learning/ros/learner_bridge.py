@@ -1,13 +1,15 @@
 """The learner node's ROS side: messages in, LearnerSession calls, reactions out through actionlib.
 
 One interaction: a GestureClassification arrives -> the session chooses a reaction -> it is executed through
-the ExecutePrimitive action -> the first red or green light that comes on after the reaction started (and is
-seen once the reaction has ended) is the feedback -> the session updates and saves its state -> the
-ConfidenceTable and the rviz markers are published. Classifications that arrive while an interaction is open
-are ignored (the demonstrator waits for the learner too). An interaction without light within
-feedback_timeout is dropped, not guessed.
+the ExecutePrimitive action, node/reaction_latency after the segment's decision stamp -> the first red or green
+light that comes on after the reaction started (and is seen after the reaction has ended) is the feedback -> the
+session updates and saves its state -> the ConfidenceTable and the rviz markers are published (again when the
+light goes off). Classifications of segments decided while an interaction is open are ignored (the demonstrator
+waits for the learner too). An interaction without light within feedback_timeout is dropped, not guessed. Every
+time is simulated and every judgement follows the stamps' order (see "interaction" below).
 """
 import threading
+import time
 
 import actionlib
 import rospy
@@ -20,6 +22,7 @@ from gesture_learning.learning.segment_gate import SegmentGate
 from gesture_learning.learning.session import ConfigError, LearnerSession
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight,
                                   GestureClassification)
+from gesture_learning.ros.decisions import Decisions, segment_key, send_accepted
 
 IDLE, EXECUTING, AWAITING_LIGHT = 'idle', 'executing', 'awaiting_light'
 
@@ -46,7 +49,12 @@ class LearnerBridge:
             rospy.logfatal(str(e))
             raise SystemExit(2)
         self.lock = threading.Lock()
+        self.cv = threading.Condition(self.lock)
         self.state = IDLE
+        self.busy_until = None       # simulated end of the last interaction: gestures before it were seen busy
+        self.light_until = None      # stamp of the last light handled
+        self.executions = 0
+        self.result_key = None
         self.goal_start = None
         self.reaction_end = None
         # segments that began during its own motion or the other robot's light show no gesture
@@ -59,30 +67,54 @@ class LearnerBridge:
         self.table_pub = rospy.Publisher(self.opt['table_topic'], ConfidenceTable, queue_size=1, latch=True)
         self.marker_pub = rospy.Publisher(self.opt['marker_topic'], MarkerArray, queue_size=1, latch=True)
         self.client = actionlib.SimpleActionClient(self.opt['action'], ExecutePrimitiveAction)
-        self.publish()
+        self.decisions = Decisions('learner', self.opt['decide_service'])
         self.gesture_topic = rospy.resolve_name(self.opt['gesture_topic'])
-        rospy.Subscriber(self.gesture_topic, GestureClassification, self.on_gesture, queue_size=5)
-        rospy.Subscriber(self.opt['light_topic'], FeedbackLight, self.on_light, queue_size=30)
-        self.timer = rospy.Timer(rospy.Duration(0.25), self.on_timer)
+        # unbounded queues: every gesture owes an answer, and every light counts (its stamps drive the timeouts)
+        rospy.Subscriber(self.gesture_topic, GestureClassification, self.on_gesture, queue_size=None)
+        rospy.Subscriber(self.opt['light_topic'], FeedbackLight, self.on_light, queue_size=None)
+        self.publish()   # latched: the demonstrator starts once it has it (and this node listens)
         rospy.loginfo(f'learner: {self.session.kind} over {len(self.session.gestures)} gestures x '
                       f'{len(self.session.reactions)} reactions, state {self.session.store.path} '
                       f'({"resumed" if resumed else "fresh"})')
 
     # -- interaction -------------------------------------------------------------------------------------
+    # Everything below acts on simulated stamps in their order, never on when a message happens to arrive: a
+    # classification is judged at its segment's decision stamp, once the lights up to that stamp are in; the
+    # reaction starts node/reaction_latency after that stamp; the segment's decision is answered only when the
+    # simulator has the goal, and the reaction's end is a decision too (answered once this node knows it), so the
+    # simulator never runs past a time this node still had to act at (docs/SIMULATOR.md, "Decisions").
     def on_gesture(self, msg):
-        if not msg.valid:
-            rospy.logwarn_throttle(10, f'learner: ignoring an invalid classification ({msg.error})')
-            return
-        if msg.confidence < self.opt['min_classification_confidence']:
-            rospy.loginfo_throttle(10, f'learner: ignoring {msg.label!r} at confidence {msg.confidence:.2f}')
-            return
-        with self.lock:
-            if self.state != IDLE:
+        key = segment_key(msg.segment)
+        try:
+            self.judge(msg)
+        finally:
+            self.decisions.decide(answered=[key])
+
+    def judge(self, msg):
+        stamp = msg.segment.header.stamp
+        with self.cv:
+            # the other robot's light up to this stamp decides whether an interaction is still open and what the
+            # gate says; lights come every frame, so the wait is short (bounded: a light topic that never came)
+            deadline = time.monotonic() + self.opt['decision_wait_s']
+            while (self.light_until is None or self.light_until < stamp) and not rospy.is_shutdown():
+                if time.monotonic() > deadline:
+                    rospy.logwarn(f'learner: no light up to t={stamp.to_sec():.3f} s after '
+                                  f'{self.opt["decision_wait_s"]:.0f} s (wall); judging the gesture without it')
+                    break
+                self.cv.wait(0.05)
+            if not msg.valid:
+                rospy.logwarn_throttle(10, f'learner: ignoring an invalid classification ({msg.error})')
+                return
+            if msg.confidence < self.opt['min_classification_confidence']:
+                rospy.loginfo_throttle(10, f'learner: ignoring {msg.label!r} at confidence {msg.confidence:.2f}')
+                return
+            if self.state != IDLE or (self.busy_until is not None and stamp < self.busy_until):
                 rospy.loginfo_throttle(5, f'learner: busy ({self.state}); ignoring gesture {msg.label!r}')
                 return
             # Ego-motion (its reaction moves its camera, arms may enter the view) and the other robot's LEDs
             # switching (background subtraction reads that as motion) make segments that show no gesture.
-            admitted, why = self.gate.admits(None if msg.segment.start.is_zero() else msg.segment.start.to_sec())
+            admitted, why = self.gate.admits(None if msg.segment.start.is_zero() else msg.segment.start.to_sec(),
+                                             stamp.to_sec())
             if not admitted:
                 rospy.loginfo(f'learner: ignoring {msg.label!r}: {why}')
                 return
@@ -96,69 +128,93 @@ class LearnerBridge:
                 self.session.cancel()
                 return
             self.state = EXECUTING
-            self.goal_start = rospy.Time.now()
-            rospy.loginfo(f'learner: saw {msg.label!r} -> reacting with {reaction!r}')
+            self.goal_start = stamp + rospy.Duration(self.opt['reaction_latency'])
+            self.reaction_end = None
+            self.executions += 1
+            self.result_key = f'{rospy.get_name()}/reaction/{self.executions}/end'
+            rospy.loginfo(f'learner: saw {msg.label!r} -> reacting with {reaction!r} at t={self.goal_start.to_sec():.3f} s')
             # the perturbation seed follows the update count, so it keeps counting after a restart
             seed = (self.session.seed * 100003 + self.session.learner.updates + 1) % 2 ** 32   # the goal's uint32
-            goal = ExecutePrimitiveGoal(name=reaction, seed=seed, perturb=self.opt['perturb'])
-            self.client.send_goal(goal, done_cb=self.on_done)
+            goal = ExecutePrimitiveGoal(name=reaction, seed=seed, perturb=self.opt['perturb'],
+                                        start_at=self.goal_start, result_decision=self.result_key)
+        # outside the lock: on_done may run (and take it) before the goal is known to be accepted
+        if not send_accepted(self.client, goal, self.opt['decision_wait_s'], done_cb=self.on_done):
+            rospy.logwarn(f'learner: the simulator did not take the goal within {self.opt["decision_wait_s"]:.0f} s '
+                          f'(wall)')
+
+    def close(self, stamp):
+        """The open interaction ends at `stamp` (simulated): gestures from then on are judged again. Lock held."""
+        self.state = IDLE
+        self.busy_until = stamp
 
     def on_done(self, status, result):
         with self.lock:
-            if self.state != EXECUTING:
-                return
-            self.gate.own_motion_ended(rospy.Time.now().to_sec())
-            if status == GoalStatus.SUCCEEDED and result is not None and result.success:
-                self.state = AWAITING_LIGHT
-                self.reaction_end = rospy.Time.now()
-            else:
-                why = result.message if result is not None else f'goal status {status}'
-                rospy.logwarn(f'learner: reaction failed ({why}); interaction dropped')
-                self.session.cancel()
-                self.state = IDLE
+            key = self.result_key
+            if self.state == EXECUTING:
+                if status == GoalStatus.SUCCEEDED and result is not None and result.success:
+                    self.gate.own_motion_ended(result.end.to_sec())
+                    self.state = AWAITING_LIGHT
+                    self.reaction_end = result.end
+                else:
+                    why = result.message if result is not None else f'goal status {status}'
+                    rospy.logwarn(f'learner: reaction failed ({why}); interaction dropped')
+                    self.session.cancel()
+                    self.close(result.end if result is not None and not result.end.is_zero() else rospy.Time.now())
+        # the end of the reaction is known here: the simulator may step on
+        self.decisions.decide(answered=[key])
 
     def on_light(self, msg):
         stamp = msg.header.stamp if not msg.header.stamp.is_zero() else rospy.Time.now()
         lit = msg.colour in (FeedbackLight.RED, FeedbackLight.GREEN) and \
             msg.confidence >= self.opt['min_light_confidence']
         colour = msg.colour if lit else FeedbackLight.OFF
-        with self.lock:
+        with self.cv:
             self.gate.light(lit, stamp.to_sec())
+            went_off = False
             if colour != self.light_colour:
+                went_off = colour == FeedbackLight.OFF
                 self.light_colour = colour
                 self.light_onset = stamp if lit else None
-            if not lit or self.state != AWAITING_LIGHT:
-                return
-            # a light that was already on before the reaction started belongs to an earlier interaction
-            if self.light_onset is None or self.light_onset < self.goal_start:
-                return
-            green = colour == FeedbackLight.GREEN
-            try:
-                self.session.feedback(green)
-            except OSError as e:   # StateSaveError names the path and says the state is kept in memory
-                rospy.logerr(f'learner: {e}')
-            self.state = IDLE
-            rospy.loginfo(f'learner: {"green" if green else "red"} light -> update {self.session.learner.updates}')
-            self.publish()
+            self.light_until = stamp
+            self.cv.notify_all()
+            self.advance(stamp, lit, colour)
+            # the table as it stands when the light goes off: what the monitor records for the interaction
+            if went_off:
+                self.publish(stamp, ConfidenceTable.LIGHT_OFF)
 
-    def on_timer(self, _event):
-        now = rospy.Time.now()
-        with self.lock:
-            if self.state == EXECUTING and (now - self.goal_start).to_sec() > self.opt['action_timeout']:
-                rospy.logwarn('learner: reaction timed out; cancelling it, interaction dropped')
-                self.client.cancel_goal()
-                self.session.cancel()
-                self.state = IDLE
-            elif self.state == AWAITING_LIGHT and (now - self.reaction_end).to_sec() > self.opt['feedback_timeout']:
-                rospy.logwarn('learner: no feedback light in time; interaction dropped')
-                self.session.cancel()
-                self.state = IDLE
+    def advance(self, stamp, lit, colour):
+        """The open interaction at the light seen at `stamp`: feedback, or a timeout. Lock held."""
+        if self.state == EXECUTING and (stamp - self.goal_start).to_sec() > self.opt['action_timeout']:
+            rospy.logwarn('learner: reaction timed out; cancelling it, interaction dropped')
+            self.client.cancel_goal()
+            self.session.cancel()
+            self.close(stamp)
+            return
+        if self.state != AWAITING_LIGHT or stamp <= self.reaction_end:
+            return
+        if (stamp - self.reaction_end).to_sec() > self.opt['feedback_timeout']:
+            rospy.logwarn('learner: no feedback light in time; interaction dropped')
+            self.session.cancel()
+            self.close(self.reaction_end + rospy.Duration(self.opt['feedback_timeout']))
+            return
+        # a light that was already on before the reaction started belongs to an earlier interaction
+        if not lit or self.light_onset is None or self.light_onset < self.goal_start:
+            return
+        green = colour == FeedbackLight.GREEN
+        try:
+            self.session.feedback(green)
+        except OSError as e:   # StateSaveError names the path and says the state is kept in memory
+            rospy.logerr(f'learner: {e}')
+        self.close(stamp)
+        rospy.loginfo(f'learner: {"green" if green else "red"} light -> update {self.session.learner.updates}')
+        self.publish(stamp, ConfidenceTable.UPDATED)
 
     # -- output ------------------------------------------------------------------------------------------
-    def publish(self):
+    def publish(self, stamp=None, event=ConfidenceTable.STARTED):
+        """The table, stamped with the simulated time of the light it follows (start: the clock)."""
         values, best, updates = self.session.table()
-        msg = ConfidenceTable()
-        msg.header.stamp = rospy.Time.now()
+        msg = ConfidenceTable(event=event)
+        msg.header.stamp = stamp if stamp is not None else rospy.Time.now()
         msg.learner = self.session.kind
         msg.gestures, msg.reactions = self.session.gestures, self.session.reactions
         msg.values = [float(v) for v in values.ravel()]
