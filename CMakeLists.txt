@@ -86,6 +86,7 @@ set(GL_PYTHON_SCRIPTS
   scripts/sweep
   scripts/train_nao_detector
   test/rostest/test_closed_loop.py
+  test/rostest/test_experiment_deterministic.py
   test/rostest/test_experiment_faults.py
   test/rostest/test_experiment_stuck.py)
 include(cmake/learning.cmake)

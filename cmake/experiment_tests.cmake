@@ -7,3 +7,4 @@ add_rostest(test/rostest/experiment_no_simulator.test DEPENDENCIES gesture_learn
 add_rostest(test/rostest/experiment_no_reactions.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
 add_rostest(test/rostest/experiment_gesture_overrun.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
 add_rostest(test/rostest/experiment_stall.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
+add_rostest(test/rostest/experiment_deterministic.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
