@@ -38,3 +38,14 @@ def test_every_recent_light_period_counts_and_untimed_segments_pass():
 def test_negative_settle_times_are_refused():
     with pytest.raises(ValueError, match='settle'):
         SegmentGate(ego_motion_settle=-1)
+
+
+def test_judged_as_of_a_time_lights_seen_later_do_not_count():
+    # the learner may have read the lights further than a gesture's stamp: the answer must not depend on that
+    gate = SegmentGate(light_settle=0.5)
+    gate.light(True, 20.0)
+    gate.light(False, 22.0)
+    assert not gate.admits(19.8)[0]                  # as of now: inside the margin before the onset
+    assert gate.admits(19.8, at=19.9) == (True, '')  # as of 19.9 that light had not come on
+    assert not gate.admits(21.0, at=21.5)[0]         # on at 21.5, its end not yet seen
+    assert not gate.admits(22.3, at=23.0)[0]         # off at 22.0, within its settle time
