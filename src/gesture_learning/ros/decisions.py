@@ -48,8 +48,9 @@ class Decisions:
         try:
             res = self.proxy(req)
         except (rospy.ServiceException, rospy.ROSException) as e:
-            rospy.logwarn(f'{self.who}: {self.service} failed ({e}); the simulator drops the decision after its '
-                          f'decision_timeout_s and the run is no longer repeatable')
+            rospy.logwarn_throttle(10, f'{self.who}: {self.service} failed ({e}); a simulator with a decision '
+                                       f'barrier drops the decision after its decision_timeout_s, and the run is '
+                                       f'no longer repeatable')
             return False
         if not res.success:
             rospy.logdebug(f'{self.who}: {self.service}: {res.message}')

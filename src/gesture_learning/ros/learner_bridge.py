@@ -91,12 +91,15 @@ class LearnerBridge:
             self.decisions.decide(answered=[key])
 
     def judge(self, msg):
-        stamp = msg.segment.header.stamp
+        # a classification without segment times (not from a perception stage: a tool, a test) is judged as it
+        # arrives, with nothing to put it in order with
+        timed = not msg.segment.header.stamp.is_zero()
+        stamp = msg.segment.header.stamp if timed else rospy.Time.now()
         with self.cv:
             # the other robot's light up to this stamp decides whether an interaction is still open and what the
             # gate says; lights come every frame, so the wait is short (bounded: a light topic that never came)
             deadline = time.monotonic() + self.opt['decision_wait_s']
-            while (self.light_until is None or self.light_until < stamp) and not rospy.is_shutdown():
+            while timed and (self.light_until is None or self.light_until < stamp) and not rospy.is_shutdown():
                 if time.monotonic() > deadline:
                     rospy.logwarn(f'learner: no light up to t={stamp.to_sec():.3f} s after '
                                   f'{self.opt["decision_wait_s"]:.0f} s (wall); judging the gesture without it')
