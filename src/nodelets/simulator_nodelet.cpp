@@ -172,6 +172,13 @@ class SimulatorNodelet : public nodelet::Nodelet {
   }
 
   void onGoal(int r, GoalHandle gh) {
+    const auto goal = gh.getGoal();
+    handleGoal(r, gh);
+    // After the goal is scheduled or refused: the decisions it answers may let the clock on now.
+    for (const auto& key : goal->answers) common::DecisionBarrier::instance().answer(key);
+  }
+
+  void handleGoal(int r, GoalHandle gh) {
     RobotIo& io = robots_[static_cast<std::size_t>(r)];
     const auto goal = gh.getGoal();
     std::string error;

@@ -1,6 +1,7 @@
 """The Python side of the simulator's decision barrier (docs/SIMULATOR.md, "Decisions"; the C++ side is
 common/decision_barrier.h). A node that acts on what it observed sends its commands with a start_at derived from
-simulated stamps only, waits until the simulator has them, and then answers the decision it owed: the simulator
+simulated stamps only; a goal answers the decisions it stands for itself (ExecutePrimitive `answers`), a node that
+sends none answers through Decide: the simulator
 does not step past a pending decision, so no command ever arrives late, however slow the node's process is."""
 import threading
 import time
@@ -69,18 +70,3 @@ class Decisions:
                 self.cv.wait(min(0.05, left))
         return None
 
-
-def send_accepted(client, goal, timeout_s, done_cb=None):
-    """Sends `goal` and waits (wall, at most timeout_s) until the server accepted, rejected or finished it, so that
-    a decision answered afterwards cannot overtake it. True once the server has it."""
-    known = threading.Event()
-
-    def done(status, result):
-        known.set()
-        if done_cb is not None:
-            done_cb(status, result)
-    client.send_goal(goal, done_cb=done, active_cb=known.set)
-    deadline = time.monotonic() + timeout_s
-    while not known.is_set() and not rospy.is_shutdown() and time.monotonic() < deadline:
-        known.wait(0.05)
-    return known.is_set()

@@ -20,7 +20,7 @@ from gesture_learning.experiment.startup import StartupTimeout, wait_for_first
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeatureGraph, FeedbackLight,
                                   GestureClassification, Interaction, PrimitiveEvent)
 from gesture_learning.srv import SetLeds, SetLedsRequest
-from gesture_learning.ros.decisions import START, Decisions, segment_key, send_accepted
+from gesture_learning.ros.decisions import START, Decisions, segment_key
 from gesture_learning import yaml_text
 from gesture_learning.experiment.settings import DEMONSTRATOR_WIRING, EXPERIMENT
 from gesture_learning.settings import SettingsError
@@ -310,12 +310,12 @@ class DemonstratorBridge:
             state = self.demonstrator.next_state()
             end_key = f'{rospy.get_name()}/gesture/{index}/end'
             goal = ExecutePrimitiveGoal(name=state.gesture, seed=self.seed * 100003 + index, perturb=True,
-                                        start_at=rospy.Time(start_at), result_decision=end_key if holding else '')
+                                        start_at=rospy.Time(start_at), result_decision=end_key if holding else '',
+                                        answers=owed)
             # A gesture that runs past its deadline keeps the robot busy (every next goal refused): cancel it.
             deadline = self.deadlines.deadline_s(state.gesture) if self.deadlines else None
             deadline = self.timeout * 2 if deadline is None else deadline
-            send_accepted(self.client, goal, self.simulator_timeout)
-            self.decisions.decide(answered=owed)
+            self.client.send_goal(goal)   # it answers the decisions owed as it reaches the simulator
             owed = []
             wait = max(0.0, start_at - rospy.Time.now().to_sec()) + deadline
             if not self.client.wait_for_result(rospy.Duration(wait)):

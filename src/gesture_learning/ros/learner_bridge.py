@@ -22,7 +22,7 @@ from gesture_learning.learning.segment_gate import SegmentGate
 from gesture_learning.learning.session import ConfigError, LearnerSession
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight,
                                   GestureClassification)
-from gesture_learning.ros.decisions import Decisions, segment_key, send_accepted
+from gesture_learning.ros.decisions import Decisions, segment_key
 
 IDLE, EXECUTING, AWAITING_LIGHT = 'idle', 'executing', 'awaiting_light'
 
@@ -85,12 +85,17 @@ class LearnerBridge:
     # simulator never runs past a time this node still had to act at (docs/SIMULATOR.md, "Decisions").
     def on_gesture(self, msg):
         key = segment_key(msg.segment)
+        goal = None
         try:
-            self.judge(msg)
+            goal = self.judge(msg, key)
         finally:
-            self.decisions.decide(answered=[key])
+            if goal is None:   # no reaction: answered here; a reaction's goal answers it as it arrives
+                self.decisions.decide(answered=[key])
+        if goal is not None:   # outside the lock: on_done takes it
+            self.client.send_goal(goal, done_cb=self.on_done)
 
-    def judge(self, msg):
+    def judge(self, msg, key):
+        """The reaction's goal (answering decision `key`), or None when the gesture gets none."""
         # a classification without segment times (not from a perception stage: a tool, a test) is judged as it
         # arrives, with nothing to put it in order with
         timed = not msg.segment.header.stamp.is_zero()
@@ -138,12 +143,8 @@ class LearnerBridge:
             rospy.loginfo(f'learner: saw {msg.label!r} -> reacting with {reaction!r} at t={self.goal_start.to_sec():.3f} s')
             # the perturbation seed follows the update count, so it keeps counting after a restart
             seed = (self.session.seed * 100003 + self.session.learner.updates + 1) % 2 ** 32   # the goal's uint32
-            goal = ExecutePrimitiveGoal(name=reaction, seed=seed, perturb=self.opt['perturb'],
-                                        start_at=self.goal_start, result_decision=self.result_key)
-        # outside the lock: on_done may run (and take it) before the goal is known to be accepted
-        if not send_accepted(self.client, goal, self.opt['decision_wait_s'], done_cb=self.on_done):
-            rospy.logwarn(f'learner: the simulator did not take the goal within {self.opt["decision_wait_s"]:.0f} s '
-                          f'(wall)')
+            return ExecutePrimitiveGoal(name=reaction, seed=seed, perturb=self.opt['perturb'],
+                                        start_at=self.goal_start, result_decision=self.result_key, answers=[key])
 
     def close(self, stamp):
         """The open interaction ends at `stamp` (simulated): gestures from then on are judged again. Lock held."""
