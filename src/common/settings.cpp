@@ -226,6 +226,13 @@ void SettingGroup::bind(T& field, SettingInfo info, SettingType type) {
       return "";
     }
   };
+  e.current = [f]() -> SettingValue {
+    if constexpr (std::is_same_v<T, bool>) return SettingValue::ofBool(*f);
+    else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::uint32_t>) return SettingValue::ofInt(*f);
+    else if constexpr (std::is_same_v<T, double>) return SettingValue::ofDouble(*f);
+    else if constexpr (std::is_same_v<T, std::string>) return SettingValue::ofText(*f);
+    else return SettingValue{};
+  };
   for (const Entry& other : entries_)
     if (other.info.key == e.info.key)
       throw std::logic_error("settings group " + name_ + ": key '" + e.info.key + "' declared twice");
@@ -242,6 +249,18 @@ void SettingGroup::add(std::vector<std::string>& field, SettingInfo info) {
 }
 void SettingGroup::add(std::map<std::string, double>& field, SettingInfo info) {
   bind(field, std::move(info), SettingType::NumberMap);
+}
+
+void SettingGroup::markLive(const std::vector<std::string>& keys) {
+  for (const std::string& key : keys) {
+    auto it = std::find_if(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.info.key == key; });
+    if (it == entries_.end())
+      throw std::logic_error("settings group " + name_ + ": live key '" + key + "' is not declared");
+    if (it->type == SettingType::TextList || it->type == SettingType::NumberMap)
+      throw std::logic_error("settings group " + name_ + ": key '" + key + "' cannot be live (" +
+                             typeName(it->type) + ")");
+    it->live = true;
+  }
 }
 
 const SettingGroup::Entry* SettingGroup::find(const std::string& key) const {
@@ -304,7 +323,7 @@ std::string settingsTable(const SettingGroup& group) {
     else if (e.type == SettingType::Text && !e.info.choices.empty()) range = joined(e.info.choices);
     const std::string value = e.type == SettingType::Text && e.value_text.empty() ? "\"\"" : e.value_text;
     t << "| `" << e.info.key << "` | " << typeName(e.type) << " | `" << cell(value) << "` | " << cell(e.info.unit)
-      << " | " << cell(range) << " | " << cell(e.info.doc) << " |\n";
+      << " | " << cell(range) << " | " << cell(e.info.doc) << (e.live ? " (live)" : "") << " |\n";
   }
   return t.str();
 }

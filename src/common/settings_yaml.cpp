@@ -134,3 +134,49 @@ void readSettingsFile(const std::string& path, SettingGroup& group) {
 }
 
 }  // namespace gesture_learning::common
+
+namespace gesture_learning::common {
+
+std::string liveSettingsYaml(const SettingGroup& group) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);  // the bounds and defaults read back as the same doubles
+  out << YAML::BeginSeq;
+  for (const auto& e : group.entries()) {
+    if (!e.live) continue;
+    const bool integer = e.type == SettingType::Int || e.type == SettingType::UInt32;
+    const SettingValue now = e.current();
+    out << YAML::BeginMap << YAML::Key << "key" << YAML::Value << e.info.key;
+    out << YAML::Key << "type" << YAML::Value
+        << (e.type == SettingType::Bool ? "bool" : integer ? "int" : e.type == SettingType::Double ? "double" : "str");
+    out << YAML::Key << "default" << YAML::Value;
+    if (now.kind == SettingValue::Kind::Bool) out << now.flag;
+    else if (now.kind == SettingValue::Kind::Int) out << now.integer;
+    else if (now.kind == SettingValue::Kind::Double) out << now.real;
+    else out << YAML::DoubleQuoted << now.text;
+    out << YAML::Key << "unit" << YAML::Value << YAML::DoubleQuoted << e.info.unit;
+    out << YAML::Key << "doc" << YAML::Value << YAML::DoubleQuoted << e.info.doc;
+    if (integer || e.type == SettingType::Double) {
+      // dynamic_reconfigure clamps to closed bounds; an open end is the nearest value inside it.
+      const Range& r = e.info.range;
+      const double int_lo = e.type == SettingType::UInt32 ? 0.0 : -2147483648.0, int_hi = 2147483647.0;
+      double lo = r.lo, hi = r.hi;
+      if (integer) {
+        lo = std::isfinite(lo) ? std::max(int_lo, r.lo_open ? std::floor(lo) + 1 : std::ceil(lo)) : int_lo;
+        hi = std::isfinite(hi) ? std::min(int_hi, r.hi_open ? std::ceil(hi) - 1 : std::floor(hi)) : int_hi;
+        if (lo > int_lo || e.type == SettingType::UInt32) out << YAML::Key << "min" << YAML::Value << static_cast<long long>(lo);
+        if (hi < int_hi) out << YAML::Key << "max" << YAML::Value << static_cast<long long>(hi);
+      } else {
+        if (std::isfinite(lo))
+          out << YAML::Key << "min" << YAML::Value << (r.lo_open ? std::nextafter(lo, INFINITY) : lo);
+        if (std::isfinite(hi))
+          out << YAML::Key << "max" << YAML::Value << (r.hi_open ? std::nextafter(hi, -INFINITY) : hi);
+      }
+    }
+    out << YAML::Key << "choices" << YAML::Value << YAML::Flow << e.info.choices;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace gesture_learning::common

@@ -83,6 +83,7 @@ class Setting:
     range: Range = ANY        # numbers (and each item of 'ints' / 'point')
     doc: str = ''
     choices: Tuple[str, ...] = ()   # text: the allowed values (() = any non-empty text)
+    live: bool = False        # the node applies a change while it runs (dynamic_reconfigure: gesture_learning.tuning)
 
 
 def _show(value) -> str:
@@ -221,8 +222,13 @@ class Group:
             if s.choices:
                 rng = ' \\| '.join(s.choices)
             rows.append(f'| `{s.key}` | {TYPE_NAMES[s.type]} | `{_show(s.default)}` | {s.unit} | {rng} | '
-                        f'{s.doc.replace("|", chr(92) + "|")} |')
+                        f'{s.doc.replace("|", chr(92) + "|")}{" (live)" if s.live else ""} |')
         return '\n'.join(rows) + '\n'
+
+
+def put(tree: Dict, key: str, value):
+    """Sets the dotted `key` in the nested mapping `tree`."""
+    _put(tree, key, value)
 
 
 def _put(tree: Dict, key: str, value):

@@ -31,6 +31,8 @@ common::SettingGroup perceptionSettings(PerceptionOptions& o) {
   g.add(d.max_head_fraction, {"detector/max_head_fraction", "image height", Range::openClosed(0, 1),
                               "largest head height searched"});
   g.add(d.scale_step, {"detector/scale_step", "", Range::above(1), "ratio between searched head sizes"});
+  g.add(d.score_offset, {"detector/score_offset", "decision value", Range::closed(-10, 10),
+                         "hog_svm: added to the detector file's thresholds (> 0: fewer, surer hits)"});
   g.add(d.track_margin, {"detector/track_margin", "head heights", Range::atLeast(0),
                          "searched around the last head while tracking"});
   g.add(d.redetect_every, {"detector/redetect_every", "frames", Range::atLeast(0),
@@ -138,6 +140,17 @@ common::SettingGroup perceptionSettings(PerceptionOptions& o) {
                               "lit fraction at which the confidence saturates"});
   g.add(c.region_margin, {"feedback_light/region_margin", "head heights", Range::atLeast(0),
                           "searched region = head and torso boxes grown by this"});
+  // What people tune on a new camera while watching the debug image (rqt_reconfigure): the segmenter's thresholds
+  // and windows, the LED colour thresholds and the detector's score and tracking. Perception::retune applies them
+  // between two frames without losing the stages' state; everything else needs a restart (files, modes, models
+  // whose state depends on the setting).
+  g.markLive({"segmenter/start_threshold", "segmenter/stop_threshold", "segmenter/energy_window_s",
+              "segmenter/min_gesture_s", "segmenter/min_pause_s", "segmenter/max_gesture_s",
+              "feedback_light/min_saturation", "feedback_light/min_value", "feedback_light/red_hue_max",
+              "feedback_light/red_hue_min_wrap", "feedback_light/green_hue_min", "feedback_light/green_hue_max",
+              "feedback_light/min_lit_fraction", "feedback_light/full_lit_fraction", "feedback_light/region_margin",
+              "detector/score_offset", "detector/min_head_fraction", "detector/max_head_fraction",
+              "detector/max_jump", "detector/hold_frames", "detector/smoothing"});
   return g;
 }
 

@@ -136,6 +136,22 @@ Perception::Perception(PerceptionOptions options, std::unique_ptr<SubjectDetecto
   oracle_ = options_.segmenter.mode == "oracle";
 }
 
+void Perception::retune(const PerceptionOptions& options) {
+  PerceptionOptions now = options_, next = options;
+  const common::SettingGroup before = perceptionSettings(now), after = perceptionSettings(next);
+  for (std::size_t i = 0; i < before.entries().size(); ++i) {
+    const auto& e = after.entries()[i];
+    if (!e.live && e.value_text != before.entries()[i].value_text)
+      throw common::SettingError("perception: key '" + e.info.key + "' cannot change while perception runs (" +
+                                 before.entries()[i].value_text + " -> " + e.value_text + "); restart with it");
+  }
+  validate(options);
+  options_ = options;
+  detector_->setOptions(options_.detector);
+  motion_segmenter_.setOptions(options_.segmenter);
+  light_.setOptions(options_.light);
+}
+
 void Perception::reset() {
   detector_->reset();
   motion_.reset();

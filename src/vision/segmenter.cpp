@@ -7,6 +7,11 @@ namespace gesture_learning::vision {
 MotionSegmenter::MotionSegmenter(SegmenterOptions options)
     : options_(std::move(options)), median_(options_.energy_statistic == "median") {}
 
+void MotionSegmenter::setOptions(SegmenterOptions options) {
+  options_ = std::move(options);
+  median_ = options_.energy_statistic == "median";
+}
+
 void MotionSegmenter::reset() {
   window_.clear();
   window_sum_ = 0;

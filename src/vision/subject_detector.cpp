@@ -430,6 +430,15 @@ HogSvmModel trainHogSvm(const std::vector<LabelledImage>& images, const std::str
 HogSvmSubjectDetector::HogSvmSubjectDetector(DetectorOptions options, HogSvmDetectorFile models)
     : SubjectDetector(std::move(options)), models_(std::move(models)) {
   if (models_.head.empty()) throw std::runtime_error("HogSvmSubjectDetector: the detector file has no head model");
+  useModelGeometry();
+}
+
+void HogSvmSubjectDetector::setOptions(DetectorOptions options) {
+  options_ = std::move(options);
+  useModelGeometry();
+}
+
+void HogSvmSubjectDetector::useModelGeometry() {
   if (models_.torso_width_ratio > 0) options_.torso_width_ratio = models_.torso_width_ratio;
   if (models_.torso_height_ratio > 0) options_.torso_height_ratio = models_.torso_height_ratio;
   if (models_.torso_offset_ratio > -1e8) options_.torso_offset_ratio = models_.torso_offset_ratio;
@@ -437,7 +446,8 @@ HogSvmSubjectDetector::HogSvmSubjectDetector(DetectorOptions options, HogSvmDete
 
 std::vector<Candidate> HogSvmSubjectDetector::findHeads(const cv::Mat& grey, const cv::Rect& roi, double min_h,
                                                         double max_h) {
-  return models_.head.detect(grey, roi, min_h, max_h, options_.scale_step, models_.head.threshold);
+  return models_.head.detect(grey, roi, min_h, max_h, options_.scale_step,
+                            models_.head.threshold + options_.score_offset);
 }
 
 std::optional<Candidate> HogSvmSubjectDetector::findTorso(const cv::Mat& grey, const cv::Rect2d& head) {
@@ -447,7 +457,7 @@ std::optional<Candidate> HogSvmSubjectDetector::findTorso(const cv::Mat& grey, c
                                 1.7 * expect.height},
                                grey.size());
   auto hits = models_.torso.detect(grey, roi, expect.height / 1.3, expect.height * 1.3, options_.scale_step,
-                                   models_.torso.threshold);
+                                   models_.torso.threshold + options_.score_offset);
   if (hits.empty()) return std::nullopt;
   return hits.front();
 }

@@ -253,3 +253,55 @@ TEST_F(Settings, DocsTablesAreTheGroups) {
 }
 
 }  // namespace
+
+namespace {
+
+// The table the build hands to cfg/PerceptionTuning.cfg (issue #25): exactly the live settings, each with its
+// declared default and its range made closed, so the dynamic_reconfigure parameters are the declarations.
+TEST(LiveSettings, TheCfgTableIsTheDeclarations) {
+  vision::PerceptionOptions o;
+  const common::SettingGroup g = vision::perceptionSettings(o);
+  const YAML::Node table = YAML::Load(common::liveSettingsYaml(g));
+  ASSERT_TRUE(table.IsSequence());
+  std::set<std::string> keys;
+  for (const auto& row : table) keys.insert(row["key"].as<std::string>());
+  std::set<std::string> live;
+  for (const auto& e : g.entries())
+    if (e.live) live.insert(e.info.key);
+  EXPECT_EQ(keys, live);
+  EXPECT_GE(live.size(), 10u);
+  for (const auto& row : table) {
+    const std::string key = row["key"].as<std::string>();
+    if (key == "segmenter/start_threshold") {  // double in [0, 1]
+      EXPECT_EQ(row["type"].as<std::string>(), "double");
+      EXPECT_EQ(row["default"].as<double>(), vision::SegmenterOptions{}.start_threshold);
+      EXPECT_EQ(row["min"].as<double>(), 0.0);
+      EXPECT_EQ(row["max"].as<double>(), 1.0);
+      EXPECT_EQ(row["unit"].as<std::string>(), "subject region");
+    } else if (key == "feedback_light/min_lit_fraction") {  // (0, 1]: the open end is the nearest value inside
+      EXPECT_GT(row["min"].as<double>(), 0.0);
+      EXPECT_LT(row["min"].as<double>(), 1e-300);
+      EXPECT_EQ(row["max"].as<double>(), 1.0);
+    } else if (key == "detector/hold_frames") {  // int >= 0
+      EXPECT_EQ(row["type"].as<std::string>(), "int");
+      EXPECT_EQ(row["default"].as<int>(), vision::DetectorOptions{}.hold_frames);
+      EXPECT_EQ(row["min"].as<int>(), 0);
+      EXPECT_FALSE(row["max"]);
+    }
+  }
+}
+
+TEST(LiveSettings, OnlyDeclaredScalarsCanBeLive) {
+  vision::PerceptionOptions o;
+  common::SettingGroup g = vision::perceptionSettings(o);
+  EXPECT_THROW(g.markLive({"segmenter/no_such_key"}), std::logic_error);
+  rec::RecognitionConfig c;
+  common::SettingGroup r = rec::recognitionSettings(c);
+  for (const auto& e : r.entries())
+    if (e.type == common::SettingType::TextList) {
+      EXPECT_THROW(r.markLive({e.info.key}), std::logic_error) << e.info.key;
+      break;
+    }
+}
+
+}  // namespace

@@ -437,3 +437,45 @@ TEST(Pipeline, MixedEncodingsInOneStreamNeverWriteIntoAnInputImage) {
   SyntheticScene other(SceneOptions{{160, 120}, 1, 0.5});
   EXPECT_TRUE(p.perception->process(other.render(restPose(80, 70, 15), 1, &t), false, 2.0, 20).ok);
 }
+
+// Live tuning (issue #25): retune() between two frames. Raising the start threshold out of reach after the first
+// gesture leaves the second unsegmented, while the first, found under the old threshold, was.
+TEST(Retune, ARaisedStartThresholdSegmentsNoMoreGestures) {
+  SyntheticScene scene;
+  TruthPipeline p;
+  const FigurePose rest = restPose(160, 150, 28);
+  const std::vector<Shown> shown = {{0, 1.5, 3.0}, {0, 4.5, 6.0}};
+  std::vector<SegmentEvent> ended;
+  bool retuned = false;
+  playSequence(rest, shown, 7.5, [&](int i, const FigurePose& pose, double t) {
+    if (t >= 3.8 && !retuned) {
+      PerceptionOptions o = p.perception->options();
+      o.segmenter.start_threshold = 1.0;
+      p.perception->retune(o);
+      retuned = true;
+    }
+    for (const auto& e : p.step(scene, pose, t, i).segments)
+      if (e.phase == SegmentEvent::Phase::Ended) ended.push_back(e);
+  });
+  ASSERT_TRUE(retuned);
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_NEAR(ended[0].start, 1.5, 0.3);
+  EXPECT_EQ(p.perception->options().segmenter.start_threshold, 1.0);
+}
+
+TEST(Retune, OnlyLiveSettingsAndValidOnesChange) {
+  TruthPipeline p;
+  PerceptionOptions o = p.perception->options();
+  o.motion.history = 100;  // not live: the background model depends on it
+  EXPECT_THROW(p.perception->retune(o), gesture_learning::common::SettingError);
+  o = p.perception->options();
+  o.segmenter.stop_threshold = o.segmenter.start_threshold + 0.1;  // breaks the hysteresis rule
+  EXPECT_THROW(p.perception->retune(o), gesture_learning::common::SettingError);
+  EXPECT_EQ(p.perception->options().segmenter.stop_threshold, PerceptionOptions{}.segmenter.stop_threshold);
+  o = p.perception->options();
+  o.light.min_value = 200;
+  o.detector.score_offset = 0.5;
+  p.perception->retune(o);
+  EXPECT_EQ(p.perception->options().light.min_value, 200);
+  EXPECT_EQ(p.perception->options().detector.score_offset, 0.5);
+}

@@ -85,6 +85,8 @@ class SettingGroup {
     std::string value_text;  // the field's value when it was added: the default, for a default-constructed config
     std::function<void(const SettingValue&)> assign;  // throws SettingError(why) on a wrong type or range
     std::function<std::string()> problem;             // "" or why the field's current value is out of range
+    std::function<SettingValue()> current;            // the field's value now (Bool, Int, Double, Text only)
+    bool live = false;  // may change while the program runs (dynamic_reconfigure, markLive)
   };
 
   // name: what the docs and messages call the group ("simulator", "perception", "recognition").
@@ -100,6 +102,11 @@ class SettingGroup {
   void add(std::string& field, SettingInfo info);
   void add(std::vector<std::string>& field, SettingInfo info);
   void add(std::map<std::string, double>& field, SettingInfo info);
+
+  // Declares the settings `keys` live: the program applies a change while it runs (the nodelets through
+  // dynamic_reconfigure, whose .cfg entries are generated from these declarations: liveSettingsYaml). Only bools,
+  // ints, doubles and texts can be live. Throws std::logic_error for an undeclared key or another type.
+  void markLive(const std::vector<std::string>& keys);
 
   const std::string& name() const { return name_; }
   const std::vector<Entry>& entries() const { return entries_; }
@@ -134,6 +141,12 @@ std::string closestKey(const SettingGroup& group, const std::string& key);
 void readSettingsYaml(const std::string& text, const std::string& source, SettingGroup& group);
 // The same from a file; errors name the file.
 void readSettingsFile(const std::string& path, SettingGroup& group);
+
+// The live settings of the group (markLive) as YAML, for the build step that writes the dynamic_reconfigure .cfg
+// (cfg/*.cfg read it): a list of {key, type (bool|int|double|str), default, unit, doc, min, max, choices}. min and
+// max are the declared range made closed (an open end becomes the nearest value inside it; an int's end the nearest
+// integer inside) and are absent for an unbounded end.
+std::string liveSettingsYaml(const SettingGroup& group);
 
 // The group as a Markdown table: key | type | default | unit | range | meaning.
 std::string settingsTable(const SettingGroup& group);

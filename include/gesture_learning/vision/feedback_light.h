@@ -22,6 +22,7 @@ class FeedbackLightDetector {
   explicit FeedbackLightDetector(FeedbackLightOptions options) : options_(options) {}
   // image: 8-bit 3-channel, `rgb` = channel order; grey images give Off with confidence 0.
   FeedbackLightReading read(const cv::Mat& image, bool rgb, const SubjectDetection& subject) const;
+  void setOptions(const FeedbackLightOptions& options) { options_ = options; }
 
  private:
   FeedbackLightOptions options_;

@@ -22,6 +22,9 @@ struct DetectorOptions {
   double min_head_fraction = 0.06;  // smallest head height searched, fraction of image height
   double max_head_fraction = 0.35;  // largest head height searched, fraction of image height
   double scale_step = 1.12;         // ratio between searched head sizes
+  // hog_svm: added to the decision threshold of the detector file's models. A new camera (other noise, contrast)
+  // shifts the scores: > 0 keeps fewer, surer hits, < 0 more.
+  double score_offset = 0.0;
   double track_margin = 1.0;        // search around the last head: +-margin head sizes
   int redetect_every = 30;          // frames between full-image searches while tracking (0 = never)
   double smoothing = 0.5;           // weight of the new box in the exponential smoothing of boxes (1 = none)

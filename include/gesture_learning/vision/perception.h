@@ -75,6 +75,11 @@ class Perception {
   bool ownMotionAt(double stamp) const;
   void reset();
   const PerceptionOptions& options() const { return options_; }
+  // Between two frames: `options` in force from the next frame on. Only live settings (perceptionSettings'
+  // markLive) may differ from options(); the stages keep their state (the tracked subject, a gesture under way).
+  // Throws common::SettingError naming the key when another setting differs or a rule between keys is broken;
+  // nothing changes then.
+  void retune(const PerceptionOptions& options);
 
  private:
   PerceptionOptions options_;

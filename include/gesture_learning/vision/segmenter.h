@@ -35,6 +35,8 @@ class MotionSegmenter {
   bool moving() const { return state_ != State::Idle; }  // a candidate or a confirmed gesture
   double onset() const { return onset_; }
   void reset();
+  // New thresholds and windows between two frames; a gesture under way goes on under them.
+  void setOptions(SegmenterOptions options);
 
  private:
   enum class State { Idle, Candidate, Active };

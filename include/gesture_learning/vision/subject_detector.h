@@ -46,6 +46,8 @@ class SubjectDetector {
   SubjectDetection detect(const cv::Mat& grey);
   void reset();
   const DetectorOptions& options() const { return options_; }
+  // New options between two frames; the tracked subject is kept (Perception::retune).
+  virtual void setOptions(DetectorOptions options) { options_ = std::move(options); }
 
  protected:
   // Head candidates inside `roi` with heights in [min_h, max_h] pixels, best first.
@@ -126,6 +128,7 @@ class HogSvmSubjectDetector : public SubjectDetector {
  public:
   HogSvmSubjectDetector(DetectorOptions options, HogSvmDetectorFile models);
   const HogSvmDetectorFile& models() const { return models_; }
+  void setOptions(DetectorOptions options) override;
 
  protected:
   std::vector<Candidate> findHeads(const cv::Mat& grey, const cv::Rect& roi, double min_h, double max_h) override;
@@ -134,6 +137,7 @@ class HogSvmSubjectDetector : public SubjectDetector {
   bool detectsTorso() const override { return !models_.torso.empty(); }
 
  private:
+  void useModelGeometry();  // the torso geometry the detector file was trained with wins over the options'
   HogSvmDetectorFile models_;
 };
 

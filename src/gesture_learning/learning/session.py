@@ -178,6 +178,30 @@ class LearnerSession:
     def cancel(self):
         self.pending = None
 
+    def retune(self, changes, source):
+        """Applies live settings {key: value} (LEARNING's live=True ones) between two interactions; ConfigError
+        naming `source` and the key for another setting, a wrong type or a value out of range, and nothing changes.
+        The running learner's parameter changes in place (its state is kept), so the saved state records it: a
+        restart with the old value in the config files sets that state aside as made for another learner."""
+        checked = {}
+        for key, value in changes.items():
+            s = LEARNING.by_key.get(key)
+            if s is None or not s.live:
+                raise ConfigError(f"{source}: field '{key}' cannot change while the learner runs")
+            try:
+                checked[key] = settings.check(s, value, source)
+            except SettingsError as e:
+                raise ConfigError(str(e)) from None
+        for key, value in checked.items():
+            settings.put(self.settings, key, value)
+            section, *rest = key.split('.')
+            if section == 'learner' and rest[0] == self.kind:
+                # the constructor's keyword is the learner's attribute and its params() entry (checked here)
+                setattr(self.learner, rest[1], value)
+                self.params[rest[1]] = value
+                if self.learner.params()[rest[1]] != value:
+                    raise AssertionError(f'{self.kind} does not keep {rest[1]} as an attribute')
+
     def feedback(self, green):
         """Applies the light to the pending reaction and saves the state (before returning). When the save fails
         (persistence.StateSaveError, an OSError naming the path) the update is kept in memory and the next

@@ -23,11 +23,11 @@ LEARNING = Group('learning', [
     Setting('learner.seed', 'int', 0, range=closed_open(0, 2 ** 32), doc="seed of the learner's own random "
             'choices (tie-breaks, posterior samples)'),
     Setting('learner.confidence_table.c', 'float', 1.0, 'confidence', open_closed(0, 1e6),
-            'confidence step per feedback (thesis §7.1)'),
+            'confidence step per feedback (thesis §7.1)', live=True),
     Setting('learner.thompson.prior_alpha', 'float', 1.0, '', open_closed(0, 1e6), 'Beta prior successes (1: uniform)'),
     Setting('learner.thompson.prior_beta', 'float', 1.0, '', open_closed(0, 1e6), 'Beta prior failures'),
     Setting('learner.thompson.discount', 'float', 1.0, '', open_closed(0, 1), 'per update of a row; < 1 forgets old '
-            'evidence (drift)'),
+            'evidence (drift)', live=True),
     Setting('learner.elimination.bijection', 'bool', True, doc='a reaction confirmed for one gesture is not tried '
             'for another'),
     Setting('learner.bayes.accuracy', 'float', 0.8, '', closed(0, 1), "the recogniser's accuracy (confusion matrix "
@@ -39,11 +39,12 @@ LEARNING = Group('learning', [
     Setting('learner.bayes.hypotheses', 'text', 'bijection', choices=('bijection', 'independent'),
             doc='bijection: each reaction belongs to one gesture'),
     Setting('learner.bayes.discount', 'float', 1.0, '', open_closed(0, 1), 'per update; < 1 tempers old evidence so '
-            'the learner follows drift'),
+            'the learner follows drift', live=True),
     Setting('learner.bayes.hazard', 'float', 0.001, '', closed_open(0, 1), 'probability per interaction that the '
-            'demonstrator changed its mapping (exact Bayes filter for drift; costs < 0.01 rows in emulation)'),
+            'demonstrator changed its mapping (exact Bayes filter for drift; costs < 0.01 rows in emulation)',
+            live=True),
     Setting('learner.bayes.policy', 'text', 'greedy', choices=('greedy', 'thompson', 'top_two', 'ids'),
-            doc='greedy: the most probable reaction'),
+            doc='greedy: the most probable reaction', live=True),
     Setting('persistence.path', 'text', '${ROS_HOME}/gesture_learning/learner_state.json', doc='state file, '
             'rewritten atomically after every update; ${ROS_HOME} defaults to ~/.ros'),
     Setting('node.gesture_topic', 'text', 'gesture', doc='GestureClassification in (relative: in the node\'s '
@@ -53,8 +54,9 @@ LEARNING = Group('learning', [
     Setting('node.marker_topic', 'text', 'learner_markers', doc='visualization_msgs/MarkerArray out (latched)'),
     Setting('node.action', 'text', 'execute_primitive', doc='ExecutePrimitive action server of the learner robot'),
     Setting('node.min_classification_confidence', 'float', 0.0, '', closed(0, 1), 'ignore classifications less '
-            'sure than this'),
-    Setting('node.min_light_confidence', 'float', 0.5, '', closed(0, 1), 'ignore lights seen less surely than this'),
+            'sure than this', live=True),
+    Setting('node.min_light_confidence', 'float', 0.5, '', closed(0, 1), 'ignore lights seen less surely than this',
+            live=True),
     Setting('node.feedback_timeout', 'float', 20.0, 's', open_closed(0, DAY), 'after the reaction ends; no light by '
             'then: the interaction is dropped'),
     Setting('node.action_timeout', 'float', 60.0, 's', open_closed(0, DAY), 'for the reaction primitive to finish'),
