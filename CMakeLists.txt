@@ -13,8 +13,9 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 # sorted (catkin_lint -W2), as every list below
 set(GL_CATKIN_COMPONENTS
-  actionlib actionlib_msgs cv_bridge geometry_msgs kdl_parser nodelet pluginlib rosbag rosgraph_msgs roscpp roslib
-  rospy sensor_msgs std_msgs tf2_ros trajectory_msgs urdf visualization_msgs)
+  actionlib actionlib_msgs cv_bridge diagnostic_updater dynamic_reconfigure geometry_msgs kdl_parser nodelet
+  pluginlib rosbag rosgraph_msgs roscpp roslib rospy sensor_msgs std_msgs tf2_ros trajectory_msgs urdf
+  visualization_msgs)
 set(GL_CATKIN_BUILD_COMPONENTS ${GL_CATKIN_COMPONENTS} message_generation)
 list(SORT GL_CATKIN_BUILD_COMPONENTS)
 find_package(catkin REQUIRED COMPONENTS ${GL_CATKIN_BUILD_COMPONENTS})
@@ -31,6 +32,9 @@ add_message_files(FILES
 add_service_files(FILES Decide.srv SetLeds.srv)
 add_action_files(FILES ExecutePrimitive.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs sensor_msgs std_msgs)
+# Live tuning: each .cfg makes its parameters from the settings' one declaration (gesture_learning.tuning);
+# PerceptionTuning.cfg reads the table the settings_declarations tool writes (cmake/vision.cmake).
+generate_dynamic_reconfigure_options(cfg/LearnerTuning.cfg cfg/PerceptionTuning.cfg)
 
 set(GL_CATKIN_EXPORTED_COMPONENTS ${GL_CATKIN_COMPONENTS} message_runtime)
 list(SORT GL_CATKIN_EXPORTED_COMPONENTS)
@@ -59,7 +63,7 @@ include(cmake/recognition.cmake)
 # parameter reading and layering, package paths (include/gesture_learning/ros/). Defined after the parts because
 # it converts all of their core types.
 add_library(gesture_learning_ros src/ros/msg_conversion.cpp src/ros/settings_params.cpp src/ros/tool_perception.cpp
-            src/ros/wiring_settings.cpp)
+            src/ros/tuning.cpp src/ros/wiring_settings.cpp)
 add_dependencies(gesture_learning_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(gesture_learning_ros gesture_learning_common gesture_learning_sim gesture_learning_robot
   gesture_learning_vision
@@ -86,6 +90,7 @@ set(GL_PYTHON_SCRIPTS
   scripts/sweep
   scripts/train_nao_detector
   test/rostest/test_closed_loop.py
+  test/rostest/test_diagnostics_tuning.py
   test/rostest/test_experiment_deterministic.py
   test/rostest/test_experiment_faults.py
   test/rostest/test_experiment_stuck.py)

@@ -34,6 +34,8 @@
   <depend>rosbag</depend>
   <depend>roslib</depend>
   <exec_depend>rosgraph</exec_depend>
+  <depend>diagnostic_updater</depend>
+  <depend>dynamic_reconfigure</depend>
 
   <build_depend>bullet</build_depend>
   <build_export_depend>bullet</build_export_depend>

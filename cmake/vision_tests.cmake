@@ -15,3 +15,5 @@ add_rostest(test/rostest/perception_mixed_encodings.test DEPENDENCIES gesture_le
 add_rostest(test/rostest/perception_standalone.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
 # Issue #20 (6): a Perception nodelet with a wrong-type setting is refused; the manager and its other nodelets run on
 add_rostest(test/rostest/perception_bad_settings.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})
+# Issue #25 (3, 4): /diagnostics (a broken model file is an ERROR naming it) and dynamic_reconfigure of perception
+add_rostest(test/rostest/diagnostics_tuning.test DEPENDENCIES gesture_learning_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS})

@@ -15,6 +15,8 @@ DEBIAN_PACKAGES=(
   librosbag-dev python3-rosbag librostest-dev python3-rostest
   libcv-bridge-dev python3-cv-bridge libimage-transport-dev libcamera-info-manager-dev
   libactionlib-dev python3-actionlib libactionlib-msgs-dev python3-actionlib-msgs
+  libdiagnostic-updater-dev python3-diagnostic-updater
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   libtf2-ros-dev python3-tf2-ros libtf2-eigen-dev python3-tf tf-tools
   libtrajectory-msgs-dev python3-trajectory-msgs
   liburdf-dev liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev

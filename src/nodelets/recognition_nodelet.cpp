@@ -7,6 +7,8 @@
 //             min_frames, dtw/*, nodelet/*).
 // With bad settings or without a usable model it keeps running and answers every segment with valid = false and
 // the reason.
+// Diagnostics (/diagnostics, once a wall second): "<name>: model" is ERROR with that reason (the file and field at
+// fault), OK with the model's files and classes; counts of classified and unclassifiable segments.
 #include "gesture_learning/FeatureGraph.h"
 #include "gesture_learning/GestureClassification.h"
 #include "gesture_learning/GestureSegment.h"
@@ -17,6 +19,7 @@
 #include "gesture_learning/ros/settings_params.h"
 
 #include <cv_bridge/cv_bridge.h>
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
@@ -44,6 +47,9 @@ class RecognitionNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("none");
+    updater_->add("model", this, &RecognitionNodelet::diagnose);
     rec::RecognitionConfig c;
     try {
       common::SettingGroup settings = rec::recognitionSettings(c);
@@ -74,6 +80,28 @@ class RecognitionNodelet : public nodelet::Nodelet {
     graph_sub_ = nh.subscribe("features", 200, &RecognitionNodelet::onGraph, this);
     segment_sub_ = nh.subscribe("segment", 20, &RecognitionNodelet::onSegment, this);
     timer_ = nh.createWallTimer(ros::WallDuration(0.02), &RecognitionNodelet::onTimer, this);
+    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+      updater_->force_update();  // wall time: a stalled sim clock must not silence the diagnostics
+    });
+  }
+
+  // "model": the model error (set once in onInit, before the timer) or the model in use, and the answer counts.
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!recogniser_) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, model_error_);
+    } else {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "model loaded");
+      stat.add("detectors file", options_.detectors_file);
+      stat.add("classifier file", options_.classifier_file);
+      stat.add("classifier", recogniser_->classifier().kind());
+      std::string classes;
+      for (const auto& n : class_names_) classes += (classes.empty() ? "" : ", ") + n;
+      stat.add("classes", classes);
+    }
+    stat.add("segments classified", classified_);
+    stat.add("segments not classified", unclassified_);
+    stat.add("last error", last_error_);
   }
 
   void onGraph(const FeatureGraphConstPtr& msg) {
@@ -131,6 +159,8 @@ class RecognitionNodelet : public nodelet::Nodelet {
         NODELET_WARN_THROTTLE(2.0, "Recognition: %s", s.str().c_str());
       }
     }
+    if (out->valid) ++classified_;
+    else ++unclassified_, last_error_ = out->error;
     out->header.stamp = ros::Time::now();
     out->processing_ms = static_cast<float>((ros::WallTime::now() - p.received).toSec() * 1000.0);
     gesture_pub_.publish(out);
@@ -160,6 +190,10 @@ class RecognitionNodelet : public nodelet::Nodelet {
   ros::Subscriber graph_sub_, segment_sub_;
   ros::Publisher gesture_pub_, marker_pub_, image_pub_;
   ros::WallTimer timer_;
+  std::uint64_t classified_ = 0, unclassified_ = 0;  // under mutex_, like classify()
+  std::string last_error_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::WallTimer diagnostics_timer_;
 };
 
 }  // namespace gesture_learning

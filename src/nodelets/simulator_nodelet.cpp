@@ -11,6 +11,10 @@
 // keeps running. The primitives file is re-read at each goal when it changed on disk. With ~hold_for_decisions, the
 // decision barrier (common/decision_barrier.h): the clock stops before a step while a decision due by then is
 // pending; ~decide (Decide) answers and opens decisions, ~pending_decisions (latched) says which it waits for.
+// Diagnostics (/diagnostics, once a wall second): "<name>: simulator" (ERROR when it cannot start), "<name>:
+// <robot> camera" (published frames per simulated second against camera_rate; OK while nobody watches it) and
+// "<name>: lockstep" (waits for the in-process consumers, their wall time, and the waits that hit
+// consumer_timeout: WARN while that happens).
 #include "gesture_learning/Decide.h"
 #include "gesture_learning/ExecutePrimitiveAction.h"
 #include "gesture_learning/PendingDecisions.h"
@@ -23,6 +27,8 @@
 #include "gesture_learning/sim/world.h"
 
 #include <actionlib/server/action_server.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/update_functions.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -90,6 +96,12 @@ class SimulatorNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("none");
+    updater_->add("simulator", this, &SimulatorNodelet::diagnoseSimulator);
+    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+      updater_->force_update();  // wall time: diagnostics go on while the simulated clock stands still
+    });
     sim::SimSettings settings;
     const sim::SimConfig& c = settings.world;
     try {
@@ -111,6 +123,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
       }
     } catch (const std::exception& e) {
       NODELET_FATAL("Simulator: cannot start: %s", e.what());
+      std::lock_guard<std::mutex> lock(diagnostics_mutex_);
+      start_error_ = std::string("cannot start: ") + e.what();
       return;
     }
 
@@ -135,6 +149,19 @@ class SimulatorNodelet : public nodelet::Nodelet {
       io.set_leds = rnh.advertiseService<SetLeds::Request, SetLeds::Response>(
           "set_leds", boost::bind(&SimulatorNodelet::onSetLeds, this, r, boost::placeholders::_1, boost::placeholders::_2));
     }
+    // Rates are measured in simulated time (ros::Time under /clock): camera_rate frames per simulated second in any
+    // pacing, lockstep included.
+    camera_rate_ = c.camera_rate;
+    for (int r = 0; r < 2; ++r) {
+      camera_rates_[static_cast<std::size_t>(r)] = std::make_unique<diagnostic_updater::FrequencyStatus>(
+          diagnostic_updater::FrequencyStatusParam(&camera_rate_, &camera_rate_, 0.1, 10), robots_[r].name + " camera");
+      updater_->add(robots_[r].name + " camera", [this, r](diagnostic_updater::DiagnosticStatusWrapper& stat) {
+        camera_rates_[static_cast<std::size_t>(r)]->run(stat);
+        if (robots_[static_cast<std::size_t>(r)].image.getNumSubscribers() == 0 && !options_.render_unsubscribed)
+          stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "not watched: not rendered");
+      });
+    }
+    updater_->add("lockstep", this, &SimulatorNodelet::diagnoseLockstep);
     // What never moves goes to /tf_static once (latched; REP 105/120): world -> <robot>/odom (the start poses) and
     // every fixed joint of the description (base_footprint -> base_link -> torso, the camera, the legs).
     std::vector<geometry_msgs::TransformStamped> statics;
@@ -434,6 +461,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
       rosgraph_msgs::Clock clock;
       clock.clock = ros::Time(now);
       clock_pub_.publish(clock);
+      {
+        std::lock_guard<std::mutex> lock(diagnostics_mutex_);
+        sim_time_ = now;
+        if (frame) ++frames_published_;
+      }
       for (const auto& e : events) events_pub_.publish(toMsg(e));
       for (auto& f : finished) {
         if (f.second.success) f.first.setSucceeded(f.second, f.second.message);
@@ -468,11 +500,49 @@ class SimulatorNodelet : public nodelet::Nodelet {
   void waitForConsumers() {
     for (RobotIo& io : robots_) {
       if (io.published_seq == 0) continue;
-      if (!common::ImageProvenance::instance().waitProcessed(io.image_topic, io.published_seq, options_.consumer_timeout))
+      using Clock = std::chrono::steady_clock;
+      const auto t0 = Clock::now();
+      const bool done =
+          common::ImageProvenance::instance().waitProcessed(io.image_topic, io.published_seq, options_.consumer_timeout);
+      {
+        std::lock_guard<std::mutex> lock(diagnostics_mutex_);
+        ++waits_;
+        wait_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
+        if (!done) ++wait_timeouts_, last_timeout_ = io.image_topic + " frame " + std::to_string(io.published_seq);
+      }
+      if (!done)
         NODELET_WARN_THROTTLE(5.0, "Simulator: a consumer of %s took over %.1f s for frame %u; moving on",
                               io.image_topic.c_str(), options_.consumer_timeout, io.published_seq);
       io.published_seq = 0;
     }
+  }
+
+  void diagnoseSimulator(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    std::lock_guard<std::mutex> lock(diagnostics_mutex_);
+    if (!start_error_.empty()) return stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, start_error_);
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
+    stat.add("simulated time (s)", sim_time_);
+    stat.add("camera frames", frames_published_);
+  }
+
+  // WARN while waits hit consumer_timeout (a consumer too slow or stuck: frames go out before it is done).
+  void diagnoseLockstep(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    std::lock_guard<std::mutex> lock(diagnostics_mutex_);
+    if (!options_.wait_for_consumers) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "off (wait_for_consumers false)");
+    } else if (wait_timeouts_ > reported_timeouts_) {
+      stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%llu wait(s) for the consumers hit consumer_timeout "
+                    "(%.1f s) since the last report", static_cast<unsigned long long>(wait_timeouts_ - reported_timeouts_),
+                    options_.consumer_timeout);
+    } else {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "consumers keep up");
+    }
+    reported_timeouts_ = wait_timeouts_;
+    stat.add("waits", waits_);
+    stat.add("mean wait (ms, wall)", waits_ ? 1000.0 * wait_s_ / static_cast<double>(waits_) : 0.0);
+    stat.add("waits that hit consumer_timeout", wait_timeouts_);
+    stat.add("last timed-out frame", last_timeout_);
+    stat.add("consumer_timeout (s)", options_.consumer_timeout);
   }
 
   // Publishes the images renderFrame made; only the loop thread touches them.
@@ -482,6 +552,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
       common::ImageProvenance::instance().registerPublished(io.image_topic, io.rendered->header.seq, io.rendered.get(),
                                                             io.rendered->data.data());
       io.image.publish(io.rendered);   // never touched again
+      camera_rates_[static_cast<std::size_t>(&io - robots_.data())]->tick();
       io.published_seq = io.rendered->header.seq;
       io.info.publish(io.rendered_info);
       io.rendered.reset();
@@ -569,6 +640,14 @@ class SimulatorNodelet : public nodelet::Nodelet {
   ros::ServiceServer decide_srv_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
+  // Diagnostics: written by the loop, read by the updater's timer under diagnostics_mutex_.
+  std::mutex diagnostics_mutex_;
+  std::string start_error_, last_timeout_;
+  double sim_time_ = 0, wait_s_ = 0, camera_rate_ = 0;
+  std::uint64_t frames_published_ = 0, waits_ = 0, wait_timeouts_ = 0, reported_timeouts_ = 0;
+  std::array<std::unique_ptr<diagnostic_updater::FrequencyStatus>, 2> camera_rates_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::WallTimer diagnostics_timer_;
 };
 
 }  // namespace gesture_learning

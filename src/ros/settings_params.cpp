@@ -1,4 +1,5 @@
 #include "gesture_learning/ros/settings_params.h"
+#include "gesture_learning/ros/tuning.h"
 
 #include <ros/package.h>
 #include <ros/param.h>
@@ -54,6 +55,10 @@ void readSettingsParams(const ros::NodeHandle& pnh, common::SettingGroup& group)
   ParamLeaves leaves;
   for (const std::string& name : names) {
     if (name.size() <= ns.size() + 1 || name.compare(0, ns.size() + 1, ns + "/") != 0) continue;
+    // the dynamic_reconfigure server's own copy of the live values (ros/tuning.h), written by it, not a setting
+    if (name.compare(ns.size() + 1, std::string::npos, std::string(kTuningNamespace) + "/", 0,
+                     std::string(kTuningNamespace).size() + 1) == 0)
+      continue;
     XmlRpc::XmlRpcValue v;
     if (pnh.getParam(name, v)) leaves.emplace_back(name.substr(ns.size() + 1), v);
   }

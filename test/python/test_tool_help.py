@@ -9,10 +9,10 @@ import pytest
 from package_tools import built_tool
 
 TOOLS = ['check_files', 'classify_dataset', 'dataset_info', 'dtw_baseline', 'export_primitive', 'extract_dataset',
-         'perception_bench', 'perception_video', 'recognition_bench', 'render_views', 'sim_bench', 'sim_workspace',
-         'synthetic_dataset', 'train_subject_detector', 'check_dataset', 'emulate_learning', 'evaluate_dataset',
-         'evolve_detectors', 'export_detector_frames', 'generate_nao_urdf', 'make_digits_dataset', 'record_bag',
-         'sweep', 'train_nao_detector']
+         'perception_bench', 'perception_video', 'recognition_bench', 'render_views', 'settings_declarations',
+         'sim_bench', 'sim_workspace', 'synthetic_dataset', 'train_subject_detector', 'check_dataset',
+         'emulate_learning', 'evaluate_dataset', 'evolve_detectors', 'export_detector_frames', 'generate_nao_urdf',
+         'make_digits_dataset', 'record_bag', 'sweep', 'train_nao_detector']
 
 
 @pytest.mark.parametrize('tool', TOOLS)

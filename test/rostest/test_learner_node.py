@@ -4,8 +4,9 @@
 The test plays both the recogniser and the demonstrator: it publishes a classification, answers the node's
 action goal, lights green when the reaction was the expected one and red otherwise. It starts the node itself
 (so that it can kill it and start it again) and checks that the node reacts, updates, publishes the table and
-the markers, resumes its table after the restart, and sets a corrupt state file aside; and that it starts, runs
-and learns on a state file of random bytes (set aside and reported) instead of crash-looping."""
+the markers, resumes its table after the restart, and sets a corrupt state file aside; that it starts, runs
+and learns on a state file of random bytes (set aside and reported) instead of crash-looping; and that its
+dynamic_reconfigure server (~tuning, issue #25) starts from the values in force and changes them live."""
 import os
 import random
 import shutil
@@ -20,7 +21,9 @@ import actionlib
 import roslib.packages
 import rospkg
 import rospy
+from dynamic_reconfigure.client import Client
 from gesture_learning.ros import rostest_runner
+from rosgraph_msgs.msg import Log
 import yaml
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -249,6 +252,48 @@ class TestLearnerNode(unittest.TestCase):
         self.assertEqual(len(aside), 1, os.listdir(self.tmp))
         with open(os.path.join(self.tmp, aside[0])) as f:
             self.assertIn('"payload": {"upd', f.read())
+
+    def test_tuning_changes_the_running_learner(self):
+        """A live change through dynamic_reconfigure: min_classification_confidence raised above the
+        classifications' confidence makes the node ignore them (it says so), lowered again it reacts; a hazard
+        beyond its declared range [0, 1) is clamped into it."""
+        stub = self.stub
+        folder = os.path.join(self.tmp, 'tuning')
+        os.makedirs(folder)
+        rospy.set_param(f'{NODE}/persistence/path', os.path.join(folder, 'state.json'))
+        self.addCleanup(rospy.set_param, f'{NODE}/persistence/path', self.state_path)
+        ignored = threading.Event()
+
+        def on_log(msg):
+            if msg.name == NODE and "ignoring 'hit' at confidence 0.80" in msg.msg:
+                ignored.set()
+        rospy.Subscriber('/rosout', Log, on_log, queue_size=100)
+        self.start_node()
+        self.addCleanup(self.stop_node)
+        wait_for(lambda: stub.table is not None, 30, 'the first ConfidenceTable')
+        client = Client(f'{NODE}/tuning', timeout=30)
+        config = client.get_configuration(timeout=30)
+        # the values in force (the declarations here), not whatever the generated defaults say
+        self.assertEqual(config['learner_bayes_policy'], LEARNING.default('learner.bayes.policy'))
+        self.assertEqual(config['node_min_classification_confidence'],
+                         LEARNING.default('node.min_classification_confidence'))
+        answer = client.update_configuration({'node_min_classification_confidence': 0.95,
+                                              'learner_bayes_policy': 'thompson'})
+        self.assertEqual(answer['node_min_classification_confidence'], 0.95)
+        self.assertEqual(answer['learner_bayes_policy'], 'thompson')
+        goals = len(stub.goals)
+        end = time.time() + 30
+        while not ignored.is_set():   # the node logs each ignored classification (throttled)
+            self.assertLess(time.time(), end, 'the node never said it ignored a classification below 0.95')
+            stub.classification('hit', [0.8, 0.2])
+            ignored.wait(0.5)
+        self.assertEqual(len(stub.goals), goals, 'the node reacted to a classification below the new threshold')
+        answer = client.update_configuration({'node_min_classification_confidence': 0.0, 'learner_bayes_hazard': 5.0})
+        self.assertEqual(answer['node_min_classification_confidence'], 0.0)
+        self.assertLess(answer['learner_bayes_hazard'], 1.0)
+        self.assertGreater(answer['learner_bayes_hazard'], 0.99)
+        self.interact('hit', [0.8, 0.2])   # reacts again, and learns
+        self.assertEqual(stub.table.updates, 1)
 
 
 if __name__ == '__main__':

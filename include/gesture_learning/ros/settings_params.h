@@ -28,7 +28,7 @@ common::SettingValue toSettingValue(const XmlRpc::XmlRpcValue& v);
 void readSettingsParams(const ParamLeaves& leaves, const std::string& source, common::SettingGroup& group);
 
 // The same for the private parameters of `pnh` on the parameter server; the source is "ROS parameters of <ns>".
-// Keys not on the server keep their values.
+// Keys not on the server keep their values; ~tuning/ (the dynamic_reconfigure server's, ros/tuning.h) is skipped.
 void readSettingsParams(const ros::NodeHandle& pnh, common::SettingGroup& group);
 
 // How every nodelet reads its settings: `pnh`'s private parameters into `options` through the group

@@ -6,11 +6,16 @@ Five kinds of trouble are told apart:
 - a recogniser answers with invalid classifications (a broken or mismatched model file names itself there);
 - the learner restarted: its table came back (resumed from its state file) or came back smaller (lost);
 - everything stalls: simulated time stopped because the simulator's manager died (watched on the wall clock).
-Each problem is reported once; silent perception once more when it comes back."""
+Each problem is reported once; silent perception once more when it comes back. `statuses` says the same as
+diagnostic levels, for the monitor's /diagnostics."""
 import dataclasses
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 from gesture_learning.experiment.settings import EXPERIMENT
+
+
+# diagnostic_msgs/DiagnosticStatus levels
+OK, WARN, ERROR = 0, 1, 2
 
 
 @dataclasses.dataclass
@@ -37,6 +42,11 @@ class RunHealth:
         self.silent: Dict[str, bool] = {r: False for r in robots}
         self.invalid_errors: Dict[str, Dict[str, int]] = {}
         self.learner_updates: Optional[int] = None
+        self.learner_restarts = 0           # every new start of the learner node seen (its table published again)
+        self.learner_lost: Optional[Problem] = None   # the last restart that lost the table
+        self.learner_resumed: Optional[Problem] = None
+        self.stuck: Optional[Problem] = None  # the demonstrator, once interaction_timeout_s passed without one
+        self.last_interaction: Optional[float] = None
         self.problems: List[Problem] = []
         self.aborted = False
 
@@ -81,13 +91,18 @@ class RunHealth:
         previous, self.learner_updates = self.learner_updates, int(updates)
         if previous is None or updates > previous:
             return None
+        self.learner_restarts += 1
         if updates == previous:
-            return self._report(t, f'learner restarted; it resumed its table ({updates} updates)')
-        return self._report(t, f'learner restarted and lost its table: {previous} updates before, {updates} now')
+            self.learner_resumed = self._report(t, f'learner restarted; it resumed its table ({updates} updates)')
+            return self.learner_resumed
+        self.learner_lost = self._report(t, f'learner restarted and lost its table: {previous} updates before, '
+                                            f'{updates} now')
+        return self.learner_lost
 
     def interaction(self, t: float) -> None:
         """The demonstrator published an interaction at simulated time `t`."""
         self.quiet_since = t
+        self.last_interaction = t
 
     def interaction_overdue(self, t: float) -> Optional[Problem]:
         """Simulated time is `t`: longer than interaction_timeout_s without an interaction (before the first,
@@ -97,9 +112,10 @@ class RunHealth:
         if since is None or t - since <= limit_s or self.aborted:
             return None
         self.aborted = True
-        return self._report(t, f'no interaction for {t - since:.0f} s (simulated) since {since:.2f} s, longer than '
-                               f'interaction_timeout_s ({limit_s:.0f} s): the demonstrator is stuck or dead (its '
-                               f'last log line says what it waits for); the run ends here')
+        self.stuck = self._report(t, f'no interaction for {t - since:.0f} s (simulated) since {since:.2f} s, longer '
+                                     f'than interaction_timeout_s ({limit_s:.0f} s): the demonstrator is stuck or '
+                                     f'dead (its last log line says what it waits for); the run ends here')
+        return self.stuck
 
     def ended_early(self, t: float, done: int, planned: int) -> Optional[Problem]:
         """The run ended after `done` of `planned` interactions. If no problem ended it, say so: a report with
@@ -117,6 +133,43 @@ class RunHealth:
         return self._report(t, f'no perception output from any robot for {wall_s:.0f} s of wall time, simulated '
                                f'time stands at {t:.2f} s: the simulator or its nodelet manager died (see the '
                                f'roslaunch output); the run ends here')
+
+    def statuses(self, t: float) -> Dict[str, Tuple[int, str, Dict[str, str]]]:
+        """name -> (level, message, values) at simulated time `t`: what the monitor publishes on /diagnostics.
+        Names: 'run', 'demonstrator', 'learner', 'perception of <robot>', 'recognition of <robot>'."""
+        out = {}
+        ended = next((p for p in reversed(self.problems) if self.aborted), None)
+        out['run'] = ((ERROR, f'aborted: {ended.what}') if self.aborted and ended else (OK, 'running')) + \
+            ({'problems': str(len(self.problems))},)
+        if self.stuck:
+            out['demonstrator'] = (ERROR, self.stuck.what, {})
+        elif self.last_interaction is None:
+            out['demonstrator'] = (OK, 'no interaction yet', {})
+        else:
+            out['demonstrator'] = (OK, f'last interaction at {self.last_interaction:.2f} s (simulated)', {})
+        values = {'updates': str(self.learner_updates), 'restarts': str(self.learner_restarts)}
+        if self.learner_lost:
+            out['learner'] = (ERROR, self.learner_lost.what, values)
+        elif self.learner_resumed:
+            out['learner'] = (WARN, self.learner_resumed.what, values)
+        elif self.learner_updates is None:
+            out['learner'] = (OK, 'no confidence table yet', values)
+        else:
+            out['learner'] = (OK, f'{self.learner_updates} updates', values)
+        for robot, seen in self.last_seen.items():
+            if self.silent[robot]:
+                level, what = ERROR, f'silent since {seen:.2f} s (simulated)'
+            else:
+                level, what = OK, 'no feature graph yet' if seen is None else f'last feature graph at {seen:.2f} s'
+            out[f'perception of {robot}'] = (level, what, {})
+            errors = self.invalid_errors.get(robot, {})
+            if errors:
+                worst = max(errors, key=errors.get)
+                out[f'recognition of {robot}'] = (WARN, f'{sum(errors.values())} invalid classification(s), most '
+                                                        f'often: {worst}', {e: str(n) for e, n in errors.items()})
+            else:
+                out[f'recognition of {robot}'] = (OK, 'no invalid classification', {})
+        return out
 
     def summary(self) -> dict:
         return {'aborted': self.aborted, 'problems': [p.line() for p in self.problems],

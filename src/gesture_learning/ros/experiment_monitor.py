@@ -4,13 +4,20 @@ each interaction, prints one line per interaction, and writes results/<run>/ (re
 It observes only; nothing in the loop waits for it. Besides what RunHealth tells apart, it ends a run that cannot
 work: a simulator that never came up (no simulated clock within experiment/simulator_timeout_s), one whose process
 is gone (perception silent, and nothing answers at the /clock publisher's address), and a primitives file that
-lacks or cannot run the gesture set's primitives; and it reports a primitive that runs past its deadline."""
+lacks or cannot run the gesture set's primitives; and it reports a primitive that runs past its deadline.
+
+Diagnostics: RunHealth.statuses on /diagnostics (diagnostic_updater, once a wall second, so a stalled simulated
+clock does not silence them): "experiment_monitor: run", ": demonstrator" (ERROR when stuck), ": learner" (WARN after
+a restart that resumed the table, ERROR after one that lost it), ": perception of <robot>", ": recognition of
+<robot>"."""
+import functools
 import os
 import socket
 import threading
 import time
 import xmlrpc.client
 
+import diagnostic_updater
 import rosgraph
 import rospy
 
@@ -122,6 +129,11 @@ class ExperimentMonitor:
                 self.deadlines = PrimitiveDeadlines(primitives_file, overrun_s)
         else:
             rospy.logwarn('experiment_monitor: no ~primitives_file: primitives are neither checked nor timed')
+        self.updater = diagnostic_updater.Updater()
+        self.updater.setHardwareID('none')
+        for name in self.health.statuses(0.0):
+            self.updater.add(name, functools.partial(self.diagnose, name))
+        threading.Thread(target=self.publish_diagnostics, daemon=True).start()
         threading.Thread(target=self.watch_wall_clock, daemon=True).start()
         for robot in (self.learner_robot, self.demonstrator_robot):
             rospy.Subscriber(f'/{robot}/features', FeatureGraph, self.on_features, callback_args=robot, queue_size=5)
@@ -154,6 +166,20 @@ class ExperimentMonitor:
                (', or the FATAL line of the node that ended the run' if ended else ''))
         return (f'the simulator did not start: no simulated clock in {wall_s:.0f} s (wall) '
                 f'(experiment/simulator_timeout_s: {self.simulator_timeout_s:.0f} s; {why}); the run ends here')
+
+    def diagnose(self, name, stat):
+        """One diagnostic task (called by publish_diagnostics, under the lock)."""
+        level, message, values = self.health.statuses(rospy.Time.now().to_sec())[name]
+        stat.summary(level, message)
+        for k, v in values.items():
+            stat.add(k, v)
+        return stat
+
+    def publish_diagnostics(self):
+        while not rospy.is_shutdown():
+            time.sleep(1.0)
+            with self.lock:
+                self.updater.force_update()
 
     def watch_wall_clock(self):
         """When the simulator dies, simulated time stops and no sim-time timer fires: watch the wall clock.
@@ -340,6 +366,7 @@ class ExperimentMonitor:
             if len(records) < self.interactions:
                 self.problem(self.health.ended_early(rospy.Time.now().to_sec(), len(records), self.interactions))
             health = self.health.summary()
+            self.updater.force_update()   # how the run ended, before the node goes
         path = write_report(self.folder, records, self.expected, self.parameters, health)
         s = summarise(records, self.expected)
         print(f'[experiment] {s["interactions"]} interactions, mapping learnt from interaction '

@@ -7,18 +7,25 @@ session updates and saves its state -> the ConfidenceTable and the rviz markers 
 light goes off). Classifications of segments decided while an interaction is open are ignored (the demonstrator
 waits for the learner too). An interaction without light within feedback_timeout is dropped, not guessed. Every
 time is simulated and every judgement follows the stamps' order (see "interaction" below).
+
+Live tuning: a dynamic_reconfigure server at ~tuning (LearnerTuning.cfg, made from LEARNING's live settings)
+changes the exploration settings and confidence thresholds between two interactions (LearnerSession.retune).
 """
 import threading
 import time
 
 import actionlib
 import rospy
+from dynamic_reconfigure.server import Server as ReconfigureServer
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
+from gesture_learning import tuning
+from gesture_learning.cfg import LearnerTuningConfig
 from gesture_learning.learning.segment_gate import SegmentGate
+from gesture_learning.learning.settings import LEARNING
 from gesture_learning.learning.session import ConfigError, LearnerSession
 from gesture_learning.msg import (ConfidenceTable, ExecutePrimitiveAction, ExecutePrimitiveGoal, FeedbackLight,
                                   GestureClassification)
@@ -40,6 +47,7 @@ def value_colour(v, lo, hi):
 class LearnerBridge:
     def __init__(self):
         cfg = rospy.get_param('~')
+        cfg.pop('tuning', None)   # the dynamic_reconfigure server's copy of the live values (of a previous run)
         source = f'ROS parameters under {rospy.resolve_name("~")}'
         try:
             # every setting checked before anything starts: a bad value is a named error, not a traceback later
@@ -72,6 +80,9 @@ class LearnerBridge:
         # unbounded queues: every gesture owes an answer, and every light counts (its stamps drive the timeouts)
         rospy.Subscriber(self.gesture_topic, GestureClassification, self.on_gesture, queue_size=None)
         rospy.Subscriber(self.opt['light_topic'], FeedbackLight, self.on_light, queue_size=None)
+        self.live = tuning.declarations(LEARNING)
+        self.tuning_started = False
+        self.reconfigure = ReconfigureServer(LearnerTuningConfig, self.on_tuning, namespace='~tuning')
         self.publish()   # latched: the demonstrator starts once it has it (and this node listens)
         rospy.loginfo(f'learner: {self.session.kind} over {len(self.session.gestures)} gestures x '
                       f'{len(self.session.reactions)} reactions, state {self.session.store.path} '
@@ -212,6 +223,24 @@ class LearnerBridge:
         self.close(stamp)
         rospy.loginfo(f'learner: {"green" if green else "red"} light -> update {self.session.learner.updates}')
         self.publish(stamp, ConfidenceTable.UPDATED)
+
+    def on_tuning(self, config, _level):
+        """dynamic_reconfigure: the server's first call carries the generated defaults and is answered with the
+        values in force (config files, parameters); later calls change live settings. Answers with what is in force
+        (a refused change is logged and undone)."""
+        with self.cv:
+            if self.tuning_started:
+                changes = tuning.changes(self.live, config, self.session.settings)
+                try:
+                    self.session.retune(changes, f'dynamic_reconfigure of {rospy.resolve_name("~tuning")}')
+                    if changes:
+                        rospy.loginfo(f'learner: retuned {changes}')
+                except ConfigError as e:
+                    rospy.logerr(f'learner: tuning refused: {e}')
+            self.tuning_started = True
+            for name, value in tuning.config_of(self.live, self.session.settings).items():
+                config[name] = value
+        return config
 
     # -- output ------------------------------------------------------------------------------------------
     def publish(self, stamp=None, event=ConfidenceTable.STARTED):
