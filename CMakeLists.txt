@@ -93,7 +93,8 @@ set(GL_PYTHON_SCRIPTS
   test/rostest/test_diagnostics_tuning.py
   test/rostest/test_experiment_deterministic.py
   test/rostest/test_experiment_faults.py
-  test/rostest/test_experiment_stuck.py)
+  test/rostest/test_experiment_stuck.py
+  test/rostest/test_sim_diagnostics.py)
 include(cmake/learning.cmake)
 catkin_install_python(PROGRAMS ${GL_PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
