@@ -17,6 +17,10 @@ from typing import Dict, List
 from gesture_learning import settings as gs
 from gesture_learning import yaml_text
 
+# The private sub-namespace of a node's dynamic_reconfigure server (C++: ros/tuning.h kTuningNamespace): its
+# parameters there are the server's copy of the live values, not settings, so the settings readers skip it.
+TUNING_NAMESPACE = 'tuning'
+
 # dynamic_reconfigure's types by the settings' types
 _PY_TYPES = {'bool': 'bool', 'int': 'int', 'float': 'double', 'text': 'str'}
 INT_MIN, INT_MAX = -2 ** 31, 2 ** 31 - 1

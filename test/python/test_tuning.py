@@ -87,6 +87,16 @@ def test_session_retune_changes_the_running_learner(tmp_path):
     assert s.learner.hazard == LEARNING.default('learner.bayes.hazard')   # nothing of a refused change
 
 
+def test_the_servers_parameters_are_no_settings(tmp_path):
+    """A node's parameters include ~tuning (the dynamic_reconfigure server's copy, of this or an earlier run):
+    every reader of the learner's parameters skips it."""
+    cfg = {**CFG, tuning.TUNING_NAMESPACE: {'learner_bayes_policy': 'thompson'}}
+    s = LearnerSession(cfg, state_path=str(tmp_path / 'state.json'))
+    assert s.learner.policy == LEARNING.default('learner.bayes.policy')
+    with pytest.raises(ConfigError, match="'tunings'"):
+        LearnerSession({**CFG, 'tunings': {}}, state_path=str(tmp_path / 'state.json'))
+
+
 def test_health_statuses_speak_diagnostic_levels():
     h = RunHealth(['learner', 'demonstrator'], silence_s=2.0, interaction_timeout_s=10.0)
     st = h.statuses(0.0)

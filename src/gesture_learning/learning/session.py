@@ -13,6 +13,7 @@ from .persistence import StateStore
 from .settings import LEARNING
 from gesture_learning import settings
 from gesture_learning.settings import SettingsError
+from gesture_learning.tuning import TUNING_NAMESPACE
 
 
 class ConfigError(SettingsError):
@@ -33,7 +34,8 @@ def validate_config(cfg, source):
     """The learning configuration (config/learning.yaml or the node's ROS parameters) with the declared defaults
     filled in (learning.settings.LEARNING), or ConfigError naming `source` and the field."""
     try:
-        cfg = LEARNING.read(cfg, source)
+        # ~tuning holds the dynamic_reconfigure server's copy of the live values (a node's, or a previous run's)
+        cfg = LEARNING.read(cfg, source, ignore=(TUNING_NAMESPACE,))
     except SettingsError as e:
         raise ConfigError(str(e)) from None
 

@@ -47,7 +47,6 @@ def value_colour(v, lo, hi):
 class LearnerBridge:
     def __init__(self):
         cfg = rospy.get_param('~')
-        cfg.pop('tuning', None)   # the dynamic_reconfigure server's copy of the live values (of a previous run)
         source = f'ROS parameters under {rospy.resolve_name("~")}'
         try:
             # every setting checked before anything starts: a bad value is a named error, not a traceback later
@@ -82,7 +81,8 @@ class LearnerBridge:
         rospy.Subscriber(self.opt['light_topic'], FeedbackLight, self.on_light, queue_size=None)
         self.live = tuning.declarations(LEARNING)
         self.tuning_started = False
-        self.reconfigure = ReconfigureServer(LearnerTuningConfig, self.on_tuning, namespace='~tuning')
+        self.reconfigure = ReconfigureServer(LearnerTuningConfig, self.on_tuning,
+                                             namespace='~' + tuning.TUNING_NAMESPACE)
         self.publish()   # latched: the demonstrator starts once it has it (and this node listens)
         rospy.loginfo(f'learner: {self.session.kind} over {len(self.session.gestures)} gestures x '
                       f'{len(self.session.reactions)} reactions, state {self.session.store.path} '
