@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """rostest of faults in a running experiment. A killed learner node comes back (respawned by roslaunch) with the
 table it persisted, the monitor reports the restart, and the learner goes on updating that table. A dead perception
-nodelet is reported by the monitor as silent perception, and simulated time goes on.
+nodelet is reported by the monitor as silent perception, and simulated time goes on. Both show on /diagnostics too
+(issue #25): the monitor's learner status WARN after the restart, its perception status ERROR once silent.
 
 What the respawned learner must publish is read from the state file the killed one left (~state_file), with the
 learner's own loader, once the killed process is gone: not from the tables this test happened to receive, since a
@@ -18,6 +19,7 @@ import xmlrpc.client
 import rosgraph
 import rosnode
 import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from gesture_learning.ros import rostest_runner
 from rosgraph_msgs.msg import Log
 
@@ -27,9 +29,10 @@ from gesture_learning.msg import ConfidenceTable
 PKG = 'gesture_learning'
 LEARNER = '/learner/learner'
 TABLE_TOPIC = '/learner/confidence_table'
-# s (wall) each step may take; experiment_faults.test's time-limit covers their sum (435 s) plus start-up
+# s (wall) each step may take; experiment_faults.test's time-limit covers their sum (465 s) plus start-up
 DEADLINES = {'first updates': 150, 'learner exit': 15, 'respawned table': 60, 'restart reported': 30,
-             'learning goes on': 120, 'silence reported': 60}
+             'learning goes on': 120, 'silence reported': 60, 'restart on /diagnostics': 15,
+             'silence on /diagnostics': 15}
 
 
 def wait_until(what, condition, wall_s, describe=lambda: ''):
@@ -88,6 +91,24 @@ class Warnings:
             return list(self.messages)
 
 
+class Diagnostics:
+    """The last status under each name on /diagnostics."""
+
+    def __init__(self):
+        self.lock, self.latest = threading.Lock(), {}
+        rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_array, queue_size=50)
+
+    def on_array(self, msg):
+        with self.lock:
+            for s in msg.status:
+                self.latest[s.name] = s
+
+    def level(self, name):
+        with self.lock:
+            s = self.latest.get(name)
+            return None if s is None else (s.level, s.message, {kv.key: kv.value for kv in s.values})
+
+
 def node_pid(name):
     uri = rosgraph.Master(rospy.get_name()).lookupNode(name)
     code, msg, pid = xmlrpc.client.ServerProxy(uri).getPid(rospy.get_name())
@@ -125,7 +146,7 @@ def persisted_table(state_file):
 class ExperimentFaults(unittest.TestCase):
     def test_a_killed_learner_resumes_and_dead_perception_is_reported(self):
         state_file = rospy.get_param('~state_file')
-        warnings, tables = Warnings(), Tables()
+        warnings, tables, diagnostics = Warnings(), Tables(), Diagnostics()
         wait_until('two table updates', lambda: any(u >= 2 for u in tables.updates()), DEADLINES['first updates'],
                    lambda: f'table updates seen {tables.updates()}')
 
@@ -149,6 +170,13 @@ class ExperimentFaults(unittest.TestCase):
         wait_until('the monitor reports the restart',
                    lambda: warnings.any(f'learner restarted; it resumed its table ({updates} updates)'),
                    DEADLINES['restart reported'], lambda: f'monitor warnings {warnings.snapshot()}')
+        learner_status = 'experiment_monitor: learner'
+        wait_until('the restart on /diagnostics',
+                   lambda: (diagnostics.level(learner_status) or (None,))[0] == DiagnosticStatus.WARN,
+                   DEADLINES['restart on /diagnostics'],
+                   lambda: f'{learner_status}: {diagnostics.level(learner_status)}')
+        self.assertIn('resumed its table', diagnostics.level(learner_status)[1])
+        self.assertEqual(diagnostics.level(learner_status)[2]['restarts'], '1')
         wait_until('the learner goes on learning after its restart',
                    lambda: any(u > updates for u in fresh.updates()), DEADLINES['learning goes on'],
                    lambda: f'updates since the restart {fresh.updates()}')
@@ -157,6 +185,11 @@ class ExperimentFaults(unittest.TestCase):
         t_killed = rospy.get_time()
         wait_until('the monitor reports the silent perception', lambda: warnings.any('perception of learner silent'),
                    DEADLINES['silence reported'], lambda: f'monitor warnings {warnings.snapshot()}')
+        perception_status = 'experiment_monitor: perception of learner'
+        wait_until('the silent perception on /diagnostics',
+                   lambda: (diagnostics.level(perception_status) or (None,))[0] == DiagnosticStatus.ERROR,
+                   DEADLINES['silence on /diagnostics'],
+                   lambda: f'{perception_status}: {diagnostics.level(perception_status)}')
         self.assertGreater(rospy.get_time(), t_killed, 'simulated time stopped with the perception nodelet')
         self.assertFalse(warnings.any('the run ends here'), 'a dead perception nodelet was taken for a dead simulator')
 
