@@ -17,16 +17,21 @@ Kinds (`classifier.kind`):
 Only training data ever reaches this module: evaluation code passes the test set to `predict_proba` and, for the
 training-curve picture only, to `train(..., watch=...)`, whose result never changes what is trained.
 """
+import os
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import cv2
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from gesture_learning import model_files, pose_summary
+from gesture_learning import baselines, model_files, pose_summary
 from gesture_learning import yaml_text
+from gesture_learning.baselines import SEQUENCE_COLUMNS
 
 CLASSIFIER_FORMAT = 'gesture_learning/classifier'
+# The key under which a model dict holds what its kind's extra files carry (dtw_kernel: the prototype sequences):
+# in memory only, never written into classifier.yaml (to_yaml drops it; write writes the files).
+PROTOTYPES_KEY = 'prototype_sequences'
 
 
 def _targets(y: np.ndarray, k: int) -> np.ndarray:
@@ -90,16 +95,25 @@ def mlp_logits(model: Dict, F: np.ndarray) -> np.ndarray:
     return float(model['probabilities']['temperature']) * scaled_outputs(model, F)
 
 
-def predict_proba(model: Dict, F: np.ndarray, source: str = 'classifier') -> np.ndarray:
-    """Class probabilities (n, K) as docs/MODEL_FORMATS.md defines them. ModelError naming `source` (e.g. the
-    model file) when an input or a scaled output is not finite: finite weights can still overflow (an
-    output_scale of 1e308 made every probability NaN), and NaN probabilities must not reach a decision."""
-    F = np.asarray(F, dtype=np.float64)
-    bad = ~np.isfinite(F).all(axis=1) if F.ndim == 2 else np.array([])
-    if bad.any():
-        raise ModelError(f'{source}: input row {int(np.flatnonzero(bad)[0])} holds NaN or infinite values')
+def predict_proba(model: Dict, F: Optional[np.ndarray], source: str = 'classifier',
+                  sequences: Optional[Sequence[np.ndarray]] = None) -> np.ndarray:
+    """Class probabilities (n, K) as docs/MODEL_FORMATS.md defines them, from the inputs F (n, D [+ P]) or, for a
+    kind that reads the feature-graph sequences (needs_sequences: dtw_kernel), from `sequences` (F may then be
+    None). ModelError naming `source` (e.g. the model file) when an input or a scaled output is not finite: finite
+    weights can still overflow (an output_scale of 1e308 made every probability NaN), and NaN probabilities must
+    not reach a decision."""
+    cls = KINDS[kind_of(model)]
+    if not getattr(cls, 'needs_sequences', False):
+        F = np.asarray(F, dtype=np.float64)
+        bad = ~np.isfinite(F).all(axis=1) if F.ndim == 2 else np.array([])
+        if bad.any():
+            raise ModelError(f'{source}: input row {int(np.flatnonzero(bad)[0])} holds NaN or infinite values')
+    elif sequences is not None:
+        for i, s in enumerate(sequences):
+            if not np.isfinite(np.asarray(s, dtype=np.float64)).all():
+                raise ModelError(f'{source}: sequence {i} holds NaN or infinite values')
     with np.errstate(over='ignore', invalid='ignore'):   # overflow is detected below, not warned about
-        z = KINDS[kind_of(model)].logits(model, F)
+        z = cls.logits(model, F, sequences) if getattr(cls, 'needs_sequences', False) else cls.logits(model, F)
     bad = ~np.isfinite(z).all(axis=1)
     if bad.any():
         raise ModelError(f'{source}: the scaled outputs of input row {int(np.flatnonzero(bad)[0])} are not finite '
@@ -306,13 +320,23 @@ def _run(F, y, k, settings, seed, iterations, watch_sets):
 
 def train(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Dict, seed: int,
           watch: Optional[Tuple[np.ndarray, np.ndarray]] = None,
-          pose_summary_settings: Optional[Dict] = None) -> Tuple[Dict, Dict]:
+          pose_summary_settings: Optional[Dict] = None,
+          sequences: Optional[Sequence[np.ndarray]] = None) -> Tuple[Dict, Dict]:
     """Trains the classifier of kind settings['kind'] (the `classifier` section of bank.load_settings) on inputs F
-    (n, D [+ P]) = [detector outputs, pose summary] with labels y (0..K-1); returns (model dict, curve)."""
+    (n, D [+ P]) = [detector outputs, pose summary] with labels y (0..K-1), or for a kind that needs_sequences on
+    the training examples' feature-graph `sequences`; returns (model dict, curve)."""
     kind = settings['kind']
     if kind not in KINDS:
         raise ValueError(f"classifier.kind: unknown kind {kind!r}; known: {', '.join(KINDS)}")
+    if needs_sequences(kind):
+        return KINDS[kind].train(F, y, class_names, settings, seed, watch, pose_summary_settings, sequences)
     return KINDS[kind].train(F, y, class_names, settings, seed, watch, pose_summary_settings)
+
+
+def needs_sequences(kind: str) -> bool:
+    """Whether the kind classifies the feature-graph sequences themselves (so a matrix-only dataset cannot
+    train or evaluate it)."""
+    return bool(getattr(KINDS.get(kind), 'needs_sequences', False))
 
 
 def train_rprop_mlp(F: np.ndarray, y: np.ndarray, class_names: Sequence[str], settings: Dict, seed: int,
@@ -374,10 +398,17 @@ def pose_summary_of(model: Dict) -> Dict:
 
 
 def to_yaml(model: Dict) -> str:
-    return yaml_text.dump(model, sort_keys=False, default_flow_style=None, width=1 << 30)
+    """classifier.yaml's text (without what the kind's extra files carry)."""
+    return yaml_text.dump({k: v for k, v in model.items() if k != PROTOTYPES_KEY}, sort_keys=False,
+                          default_flow_style=None, width=1 << 30)
 
 
 def write(path: str, model: Dict) -> None:
+    """Writes classifier.yaml and the kind's extra files beside it (dtw_kernel: prototypes.yaml), those first, so
+    that a classifier.yaml never names a file that is not there yet."""
+    extra = getattr(KINDS.get(kind_of(model)), 'extra_yaml', None)
+    for name, text in (extra(model) if extra else {}).items():
+        model_files.write_atomically(os.path.join(os.path.dirname(os.path.abspath(path)), name), text)
     model_files.write_atomically(path, to_yaml(model))
 
 
@@ -597,13 +628,266 @@ class Lda:
         _finite_numbers(m['intercept'], 'intercept', path, len(names))
 
 
+PROTOTYPES_FORMAT = 'gesture_learning/prototypes'
+# The grids the inner cross-validation of dtw_kernel chooses from (training data only): sigma as a multiple of the
+# median DTW distance between training sequences (so the grid does not depend on the units of the columns), and
+# the inverse L2 penalty C of the logistic regression.
+DTW_SIGMA_SCALES = (0.25, 0.5, 1.0, 2.0)
+DTW_C_GRID = (1.0, 10.0, 100.0, 1000.0)
+
+
+def resample_sequence(seq: np.ndarray, frames: int) -> np.ndarray:
+    """An encoded sequence (N x 34) resampled to `frames` rows by cv2.resize INTER_AREA (frame averaging when
+    shortened, as the affinity matrices are; OpenCV's own code in both languages, so C++ gets the same float32
+    values), float32."""
+    seq = np.ascontiguousarray(seq, dtype=np.float32)
+    if seq.ndim != 2 or not len(seq):
+        raise ValueError(f'dtw_kernel: a sequence must be a non-empty N x columns array, got shape {seq.shape}')
+    if seq.shape[0] == frames:
+        return seq.copy()
+    return cv2.resize(seq, (seq.shape[1], int(frames)), interpolation=cv2.INTER_AREA)
+
+
+def prepare_sequence(model: Dict, seq: np.ndarray) -> np.ndarray:
+    """What dtw_kernel compares: the sequence resampled to model['frames'] rows, then each column scaled
+    (a x + b in float64, stored as float32, as the prototypes are)."""
+    s = np.asarray(model['column_scale'], dtype=np.float64)
+    r = resample_sequence(seq, int(model['frames'])).astype(np.float64)
+    if r.shape[1] != len(s):
+        raise ValueError(f"dtw_kernel: sequences of {r.shape[1]} columns, the model takes {len(s)}")
+    return (r * s[:, 0] + s[:, 1]).astype(np.float32)
+
+
+def _medoids(D: np.ndarray, members: np.ndarray, m: int) -> List[int]:
+    """`m` medoids of `members` under the distances D, greedily (the BUILD step of PAM, Kaufman and Rousseeuw):
+    each step adds the member that lowers the members' summed distance to their nearest chosen one most; ties go
+    to the earlier member. Deterministic."""
+    members = np.asarray(members)
+    if m >= len(members):
+        return [int(i) for i in members]
+    sub = D[np.ix_(members, members)]
+    nearest = np.full(len(members), np.inf)
+    chosen: List[int] = []
+    for _ in range(m):
+        totals = np.minimum(sub, nearest[None, :]).sum(axis=1)
+        totals[chosen] = np.inf
+        best = int(np.argmin(totals))
+        chosen.append(best)
+        nearest = np.minimum(nearest, sub[best])
+    return [int(members[i]) for i in sorted(chosen)]
+
+
+def _prototype_rows(D: np.ndarray, y: np.ndarray, per_class: int) -> np.ndarray:
+    """Rows of the training set kept as prototypes: all (per_class 0) or `per_class` medoids of each class."""
+    if per_class <= 0:
+        return np.arange(len(y))
+    rows: List[int] = []
+    for c in np.unique(y):
+        rows += _medoids(D, np.flatnonzero(y == c), per_class)
+    return np.array(sorted(rows), dtype=np.int64)
+
+
+def _fit_logistic(K: np.ndarray, y: np.ndarray, C: float, seed: int):
+    from sklearn.linear_model import LogisticRegression
+    return LogisticRegression(C=float(C), max_iter=5000, random_state=int(seed)).fit(K, y)
+
+
+class DtwKernel:
+    """kind dtw_kernel: a multinomial logistic regression (scikit-learn) over DTW-kernel similarities
+    k_p = exp(-d_p / sigma) of the segment's feature-graph sequence to P stored training sequences (the
+    prototypes), d_p = baselines.dtw_distance (the DTW-1NN baseline's distance) after both are resampled to
+    `frames` rows and their columns scaled. p = softmax(coef k + intercept), which is LogisticRegression's
+    predict_proba (two classes: the first row of coef and intercept is zero). sigma (a multiple of the median
+    training distance) and C are chosen by stratified cross-validation inside the training data
+    (classifier.validation_folds), by accuracy, then log-loss.
+
+    The cost trade-off (docs/MODEL_FORMATS.md has the measurements): a full-resolution DTW (60 frames, 34 columns,
+    band 0.2) against 200 prototypes is ~10 M flops per segment; resampled to classifier.dtw_frames = 20 rows it is
+    ~9x less and no less accurate on the recordings measured, and classifier.dtw_prototypes_per_class keeps only
+    per-class medoids when even that is too slow.
+    Needs the sequences: train and predict_proba take them beside F (which this kind ignores)."""
+    kind = 'dtw_kernel'
+    needs_sequences = True
+    extra_files = ('prototypes_file',)
+
+    @staticmethod
+    def train(F, y, class_names, settings, seed, watch=None, pose_summary_settings=None, sequences=None):
+        from sklearn.model_selection import StratifiedKFold
+        y = np.asarray(y, dtype=np.int64)
+        k = len(class_names)
+        if sequences is None:
+            raise ValueError('classifier.kind dtw_kernel needs the feature-graph sequences of the training data')
+        if len(sequences) != len(y):
+            raise ValueError(f'classifier (dtw_kernel): {len(sequences)} sequences do not match {len(y)} labels')
+        missing = sorted(set(range(k)) - set(int(v) for v in y))
+        if missing:
+            raise ValueError(f"classifier (dtw_kernel): the training data holds no example of "
+                             f"{', '.join(str(class_names[i]) for i in missing)}; dtw_kernel needs every class")
+        frames, band = int(settings['dtw_frames']), float(settings['dtw_band_fraction'])
+        per_class = int(settings['dtw_prototypes_per_class'])
+        R = [resample_sequence(s, frames).astype(np.float64) for s in sequences]
+        if len({r.shape[1] for r in R}) != 1:
+            raise ValueError('classifier (dtw_kernel): sequences of different widths')
+        # Columns standardised over the training frames: a column's unit (head heights, a 0/1 flag, a detail
+        # count, motion energy) must not decide its weight in the distance; a constant column keeps scale 1.
+        stacked = np.concatenate(R)
+        mean, std = stacked.mean(axis=0), stacked.std(axis=0)
+        std[std < 1e-6] = 1.0
+        model = {'format': CLASSIFIER_FORMAT, 'version': 1, 'kind': 'dtw_kernel',
+                 'class_names': [str(c) for c in class_names], 'inputs': int(stacked.shape[1]),
+                 'frames': frames, 'band_fraction': band,
+                 'column_scale': [[float(1.0 / s), float(-m / s)] for m, s in zip(mean, std)]}
+        X = [prepare_sequence(model, s) for s in sequences]
+        D = baselines.dtw_distance_matrix(X, band)
+        folds = int(settings['validation_folds'])
+        best, scores = (1.0, DTW_C_GRID[0]), []
+        if folds >= 2 and np.bincount(y, minlength=k).min() >= folds:
+            for scale in DTW_SIGMA_SCALES:
+                for C in DTW_C_GRID:
+                    acc, nll = [], []
+                    for a, b in StratifiedKFold(folds, shuffle=True, random_state=int(seed)).split(D, y):
+                        protos = a[_prototype_rows(D[np.ix_(a, a)], y[a], per_class)]
+                        sigma = scale * _median_distance(D[np.ix_(a, a)])
+                        lr = _fit_logistic(np.exp(-D[np.ix_(a, protos)] / sigma), y[a], C, seed)
+                        p = np.full((len(b), k), 1e-12)
+                        p[:, lr.classes_] = lr.predict_proba(np.exp(-D[np.ix_(b, protos)] / sigma))
+                        acc.append(float((p.argmax(1) == y[b]).mean()))
+                        nll.append(float(_negative_log_likelihood(p, y[b], floor=1e-12).mean()))
+                    scores.append((float(np.mean(acc)), -float(np.mean(nll)), scale, C))
+            _, _, scale, C = max(scores, key=lambda s: (s[0], s[1]))
+            best = (scale, C)
+        scale, C = best
+        protos = _prototype_rows(D, y, per_class)
+        sigma = scale * _median_distance(D)
+        lr = _fit_logistic(np.exp(-D[:, protos] / sigma), y, C, seed)
+        coef, intercept = np.asarray(lr.coef_, dtype=np.float64), np.asarray(lr.intercept_, dtype=np.float64)
+        if k == 2:     # sklearn keeps one row for two classes: the logit of the second class
+            coef = np.vstack([np.zeros_like(coef), coef])
+            intercept = np.concatenate([[0.0], intercept])
+        model.update({
+            'sigma': float(sigma), 'prototypes_file': 'prototypes.yaml', 'prototypes': int(len(protos)),
+            'coef': [[float(v) for v in row] for row in coef], 'intercept': [float(v) for v in intercept],
+            'trained_with': {'method': 'logistic regression over DTW-kernel similarities',
+                             'library': 'scikit-learn LogisticRegression (lbfgs, multinomial)', 'C': float(C),
+                             'sigma_scale': float(scale), 'prototypes_per_class': per_class,
+                             'validation_folds': folds, 'seed': int(seed)},
+            PROTOTYPES_KEY: {'labels': [str(class_names[y[i]]) for i in protos],
+                             'sequences': np.stack([X[i] for i in protos])},
+        })
+        train.last_logistic = lr   # for tests comparing the YAML contract with sklearn itself
+        acc = float((lr.predict(np.exp(-D[:, protos] / sigma)) == y).mean())
+        curve = {'iteration': [1], 'train_accuracy': [acc], 'train_error': [], 'test_accuracy': [],
+                 'chosen_iterations': 1, 'validation_iteration': None,
+                 'validation_accuracy': []}
+        return model, curve
+
+    @staticmethod
+    def similarities(model: Dict, sequences: Sequence[np.ndarray]) -> np.ndarray:
+        """(n, P) kernel values exp(-d / sigma) of each sequence to the prototypes."""
+        protos = list(model[PROTOTYPES_KEY]['sequences'])
+        band, sigma = float(model['band_fraction']), float(model['sigma'])
+        return np.stack([np.exp(-baselines.dtw_distances(prepare_sequence(model, s), protos, band) / sigma)
+                         for s in sequences]) if len(sequences) else np.zeros((0, len(protos)))
+
+    @staticmethod
+    def logits(model: Dict, F: np.ndarray, sequences: Optional[Sequence[np.ndarray]] = None) -> np.ndarray:
+        if sequences is None:
+            raise ValueError('classifier kind dtw_kernel classifies feature-graph sequences: none were given')
+        return DtwKernel.similarities(model, sequences) @ np.asarray(model['coef'], dtype=np.float64).T + \
+            np.asarray(model['intercept'], dtype=np.float64)
+
+    @staticmethod
+    def check(m: Dict, path: str) -> None:
+        """The checks of the C++ reader (src/recognition/dtw_kernel.cpp readDtwKernel)."""
+        _require(m, path, ('class_names', 'inputs', 'frames', 'band_fraction', 'column_scale', 'sigma',
+                           'prototypes_file', 'prototypes', 'coef', 'intercept'))
+        names = m['class_names']
+        if not isinstance(names, list) or not names or not all(isinstance(n, str) and n for n in names):
+            raise ModelError(f"{path}: field 'class_names': expected a non-empty list of non-empty names")
+        if len(set(names)) != len(names):
+            raise ModelError(f"{path}: field 'class_names': a name appears twice")
+        if m['inputs'] != SEQUENCE_COLUMNS or isinstance(m['inputs'], bool):
+            raise ModelError(f"{path}: field 'inputs': dtw_kernel reads the {SEQUENCE_COLUMNS} columns of an encoded "
+                             f"sequence, got {m['inputs']!r}")
+        if 'pose_summary' in m:
+            raise ModelError(f"{path}: field 'pose_summary': dtw_kernel reads the sequence itself, not a summary")
+        for field, lo, hi in (('frames', 2, 10000), ('prototypes', 1, 1_000_000)):
+            v = m[field]
+            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+                raise ModelError(f"{path}: field '{field}': expected an integer in {lo}..{hi}, got {v!r}")
+        for field in ('band_fraction', 'sigma'):
+            _finite_numbers([m[field]], field, path, 1)
+            if m[field] <= 0:
+                raise ModelError(f"{path}: field '{field}': must be positive, got {m[field]!r}")
+        _check_scale(m, path, 'column_scale', SEQUENCE_COLUMNS)
+        f = m['prototypes_file']
+        if not isinstance(f, str) or not f or os.path.isabs(f) or '/' in f or f in ('.', '..'):
+            raise ModelError(f"{path}: field 'prototypes_file': expected a file name next to the classifier, "
+                             f"got {f!r}")
+        coef = m['coef']
+        if not isinstance(coef, list) or len(coef) != len(names):
+            raise ModelError(f"{path}: field 'coef': expected {len(names)} rows (one per class, prototypes numbers "
+                             f"each)")
+        for j, row in enumerate(coef):
+            _finite_numbers(row, f'coef[{j}]', path, m['prototypes'])
+        _finite_numbers(m['intercept'], 'intercept', path, len(names))
+
+    @staticmethod
+    def read_extra(m: Dict, path: str) -> None:
+        """Reads the prototypes file into m[PROTOTYPES_KEY], refusing one that does not fit the classifier."""
+        ppath = os.path.join(os.path.dirname(os.path.abspath(path)), m['prototypes_file'])
+        if not os.path.isfile(ppath):
+            raise ModelError(f"{path}: field 'prototypes_file': {ppath} is missing")
+        try:
+            doc = model_files.read_versioned(ppath, PROTOTYPES_FORMAT)
+        except ValueError as e:
+            raise ModelError(str(e)) from None
+        for field in ('frames', 'columns', 'labels', 'sequences'):
+            if field not in doc:
+                raise ModelError(f"{ppath}: field '{field}' is missing")
+        for field, want in (('frames', m['frames']), ('columns', SEQUENCE_COLUMNS)):
+            if doc[field] != want or isinstance(doc[field], bool):
+                raise ModelError(f"{ppath}: field '{field}': is {doc[field]!r}, but {path} needs {want}")
+        seqs, labels = doc['sequences'], doc['labels']
+        if not isinstance(seqs, list) or len(seqs) != m['prototypes']:
+            raise ModelError(f"{ppath}: field 'sequences': expected {m['prototypes']} prototypes (field 'prototypes' "
+                             f"of {path}), got {len(seqs) if isinstance(seqs, list) else repr(seqs)}")
+        if not isinstance(labels, list) or len(labels) != len(seqs) or \
+                not all(isinstance(v, str) and v in m['class_names'] for v in labels):
+            raise ModelError(f"{ppath}: field 'labels': expected one class name of {path} per prototype")
+        n = m['frames'] * SEQUENCE_COLUMNS
+        for i, row in enumerate(seqs):
+            _finite_numbers(row, f'sequences[{i}]', ppath, n)
+        m[PROTOTYPES_KEY] = {'labels': list(labels), 'sequences': np.asarray(seqs, dtype=np.float32).reshape(
+            len(seqs), m['frames'], SEQUENCE_COLUMNS)}
+
+    @staticmethod
+    def extra_yaml(m: Dict) -> Dict[str, str]:
+        """{file name: text} of the files beside classifier.yaml: the prototypes, each the frames x columns
+        values row-major, written as the shortest decimal that reads back to the same float32."""
+        p = m[PROTOTYPES_KEY]
+        rows = ['[' + ', '.join(repr(float(str(v))) for v in np.asarray(s, dtype=np.float32).reshape(-1)) + ']'
+                for s in p['sequences']]
+        head = yaml_text.dump({'format': PROTOTYPES_FORMAT, 'version': 1, 'frames': int(m['frames']),
+                               'columns': SEQUENCE_COLUMNS, 'labels': [str(v) for v in p['labels']]},
+                              sort_keys=False, default_flow_style=None, width=1 << 30)
+        return {m['prototypes_file']: head + 'sequences:\n' + ''.join(f'  - {r}\n' for r in rows)}
+
+
+def _median_distance(D: np.ndarray) -> float:
+    """Median of the off-diagonal distances (the scale of sigma); 1 when they are all 0."""
+    off = D[~np.eye(len(D), dtype=bool)]
+    med = float(np.median(off)) if off.size else 0.0
+    return med if med > 0 else 1.0
+
+
 def make_pipeline_of(scaler, lda):
     from sklearn.pipeline import Pipeline
     return Pipeline([('scale', scaler), ('lda', lda)])
 
 
 # The one table of kinds (C++: kindTable in src/recognition/classifier.cpp), in the order messages list them.
-KINDS = {cls.kind: cls for cls in (RpropMlp, Lda)}
+KINDS = {cls.kind: cls for cls in (RpropMlp, Lda, DtwKernel)}
 
 
 def make_classifier(kind: str):
@@ -624,4 +908,6 @@ def read(path: str) -> Dict:
     if not isinstance(kind, str) or kind not in KINDS:
         raise ModelError(f"{path}: field 'kind': unknown kind {kind!r}; known: {', '.join(KINDS)}")
     KINDS[kind].check(m, path)
+    if hasattr(KINDS[kind], 'read_extra'):
+        KINDS[kind].read_extra(m, path)
     return m

@@ -74,7 +74,8 @@ EVOLUTION = Group('evolution', [
             '1 = all rows'),
     Setting('classifier.kind', 'text', 'rprop_mlp', choices=tuple(classifier.KINDS), doc='which classifier is '
             'trained (docs/MODEL_FORMATS.md): rprop_mlp = the thesis\' Rprop network (the settings below up to '
-            'noise_std); lda = shrinkage LDA (scikit-learn, Ledoit-Wolf), a linear decision function'),
+            'noise_std); lda = shrinkage LDA (scikit-learn, Ledoit-Wolf), a linear decision function; dtw_kernel = '
+            'logistic regression over DTW similarities to training sequences (needs sequences/; the dtw_ settings)'),
     Setting('classifier.lda_inputs', 'text', 'detectors_and_pose_summary', choices=classifier.LDA_INPUTS,
             doc='lda only: its inputs, the detector outputs and the pose summary (those of rprop_mlp) or the pose '
             'summary alone'),
@@ -94,8 +95,16 @@ EVOLUTION = Group('evolution', [
             'every this many iterations (training curve)'),
     Setting('classifier.alpha', 'float', 1.0, '', open_closed(0, 1e6), 'SIGMOID_SYM slope of the hidden layers'),
     Setting('classifier.beta', 'float', 1.0, '', open_closed(0, 1e6), 'SIGMOID_SYM amplitude of the hidden layers'),
-    Setting('classifier.validation_folds', 'int', 3, 'folds', closed(0, 100), 'RPROP iterations chosen by '
-            'stratified CV inside the training data (0 = max_iterations)'),
+    Setting('classifier.validation_folds', 'int', 3, 'folds', closed(0, 100), 'RPROP iterations (rprop_mlp), '
+            'sigma and C (dtw_kernel) chosen by stratified CV inside the training data (0 = max_iterations; '
+            'dtw_kernel: sigma = the median distance, C = 1)'),
+    Setting('classifier.dtw_frames', 'int', 20, 'frames', closed(2, 10_000), 'dtw_kernel: every sequence (and '
+            'prototype) resampled to this many frames (cv2.resize INTER_AREA) before DTW: the cost per prototype '
+            'goes with its square'),
+    Setting('classifier.dtw_band_fraction', 'float', 0.2, '', open_closed(0, 1), 'dtw_kernel: Sakoe-Chiba band '
+            'of its DTW, as a fraction of the length (the DTW-1NN baseline: 0.2)'),
+    Setting('classifier.dtw_prototypes_per_class', 'int', 0, 'sequences', closed(0, 100_000), 'dtw_kernel: '
+            'training sequences kept as prototypes, per class (greedy medoids); 0 = every training sequence'),
     Setting('classifier.noise_copies', 'int', 0, 'copies', closed(0, 1000), 'input noise, the only weight penalty '
             'squared_error has: also train on this many jittered copies of every example (0 = off)'),
     Setting('classifier.noise_std', 'float', 0.3, "input's std", closed(0, 1e6), "the jitter's standard deviation, "

@@ -109,12 +109,23 @@ def load_pose_summaries(folder: str, files: List[str], settings: Dict,
         raise EvaluationError(str(e)) from None
 
 
+def refuse_sequence_kinds(folder: str, settings: Dict, matrix_only: bool) -> None:
+    """EvaluationError naming the folder and the field classifier.kind when the kind classifies the feature-graph
+    sequences (classifier.needs_sequences: dtw_kernel) and the folder has none (a matrix-only dataset)."""
+    kind = settings['classifier']['kind']
+    if matrix_only and classifier.needs_sequences(kind):
+        raise EvaluationError(f"{folder}: no sequences/ folder (a matrix-only dataset), but field 'classifier.kind' "
+                              f"is {kind}, which classifies the feature-graph sequences themselves; choose a kind "
+                              f"that reads the detector outputs (e.g. --set classifier.kind=rprop_mlp)")
+
+
 def matrix_only_inputs(folder: str, settings: Dict, matrix_only: bool) -> Tuple[Dict, Optional[str]]:
     """The settings to run on `folder`, and the one line that says why they differ (or None). A matrix-only dataset
     (affinity matrices without sequences/, like the thesis' published data and the digits) cannot give the pose
     summary: with the declared default pose summary the run falls back to the detector outputs alone (the thesis'
     inputs) and says so; a pose summary asked for otherwise, or a classifier kind that reads the pose summary alone,
     is refused with the reason."""
+    refuse_sequence_kinds(folder, settings, matrix_only)
     ps = settings['pose_summary']
     if not matrix_only or not pose_summary.size(ps):
         return settings, None
@@ -208,9 +219,15 @@ def evaluate(folder: str, protocol: str, n_seeds: int, settings: Dict, labels_cs
             F_tr = pose_summary.classifier_inputs(cppn.detector_outputs(W, b, X[tr]), None if P is None else P[tr])
             F_te = pose_summary.classifier_inputs(cppn.detector_outputs(W, b, X[te]), None if P is None else P[te])
             watch = (F_te, y[te]) if first is None else None
+            seq_tr = seq_te = None
+            if classifier.needs_sequences(settings['classifier']['kind']):
+                if sequences is None:   # a bad sequence file (refuse_sequence_kinds caught a missing folder)
+                    raise EvaluationError(f"field 'classifier.kind' {settings['classifier']['kind']} needs the "
+                                          f"feature-graph sequences: {dtw_note}")
+                seq_tr, seq_te = [sequences[i] for i in tr], [sequences[i] for i in te]
             model, curve = classifier.train(F_tr, y[tr], names, settings['classifier'], run_seed, watch=watch,
-                                            pose_summary_settings=settings['pose_summary'])
-            pred = classifier.predict_proba(model, F_te).argmax(1)
+                                            pose_summary_settings=settings['pose_summary'], sequences=seq_tr)
+            pred = classifier.predict_proba(model, F_te, sequences=seq_te).argmax(1)
             for t, p in zip(y[te], pred):
                 cm[t, p] += 1
             hits['recogniser'] += list(pred == y[te])
