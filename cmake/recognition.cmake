@@ -3,6 +3,7 @@ add_library(gesture_learning_recognition
   src/recognition/affinity.cpp
   src/recognition/classifier.cpp
   src/recognition/config.cpp
+  src/recognition/dtw_kernel.cpp
   src/recognition/model.cpp
   src/recognition/pose_summary.cpp
   src/recognition/segment_buffer.cpp

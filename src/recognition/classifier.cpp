@@ -20,6 +20,7 @@ const std::vector<std::pair<std::string, KindReader>>& kindTable() {
   static const std::vector<std::pair<std::string, KindReader>> table = {
       {"rprop_mlp", readRpropMlp},
       {"lda", readLda},
+      {"dtw_kernel", readDtwKernel},
   };
   return table;
 }
@@ -67,6 +68,10 @@ Eigen::VectorXd ClassifierKind::ownInputs(const Eigen::VectorXd& x) const {
   const Eigen::VectorXd own = x.tail(inputs);
   detail::requireFinite(own, "classifier input");
   return own;
+}
+
+Eigen::VectorXd ClassifierKind::sequenceProbabilities(const cv::Mat&) const {
+  throw InputError(source + ": classifier kind " + kind() + " classifies detector outputs, not sequences");
 }
 
 Eigen::VectorXd LdaClassifier::decision(const Eigen::VectorXd& x) const {

@@ -99,6 +99,7 @@ void readClassifierCommon(const Reader& r, const YAML::Node& root, ClassifierKin
     // Absent in models written before it existed: means only.
     if (const YAML::Node spread = ps["spread"]) c.pose_summary.spread = r.flag(spread, "pose_summary.spread");
   }
+  if (c.uses_sequence) return;  // its inputs are the sequence's columns (its reader checks them)
   if (c.uses_detectors && c.pose_summary.size() >= inputs)
     r.fail("pose_summary", "its " + std::to_string(c.pose_summary.size()) +
                                " values leave no input for the detectors (inputs " + std::to_string(inputs) + ")");
@@ -212,7 +213,12 @@ Eigen::VectorXd Classifier::probabilities(const Eigen::VectorXd& x) const {
 
 void checkModel(const DetectorBank& bank, const ClassifierKind& c, const std::vector<std::string>& expected_names,
                 int expected_size) {
-  if (!c.uses_detectors && c.inputs != c.pose_summary.size()) {
+  if (c.uses_sequence) {
+    // reads the sequence, not the bank's outputs: nothing to match but the sequence's width
+    if (c.inputs != kSequenceColumns)
+      throw ModelError(c.source + ": field 'inputs': the classifier reads sequences of " + std::to_string(c.inputs) +
+                       " columns, but encoded sequences have " + std::to_string(kSequenceColumns));
+  } else if (!c.uses_detectors && c.inputs != c.pose_summary.size()) {
     throw ModelError(c.source + ": field 'inputs': the model reads the pose summary alone, of " +
                      std::to_string(c.pose_summary.size()) + " values, but says inputs " + std::to_string(c.inputs));
   }
@@ -255,7 +261,8 @@ Classification Recogniser::classify(const common::FeatureGraphSequence& sequence
                      ": its affinity matrix has no temporal pattern to classify");
   }
   const cv::Mat affinity = affinityMatrix(sequence, params_);
-  return classifyMatrix(affinity, classifier_->pose_summary.size() ? encodeSequence(sequence) : cv::Mat());
+  const bool needs_sequence = classifier_->pose_summary.size() || classifier_->uses_sequence;
+  return classifyMatrix(affinity, needs_sequence ? encodeSequence(sequence) : cv::Mat());
 }
 
 Classification Recogniser::classifyMatrix(const cv::Mat& affinity, const cv::Mat& encoded) const {
@@ -264,6 +271,9 @@ Classification Recogniser::classifyMatrix(const cv::Mat& affinity, const cv::Mat
   out.preprocessed = preprocess(affinity, bank_.substrate_size, bank_.preprocessing);
   out.detector_outputs = bank_.evaluate(out.preprocessed);
   Eigen::VectorXd x = out.detector_outputs;
+  if (classifier_->uses_sequence && encoded.empty())
+    throw InputError(classifier_->source + ": classifier kind " + classifier_->kind() +
+                     " classifies the segment's sequence, not only its affinity matrix");
   if (classifier_->pose_summary.size()) {
     if (encoded.empty())
       throw InputError(classifier_->source + ": the model takes a pose summary, which needs the segment's sequence, "
@@ -272,7 +282,8 @@ Classification Recogniser::classifyMatrix(const cv::Mat& affinity, const cv::Mat
     x.conservativeResize(x.size() + out.pose_summary.size());
     x.tail(out.pose_summary.size()) = out.pose_summary;
   }
-  const Eigen::VectorXd p = classifier_->probabilities(x);
+  const Eigen::VectorXd p =
+      classifier_->uses_sequence ? classifier_->sequenceProbabilities(encoded) : classifier_->probabilities(x);
   out.class_names = classifier_->class_names;
   out.probabilities.assign(p.data(), p.data() + p.size());
   Eigen::Index best = 0;

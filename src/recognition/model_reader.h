@@ -117,5 +117,6 @@ void readClassifierCommon(const Reader& r, const YAML::Node& root, ClassifierKin
 // The reader of each kind (its own .cpp), after the header and the common fields were read into c.
 std::unique_ptr<ClassifierKind> readRpropMlp(const Reader& r, const YAML::Node& root);
 std::unique_ptr<ClassifierKind> readLda(const Reader& r, const YAML::Node& root);
+std::unique_ptr<ClassifierKind> readDtwKernel(const Reader& r, const YAML::Node& root);
 
 }  // namespace gesture_learning::recognition::detail

@@ -200,29 +200,42 @@ SequenceSet readSequenceSet(const std::string& folder) {
   return set;
 }
 
+SequenceMatrix toSequenceMatrix(const cv::Mat& m) {
+  if (m.empty() || m.type() != CV_32F || m.dims != 2)
+    throw InputError("dtw: an empty sequence or one that is not a float matrix (type " + std::to_string(m.type()) +
+                     ")");
+  SequenceMatrix out(m.rows, m.cols);
+  for (int i = 0; i < m.rows; ++i) {
+    const float* r = m.ptr<float>(i);
+    for (int c = 0; c < m.cols; ++c) out(i, c) = static_cast<double>(r[c]);
+  }
+  return out;
+}
+
 double dtwDistance(const cv::Mat& a, const cv::Mat& b, double band_fraction) {
   if (a.empty() || b.empty()) throw InputError("dtw: an empty sequence");
   if (a.cols != b.cols || a.type() != CV_32F || b.type() != CV_32F)
     throw InputError("dtw: sequences of different widths or types (" + std::to_string(a.cols) + " vs " +
                      std::to_string(b.cols) + " columns)");
-  const int n = a.rows, m = b.rows;
+  return dtwDistance(toSequenceMatrix(a), toSequenceMatrix(b), band_fraction);
+}
+
+double dtwDistance(const SequenceMatrix& a, const SequenceMatrix& b, double band_fraction) {
+  if (a.rows() == 0 || b.rows() == 0) throw InputError("dtw: an empty sequence");
+  if (a.cols() != b.cols())
+    throw InputError("dtw: sequences of different widths (" + std::to_string(a.cols()) + " vs " +
+                     std::to_string(b.cols()) + " columns)");
+  const int n = static_cast<int>(a.rows()), m = static_cast<int>(b.rows());
   const int band = std::max(static_cast<int>(std::ceil(band_fraction * std::max(n, m))), std::abs(n - m));
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> prev(m + 1, inf), cur(m + 1, inf);
   prev[0] = 0;  // D[-1][-1] = 0: the path starts at (0, 0)
   for (int i = 0; i < n; ++i) {
     std::fill(cur.begin(), cur.end(), inf);
-    const float* ra = a.ptr<float>(i);
     const int lo = std::max(0, i - band), hi = std::min(m - 1, i + band);
     for (int j = lo; j <= hi; ++j) {
-      const float* rb = b.ptr<float>(j);
-      double s = 0;
-      for (int c = 0; c < a.cols; ++c) {
-        const double d = static_cast<double>(ra[c]) - rb[c];
-        s += d * d;
-      }
       // cur[j + 1] = D[i][j]; prev[j] = D[i-1][j-1], prev[j+1] = D[i-1][j], cur[j] = D[i][j-1]
-      cur[j + 1] = std::sqrt(s) + std::min({prev[j], prev[j + 1], cur[j]});
+      cur[j + 1] = std::sqrt((a.row(i) - b.row(j)).squaredNorm()) + std::min({prev[j], prev[j + 1], cur[j]});
     }
     std::swap(prev, cur);
     prev[0] = inf;

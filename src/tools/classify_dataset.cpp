@@ -1,6 +1,7 @@
 // classify_dataset: runs the C++ recogniser (preprocessing from detectors.yaml, detector bank, classifier) over every
-// affinity matrix of a dataset folder (and its sequences/<stem>.yaml when the model takes a pose summary) and
-// prints CSV: file,label,predicted,<p_class...>; then the accuracy on stderr.
+// affinity matrix of a dataset folder (and its sequences/<stem>.yaml when the model takes a pose summary or, like
+// dtw_kernel, classifies the sequence itself) and prints CSV: file,label,predicted,<p_class...>; then the accuracy
+// on stderr.
 // The Python evaluation can compare its own inference with this output for the same model files.
 // A dataset with labels the model cannot answer (a two-gesture model on a ten-gesture set) is refused, naming the
 // labels, unless --allow-other-labels: then a warning, and those entries count as wrong.
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
     const rec::RecognitionConfig defaults;
     const rec::Recogniser r(defaults.affinity, rec::loadDetectorBank(argv[2]), rec::makeClassifier(argv[3]),
                             defaults.min_frames);
-    const bool needs_sequences = r.classifier().pose_summary.size() > 0;
+    const bool needs_sequences = r.classifier().pose_summary.size() > 0 || r.classifier().uses_sequence;
     const auto& classes = r.classifier().class_names;
     std::set<std::string> other;
     for (const auto& e : ds.entries)

@@ -1,12 +1,16 @@
 // The classifier seam (classifier.h): classifier.yaml's `kind` picks the reader, a file without it is the
-// rprop_mlp of before, and the lda kind computes softmax(coef (a x + b) + intercept), on the detectors and the pose
-// summary or on the pose summary alone. Every bad file is a ModelError naming the file and the field.
+// rprop_mlp of before, the lda kind computes softmax(coef (a x + b) + intercept), on the detectors and the pose
+// summary or on the pose summary alone, and the dtw_kernel kind softmax(coef k + intercept) over DTW similarities
+// to the prototypes of its second file. Every bad file is a ModelError naming the file and the field.
 #include "gesture_learning/recognition/classifier.h"
 #include "gesture_learning/recognition/model.h"
+#include "gesture_learning/recognition/sequences.h"
 #include "gesture_learning/recognition/synthetic.h"
 
 #include <gtest/gtest.h>
 #include "model_file_test.h"
+
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <string>
@@ -52,6 +56,47 @@ output_scale: [[1.0, 0.0], [1.0, 0.0]]
 probabilities: {method: softmax, temperature: 1.0}
 )";
 
+// kind dtw_kernel: 3 frames, 2 prototypes (one per class); column_scale doubles column 19 (left_hand_x) and shifts
+// column 22 (right_hand_x), the others pass unchanged.
+std::string dtwKernel() {
+  std::string scale = "[";
+  for (int c = 0; c < rec::kSequenceColumns; ++c)
+    scale += std::string(c ? ", " : "") + (c == 19 ? "[2.0, 0.0]" : c == 22 ? "[1.0, -0.5]" : "[1.0, 0.0]");
+  return R"(format: gesture_learning/classifier
+version: 1
+kind: dtw_kernel
+class_names: [hit, hug]
+inputs: 34
+frames: 3
+band_fraction: 0.5
+column_scale: )" + scale + R"(]
+sigma: 0.7
+prototypes_file: protos.yaml
+prototypes: 2
+coef:
+  - [1.5, -0.5]
+  - [-1.0, 2.0]
+intercept: [0.1, -0.2]
+trained_with: {method: hand-made}
+)";
+}
+
+// Prototype p: column 19 holds p + frame / 2, column 22 holds 1 - p, the rest 0.
+std::string prototypes(int frames = 3, int columns = 34, int count = 2) {
+  std::string t = "format: gesture_learning/prototypes\nversion: 1\nframes: " + std::to_string(frames) +
+                  "\ncolumns: " + std::to_string(columns) + "\nlabels: [hit, hug]\nsequences:\n";
+  for (int p = 0; p < count; ++p) {
+    t += "  - [";
+    for (int f = 0; f < frames; ++f)
+      for (int c = 0; c < columns; ++c) {
+        const double v = c == 19 ? p + f / 2.0 : c == 22 ? 1.0 - p : 0.0;
+        t += (f || c ? ", " : "") + std::to_string(v);
+      }
+    t += "]\n";
+  }
+  return t;
+}
+
 using ClassifierKinds = gesture_learning::test_util::ModelFileTest;
 
 }  // namespace
@@ -64,7 +109,7 @@ TEST_F(ClassifierKinds, AFileWithoutKindIsTheRpropMlp) {
   const Eigen::Vector2d x(0.3, -0.4);
   EXPECT_EQ(c->probabilities(x), named->probabilities(x));
   EXPECT_EQ(rec::loadClassifier(write("c3.yaml", kMlp)).probabilities(x), c->probabilities(x));
-  EXPECT_EQ(rec::classifierKinds(), (std::vector<std::string>{"rprop_mlp", "lda"}));
+  EXPECT_EQ(rec::classifierKinds(), (std::vector<std::string>{"rprop_mlp", "lda", "dtw_kernel"}));
 }
 
 TEST_F(ClassifierKinds, LdaIsSoftmaxOfItsLinearDecisionFunction) {
@@ -129,7 +174,7 @@ TEST_F(ClassifierKinds, LdaOnThePoseSummaryAloneReadsTheLastInputs) {
 
 TEST_F(ClassifierKinds, BadKindsAndFieldsAreClearErrors) {
   expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "kind: lda", "kind: svm"))); },
-                   {"c.yaml", "'kind'", "unknown kind 'svm'", "rprop_mlp, lda"});
+                   {"c.yaml", "'kind'", "unknown kind 'svm'", "rprop_mlp, lda, dtw_kernel"});
   expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(kLda, "kind: lda", "kind: [lda]"))); },
                    {"c.yaml", "'kind'"});
   expectModelError([&] { rec::loadClassifier(write("c.yaml", kLda)); }, {"c.yaml", "'kind'", "'lda'"});
@@ -170,4 +215,107 @@ TEST_F(ClassifierKinds, OverflowingDecisionsAreAnErrorNotNaN) {
   } catch (const rec::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("c.yaml"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(ClassifierKinds, DtwKernelIsSoftmaxOverDtwSimilaritiesToItsPrototypes) {
+  write("protos.yaml", prototypes());
+  const auto c = rec::makeClassifier(write("dtw.yaml", dtwKernel()));
+  ASSERT_EQ(c->kind(), "dtw_kernel");
+  EXPECT_TRUE(c->uses_sequence);
+  EXPECT_FALSE(c->uses_detectors);
+  const auto& k = dynamic_cast<const rec::DtwKernelClassifier&>(*c);
+  ASSERT_EQ(k.prototypes.size(), 2u);
+  EXPECT_EQ(k.prototype_labels, (std::vector<std::string>{"hit", "hug"}));
+  EXPECT_FLOAT_EQ(k.prototypes[1].at<float>(2, 19), 2.0f);
+  // A 7-frame sequence: resampled to 3 frames (INTER_AREA), column 19 doubled, column 22 shifted by -0.5.
+  cv::Mat seq = cv::Mat::zeros(7, rec::kSequenceColumns, CV_32F);
+  for (int f = 0; f < 7; ++f) seq.at<float>(f, 19) = 0.1f * f, seq.at<float>(f, 22) = 0.3f;
+  cv::Mat r;
+  cv::resize(seq, r, cv::Size(rec::kSequenceColumns, 3), 0, 0, cv::INTER_AREA);
+  for (int f = 0; f < 3; ++f) {
+    r.at<float>(f, 19) = static_cast<float>(2.0 * r.at<float>(f, 19));
+    r.at<float>(f, 22) = static_cast<float>(r.at<float>(f, 22) - 0.5);
+  }
+  const cv::Mat prepared = k.prepare(seq);
+  ASSERT_EQ(prepared.rows, 3);
+  EXPECT_EQ(cv::norm(prepared, r, cv::NORM_INF), 0.0);
+  double d[2], z = 0;
+  const double coef[2][2] = {{1.5, -0.5}, {-1.0, 2.0}}, b[2] = {0.1, -0.2};
+  double s[2];
+  for (int p = 0; p < 2; ++p) s[p] = std::exp(-rec::dtwDistance(r, k.prototypes[p], 0.5) / 0.7);
+  for (int j = 0; j < 2; ++j) z += std::exp(d[j] = b[j] + coef[j][0] * s[0] + coef[j][1] * s[1]);
+  const Eigen::VectorXd p = c->sequenceProbabilities(seq);
+  ASSERT_EQ(p.size(), 2);
+  for (int j = 0; j < 2; ++j) EXPECT_NEAR(p[j], std::exp(d[j]) / z, 1e-14);
+  // It needs the sequence: detector outputs are refused, and the other kinds refuse a sequence.
+  EXPECT_THROW(c->probabilities(Eigen::Vector2d(0, 0)), rec::InputError);
+  EXPECT_THROW(rec::makeClassifier(write("lda.yaml", kLda))->sequenceProbabilities(seq), rec::InputError);
+  EXPECT_THROW(c->sequenceProbabilities(cv::Mat::zeros(4, 33, CV_32F)), rec::InputError);
+  seq.at<float>(2, 5) = std::nanf("");
+  EXPECT_THROW(c->sequenceProbabilities(seq), rec::InputError);
+}
+
+TEST_F(ClassifierKinds, DtwKernelRunsInTheRecogniserOnTheSequence) {
+  write("protos.yaml", prototypes());
+  const rec::DetectorBank bank = rec::loadDetectorBank(write("d.yaml", kBank));
+  std::shared_ptr<const rec::ClassifierKind> c = rec::makeClassifier(write("dtw.yaml", dtwKernel()));
+  EXPECT_NO_THROW(rec::checkModel(bank, *c, {"hit", "hug"}));   // any bank: it does not read the detectors
+  const rec::Recogniser r(rec::AffinityParams{}, bank, c, 3);
+  const auto gesture = rec::syntheticGesture("hug", 20);
+  const rec::Classification out = r.classify(gesture);
+  const Eigen::VectorXd p = c->sequenceProbabilities(rec::encodeSequence(gesture));
+  ASSERT_EQ(out.probabilities.size(), 2u);
+  for (int j = 0; j < 2; ++j) EXPECT_EQ(out.probabilities[j], p[j]);
+  // From a matrix alone it cannot classify: the error names the file and what is missing.
+  try {
+    r.classifyMatrix(out.affinity);
+    ADD_FAILURE() << "no InputError";
+  } catch (const rec::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("dtw.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sequence"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ClassifierKinds, BadDtwKernelFilesAreClearErrors) {
+  write("protos.yaml", prototypes());
+  const std::string good = dtwKernel();
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(good, "inputs: 34", "inputs: 33"))); },
+                   {"c.yaml", "'inputs'", "34 columns"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(good, "frames: 3", "frames: 1"))); },
+                   {"c.yaml", "'frames'"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(good, "sigma: 0.7", "sigma: 0"))); },
+                   {"c.yaml", "'sigma'", "positive"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(good, "sigma: 0.7\n", ""))); },
+                   {"c.yaml", "'sigma'", "missing"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(good, "[1.5, -0.5]", "[1.5]"))); },
+                   {"c.yaml", "coef[0]", "expected 2 numbers"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(good, "[2.0, 0.0]", "[2.0]"))); },
+                   {"c.yaml", "column_scale[19]"});
+  expectModelError(
+      [&] { rec::makeClassifier(write("c.yaml", edit(good, "protos.yaml", "../protos.yaml"))); },
+      {"c.yaml", "'prototypes_file'"});
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(good, "inputs: 34\n",
+                                                                  "inputs: 34\npose_summary: {time_bins: 1, "
+                                                                  "vertices: [left_hand]}\n"))); },
+                   {"c.yaml", "'pose_summary'"});
+  // The prototypes file: missing, truncated (one prototype less), of other columns or frames, not one of them.
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(good, "protos.yaml", "other.yaml"))); },
+                   {"other.yaml", "missing", "prototypes_file"});
+  write("protos.yaml", prototypes(3, 34, 1));
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", good)); },
+                   {"protos.yaml", "'sequences'", "expected 2 prototypes", "got 1"});
+  write("protos.yaml", prototypes(3, 33, 2));
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", good)); }, {"protos.yaml", "'columns'", "33"});
+  write("protos.yaml", edit(prototypes(), "[0.000000, ", "["));    // a row one value short
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", good)); },
+                   {"protos.yaml", "sequences[0]", "expected 102 numbers"});
+  write("protos.yaml", prototypes(4, 34, 2));
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", good)); }, {"protos.yaml", "'frames'", "is 4"});
+  write("protos.yaml", edit(prototypes(), "[hit, hug]", "[hit, wave]"));
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", good)); }, {"protos.yaml", "labels[1]", "'wave'"});
+  write("protos.yaml", edit(prototypes(), "gesture_learning/prototypes", "gesture_learning/sequence"));
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", good)); }, {"protos.yaml", "'format'"});
+  std::string cut = prototypes();
+  write("protos.yaml", cut.substr(0, cut.size() - 200));    // the file ends inside a list
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", good)); }, {"protos.yaml"});
 }

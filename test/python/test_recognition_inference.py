@@ -203,3 +203,62 @@ def test_cpp_recogniser_refuses_labels_the_model_does_not_have(tmp_path):
     assert r.returncode == 0 and 'warning' in r.stderr and 'wave' in r.stderr, r.stderr
     rows = [line.split(',') for line in r.stdout.strip().splitlines()[1:]]
     assert len(rows) == 6 and rows[-1][1] == 'wave'
+
+
+@pytest.mark.skipif(TOOL is None, reason='classify_dataset not built (make build)')
+@pytest.mark.parametrize('names, frames', [(['hit', 'hug'], 8), (['hit', 'hug', 'wave'], 20)])
+def test_cpp_dtw_kernel_matches_python_and_sklearn(tmp_path, names, frames):
+    """Kind dtw_kernel: trained in Python on jittered copies of the dataset's sequences; classify_dataset (C++,
+    makeClassifier reading classifier.yaml and prototypes.yaml) gives the probabilities Python gives for the
+    dataset's own sequences, within 1e-6, and those are sklearn's predict_proba of the similarities; two classes
+    and three, sequences resampled down (8 frames) and up (20)."""
+    from gesture_learning import baselines, classifier
+    from gesture_learning.evolution import bank
+    dataset = os.path.join(DATA, 'tiny_dataset')
+    ds = read_dataset(dataset)
+    seqs = baselines.read_sequences(dataset, ds.files)
+    rng = np.random.default_rng(11)
+    y = np.arange(30) % len(names)
+    train = []
+    for c in y:
+        s = seqs[int(rng.integers(0, len(seqs)))].copy()
+        s[:, 19] += 0.3 * c                # each class moves the left hand elsewhere
+        train.append((s + rng.normal(scale=0.02, size=s.shape)).astype(np.float32))
+    s = dict(bank.load_settings(None)['classifier'], kind='dtw_kernel', dtw_frames=frames)
+    model, _ = classifier.train(None, y, names, s, seed=3, sequences=train)
+    path = tmp_path / 'classifier.yaml'
+    classifier.write(str(path), model)
+    clf = classifier.read(str(path))
+    ref = classifier.predict_proba(clf, None, sequences=seqs)
+    np.testing.assert_allclose(ref, classifier.train.last_logistic.predict_proba(
+        classifier.DtwKernel.similarities(clf, seqs)), atol=1e-12)
+    out = subprocess.run([TOOL, dataset, os.path.join(DATA, 'detectors.yaml'), str(path)], capture_output=True,
+                         text=True, check=True)
+    lines = out.stdout.strip().splitlines()
+    assert lines[0].split(',') == ['file', 'label', 'predicted'] + [f'p_{n}' for n in names]
+    rows = [line.split(',') for line in lines[1:]]
+    assert [r[0] for r in rows] == ds.files, out.stdout
+    for row, p in zip(rows, ref, strict=True):
+        np.testing.assert_allclose([float(v) for v in row[3:]], p, atol=1e-6)
+        assert row[2] == names[int(np.argmax(p))]
+
+
+@pytest.mark.skipif(TOOL is None, reason='classify_dataset not built (make build)')
+def test_cpp_dtw_kernel_fixture_matches_python():
+    """The shipped test fixture (classifier_dtw_kernel.yaml + prototypes_dtw_kernel.yaml, also the nodelet
+    rostest's): C++ and Python agree within 1e-6; a truncated prototypes file is refused by both, naming it."""
+    from gesture_learning import baselines, classifier
+    dataset = os.path.join(DATA, 'tiny_dataset')
+    clf_path = os.path.join(DATA, 'classifier_dtw_kernel.yaml')
+    clf = classifier.read(clf_path)
+    ref = classifier.predict_proba(clf, None, sequences=baselines.load_sequences(dataset)[0])
+    out = subprocess.run([TOOL, dataset, os.path.join(DATA, 'detectors.yaml'), clf_path], capture_output=True,
+                         text=True, check=True)
+    cpp = np.array([[float(v) for v in line.split(',')[3:]] for line in out.stdout.strip().splitlines()[1:]])
+    np.testing.assert_allclose(cpp, ref, atol=1e-6)
+    bad = os.path.join(DATA, 'classifier_dtw_kernel_truncated.yaml')
+    run = subprocess.run([TOOL, dataset, os.path.join(DATA, 'detectors.yaml'), bad], capture_output=True, text=True)
+    assert run.returncode == 1 and 'prototypes_truncated.yaml' in run.stderr and "'sequences'" in run.stderr, \
+        run.stderr
+    with pytest.raises(classifier.ModelError, match="prototypes_truncated.yaml: field 'sequences'"):
+        classifier.read(bad)

@@ -219,6 +219,53 @@ TEST(RecognitionNodelet, EveryClassifierKindAndAnUnknownOne) {
   EXPECT_TRUE(waitFor([&] { return bad.size() >= 2; }, 10.0));
 }
 
+// kind dtw_kernel in the nodelet: /dtw classifies the segment's sequence exactly as the core does; /badprotos'
+// prototypes file is truncated: it keeps running and answers valid = false naming that file and its field.
+TEST(RecognitionNodelet, DtwKernelAndATruncatedPrototypesFile) {
+  ros::NodeHandle nh, pnh("~");
+  std::string detectors_file, dtw_file;
+  ASSERT_TRUE(pnh.getParam("detectors_file", detectors_file));
+  ASSERT_TRUE(pnh.getParam("dtw_classifier_file", dtw_file));
+  std::vector<GestureClassification> dtw, bad;
+  ros::Publisher df = nh.advertise<FeatureGraph>("/dtw/features", 100);
+  ros::Publisher ds = nh.advertise<GestureSegment>("/dtw/segment", 10);
+  ros::Publisher bs = nh.advertise<GestureSegment>("/badprotos/segment", 10);
+  ros::Subscriber s1 = nh.subscribe<GestureClassification>(
+      "/dtw/gesture", 10, [&](const GestureClassificationConstPtr& m) { dtw.push_back(*m); });
+  ros::Subscriber s2 = nh.subscribe<GestureClassification>(
+      "/badprotos/gesture", 10, [&](const GestureClassificationConstPtr& m) { bad.push_back(*m); });
+  ASSERT_TRUE(waitFor([&] {
+    return df.getNumSubscribers() && ds.getNumSubscribers() && bs.getNumSubscribers() && s1.getNumPublishers() &&
+           s2.getNumPublishers();
+  }, 20.0)) << "the Recognition nodelets /dtw and /badprotos did not come up";
+
+  const auto hit = rec::syntheticGesture("hit", 24, 0.02, 7, 200.0);
+  const double start = hit.front().stamp, end = hit.back().stamp;
+  ds.publish(segment(1, GestureSegment::ENDED, start, end, 24));
+  bs.publish(segment(1, GestureSegment::ENDED, start, end, 24));
+  for (const auto& g : hit) df.publish(toMsg(g));
+  df.publish(toMsg(rec::syntheticGesture("hit", 1, 0.0, 1, end + 1.0)[0]));   // closes the segment
+  ASSERT_TRUE(waitFor([&] { return !dtw.empty() && !bad.empty(); }, 20.0));
+
+  gesture_learning::common::FeatureGraphSequence received = hit;
+  for (auto& g : received) g.stamp = ros::Time(g.stamp).toSec();
+  const rec::Recogniser core(rec::AffinityParams{}, rec::loadDetectorBank(detectors_file),
+                             std::shared_ptr<const rec::ClassifierKind>(rec::makeClassifier(dtw_file)), 3);
+  const rec::Classification expected = core.classify(received);
+  const GestureClassification& c = dtw.front();
+  ASSERT_TRUE(c.valid) << c.error;
+  EXPECT_EQ(c.label, expected.label);
+  ASSERT_EQ(c.class_names, (std::vector<std::string>{"hit", "hug"}));
+  ASSERT_EQ(c.probabilities.size(), 2u);
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(c.probabilities[k], expected.probabilities[k], 1e-5);
+
+  EXPECT_FALSE(bad.front().valid);
+  EXPECT_NE(bad.front().error.find("prototypes_truncated.yaml"), std::string::npos) << bad.front().error;
+  EXPECT_NE(bad.front().error.find("field 'sequences'"), std::string::npos) << bad.front().error;
+  bs.publish(segment(2, GestureSegment::ENDED, end + 1.0, end + 1.0, 1));   // still alive
+  EXPECT_TRUE(waitFor([&] { return bad.size() >= 2; }, 10.0));
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_recognition_nodelet");

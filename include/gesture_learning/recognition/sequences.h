@@ -6,6 +6,7 @@
 #include "gesture_learning/common/feature_graph.h"
 #include "gesture_learning/recognition/affinity.h"
 
+#include <Eigen/Dense>
 #include <opencv2/core.hpp>
 
 #include <string>
@@ -52,6 +53,14 @@ SequenceSet readSequenceSet(const std::string& folder);
 // rows; Sakoe-Chiba band |i - j| <= max(ceil(band_fraction * max(n, m)), |n - m|) (band_fraction >= 1: no band);
 // result = accumulated cost / (n + m). Throws InputError on empty or mismatched-width sequences.
 double dtwDistance(const cv::Mat& a, const cv::Mat& b, double band_fraction);
+
+// A sequence in double, one row per frame (contiguous rows: the per-frame cost is one vectorised difference).
+using SequenceMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+// An encoded (CV_32F) sequence as a SequenceMatrix; InputError when it is empty or not CV_32F.
+SequenceMatrix toSequenceMatrix(const cv::Mat& m);
+// The same distance on sequences already in double: what dtw_kernel computes against every prototype of a model
+// per segment, without converting the prototypes each time. Throws InputError as the cv::Mat version.
+double dtwDistance(const SequenceMatrix& a, const SequenceMatrix& b, double band_fraction);
 
 // 1-nearest-neighbour under dtwDistance; ties go to the earlier training sequence.
 std::vector<std::string> dtw1nnPredict(const std::vector<cv::Mat>& train, const std::vector<std::string>& labels,
