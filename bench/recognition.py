@@ -5,7 +5,8 @@ Runs the C++ tool recognition_bench (src/tools/recognition_bench.cpp): affinity 
 gesture + INTER_AREA resize + minmax + 50 detectors + a 50-20-4 classifier, median over repeats, for S = 10 and
 S = 32. Writes recognition.ms_per_classification (value = the S = 10 median, the target's case), then for every
 classifier kind (classifier.h; --kind of the tool) recognition.ms_per_classification.<kind>: the same chain, S = 10,
-with that kind's classifier (rprop_mlp: 50-20-4, lda: a 4 x 50 linear function). Measured, not asserted.
+with that kind's classifier (rprop_mlp: 50-20-4, lda: a 4 x 50 linear function, dtw_kernel: 200 prototypes of 20
+frames). Measured, not asserted.
 Then (unless --no-nodelet) the same through the Recognition nodelet: its processing_ms per segment
 (recognition.nodelet_processing_ms), from receiving the ENDED segment to publishing the classification."""
 import argparse
@@ -18,7 +19,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from results_file import merge, metric  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-KINDS = ('rprop_mlp', 'lda')   # the classifier kinds recognition_bench --kind builds (makeClassifier's table)
+KINDS = ('rprop_mlp', 'lda', 'dtw_kernel')   # the kinds recognition_bench --kind builds (makeClassifier's table)
+# dtw_kernel's shape (issue 22): 200 training sequences as prototypes, resampled to classifier.dtw_frames' default
+DTW_PROTOTYPES, DTW_FRAMES = 200, 20
 TOOL = os.path.join(os.environ.get('GL_WS', os.path.join(ROOT, 'build', '.ws')), 'devel', 'lib', 'gesture_learning', 'recognition_bench')
 
 
@@ -43,7 +46,8 @@ def main():
     per_kind = {}
     for kind in KINDS:
         run = subprocess.run([TOOL, '--sizes', '10', '--detectors', str(a.detectors), '--frames', str(a.frames),
-                              '--repeats', str(a.repeats), '--kind', kind], capture_output=True, text=True)
+                              '--repeats', str(a.repeats), '--kind', kind, '--prototypes', str(DTW_PROTOTYPES),
+                              '--dtw-frames', str(DTW_FRAMES)], capture_output=True, text=True)
         if run.returncode:
             print(f'[recognition] recognition_bench --kind {kind} failed: {run.stderr}', file=sys.stderr)
             return 1
@@ -84,7 +88,9 @@ def main():
             r['median_ms'], f'ms (median, segment end to class probabilities, S = 10, classifier kind {kind})',
             'issue 22: every kind < 1 ms (measured, not asserted)', p90_ms=r['p90_ms'],
             affinity_ms=r['affinity_median_ms'], frames=a.frames, detectors=a.detectors, repeats=a.repeats,
-            classes=4, measured_by=f'src/tools/recognition_bench.cpp --kind {kind} (core, no ROS transport)')
+            classes=4, measured_by=f'src/tools/recognition_bench.cpp --kind {kind} (core, no ROS transport)',
+            **({'prototypes': r['prototypes'], 'dtw_frames': r['dtw_frames'], 'dtw_band': r['dtw_band']}
+               if kind == 'dtw_kernel' else {}))
             for kind, r in per_kind.items()})
     if nodelet and any(v[0] is None for v in nodelet.values()):
         return 1
