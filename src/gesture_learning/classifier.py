@@ -702,13 +702,13 @@ class DtwKernel:
     (classifier.validation_folds), by accuracy, then log-loss.
 
     The cost trade-off (docs/MODEL_FORMATS.md has the measurements): a full-resolution DTW (60 frames, 34 columns,
-    band 0.2) against 200 prototypes is ~10 M flops per segment; resampled to classifier.dtw_frames = 20 rows it is
-    ~9x less and no less accurate on the recordings measured, and classifier.dtw_prototypes_per_class keeps only
-    per-class medoids when even that is too slow.
+    band 0.2) against 200 prototypes is ~10 M flops per segment (3.6 ms in C++); resampled to classifier.dtw_frames
+    = 20 rows it is ~9x less (0.74 ms per classification in all) at the DTW-1NN baseline's accuracy on ten gestures
+    (0.980); 30 rows gained a point (0.990) but cost 1.04 ms, and classifier.dtw_prototypes_per_class (medoids)
+    cuts the cost further for little accuracy (5 per class: 0.53 ms, 0.978).
     Needs the sequences: train and predict_proba take them beside F (which this kind ignores)."""
     kind = 'dtw_kernel'
     needs_sequences = True
-    extra_files = ('prototypes_file',)
 
     @staticmethod
     def train(F, y, class_names, settings, seed, watch=None, pose_summary_settings=None, sequences=None):
@@ -725,6 +725,11 @@ class DtwKernel:
                              f"{', '.join(str(class_names[i]) for i in missing)}; dtw_kernel needs every class")
         frames, band = int(settings['dtw_frames']), float(settings['dtw_band_fraction'])
         per_class = int(settings['dtw_prototypes_per_class'])
+        ps = pose_summary.check_settings(pose_summary_settings or {})
+        if settings['dtw_pose_summary'] and not pose_summary.size(ps):
+            raise ValueError('classifier.dtw_pose_summary is true, but pose_summary.time_bins is 0: there is no pose '
+                             'summary to add to the similarities')
+        P = pose_summary.summarise_all(sequences, ps) if settings['dtw_pose_summary'] else np.zeros((len(y), 0))
         R = [resample_sequence(s, frames).astype(np.float64) for s in sequences]
         if len({r.shape[1] for r in R}) != 1:
             raise ValueError('classifier (dtw_kernel): sequences of different widths')
@@ -737,6 +742,12 @@ class DtwKernel:
                  'class_names': [str(c) for c in class_names], 'inputs': int(stacked.shape[1]),
                  'frames': frames, 'band_fraction': band,
                  'column_scale': [[float(1.0 / s), float(-m / s)] for m, s in zip(mean, std)]}
+        if P.shape[1]:     # standardised on the training rows, as lda's inputs
+            mu, sd = P.mean(axis=0), P.std(axis=0)
+            sd[sd < 1e-8] = 1.0
+            model['pose_summary'] = ps
+            model['pose_scale'] = [[float(1.0 / d), float(-m / d)] for m, d in zip(mu, sd)]
+            P = _scaled_pose_summary(model, P)
         X = [prepare_sequence(model, s) for s in sequences]
         D = baselines.dtw_distance_matrix(X, band)
         folds = int(settings['validation_folds'])
@@ -748,9 +759,9 @@ class DtwKernel:
                     for a, b in StratifiedKFold(folds, shuffle=True, random_state=int(seed)).split(D, y):
                         protos = a[_prototype_rows(D[np.ix_(a, a)], y[a], per_class)]
                         sigma = scale * _median_distance(D[np.ix_(a, a)])
-                        lr = _fit_logistic(np.exp(-D[np.ix_(a, protos)] / sigma), y[a], C, seed)
+                        lr = _fit_logistic(np.hstack([np.exp(-D[np.ix_(a, protos)] / sigma), P[a]]), y[a], C, seed)
                         p = np.full((len(b), k), 1e-12)
-                        p[:, lr.classes_] = lr.predict_proba(np.exp(-D[np.ix_(b, protos)] / sigma))
+                        p[:, lr.classes_] = lr.predict_proba(np.hstack([np.exp(-D[np.ix_(b, protos)] / sigma), P[b]]))
                         acc.append(float((p.argmax(1) == y[b]).mean()))
                         nll.append(float(_negative_log_likelihood(p, y[b], floor=1e-12).mean()))
                     scores.append((float(np.mean(acc)), -float(np.mean(nll)), scale, C))
@@ -759,7 +770,7 @@ class DtwKernel:
         scale, C = best
         protos = _prototype_rows(D, y, per_class)
         sigma = scale * _median_distance(D)
-        lr = _fit_logistic(np.exp(-D[:, protos] / sigma), y, C, seed)
+        lr = _fit_logistic(np.hstack([np.exp(-D[:, protos] / sigma), P]), y, C, seed)
         coef, intercept = np.asarray(lr.coef_, dtype=np.float64), np.asarray(lr.intercept_, dtype=np.float64)
         if k == 2:     # sklearn keeps one row for two classes: the logit of the second class
             coef = np.vstack([np.zeros_like(coef), coef])
@@ -770,12 +781,13 @@ class DtwKernel:
             'trained_with': {'method': 'logistic regression over DTW-kernel similarities',
                              'library': 'scikit-learn LogisticRegression (lbfgs, multinomial)', 'C': float(C),
                              'sigma_scale': float(scale), 'prototypes_per_class': per_class,
+                             'pose_summary': bool(P.shape[1]),
                              'validation_folds': folds, 'seed': int(seed)},
             PROTOTYPES_KEY: {'labels': [str(class_names[y[i]]) for i in protos],
                              'sequences': np.stack([X[i] for i in protos])},
         })
         train.last_logistic = lr   # for tests comparing the YAML contract with sklearn itself
-        acc = float((lr.predict(np.exp(-D[:, protos] / sigma)) == y).mean())
+        acc = float((lr.predict(np.hstack([np.exp(-D[:, protos] / sigma), P])) == y).mean())
         curve = {'iteration': [1], 'train_accuracy': [acc], 'train_error': [], 'test_accuracy': [],
                  'chosen_iterations': 1, 'validation_iteration': None,
                  'validation_accuracy': []}
@@ -783,11 +795,16 @@ class DtwKernel:
 
     @staticmethod
     def similarities(model: Dict, sequences: Sequence[np.ndarray]) -> np.ndarray:
-        """(n, P) kernel values exp(-d / sigma) of each sequence to the prototypes."""
+        """(n, P [+ S]) kernel values exp(-d / sigma) of each sequence to the prototypes, then (with a
+        pose_summary) the sequence's scaled pose summary: what coef multiplies."""
         protos = list(model[PROTOTYPES_KEY]['sequences'])
         band, sigma = float(model['band_fraction']), float(model['sigma'])
-        return np.stack([np.exp(-baselines.dtw_distances(prepare_sequence(model, s), protos, band) / sigma)
-                         for s in sequences]) if len(sequences) else np.zeros((0, len(protos)))
+        K = np.stack([np.exp(-baselines.dtw_distances(prepare_sequence(model, s), protos, band) / sigma)
+                      for s in sequences]) if len(sequences) else np.zeros((0, len(protos)))
+        ps = model.get('pose_summary')
+        if not ps or not pose_summary.size(ps):
+            return K
+        return np.hstack([K, _scaled_pose_summary(model, pose_summary.summarise_all(sequences, ps))])
 
     @staticmethod
     def logits(model: Dict, F: np.ndarray, sequences: Optional[Sequence[np.ndarray]] = None) -> np.ndarray:
@@ -809,8 +826,19 @@ class DtwKernel:
         if m['inputs'] != SEQUENCE_COLUMNS or isinstance(m['inputs'], bool):
             raise ModelError(f"{path}: field 'inputs': dtw_kernel reads the {SEQUENCE_COLUMNS} columns of an encoded "
                              f"sequence, got {m['inputs']!r}")
-        if 'pose_summary' in m:
-            raise ModelError(f"{path}: field 'pose_summary': dtw_kernel reads the sequence itself, not a summary")
+        extra = 0
+        if 'pose_summary' in m:     # optional: the scaled pose summary follows the similarities
+            for key in ('time_bins', 'vertices'):
+                if isinstance(m['pose_summary'], dict) and key not in m['pose_summary']:
+                    raise ModelError(f"{path}: field 'pose_summary.{key}': missing")
+            try:
+                m['pose_summary'] = pose_summary.check_settings(m['pose_summary'])
+            except pose_summary.PoseSummaryError as e:
+                raise ModelError(f'{path}: field {e}') from None
+            extra = pose_summary.size(m['pose_summary'])
+            if extra:
+                _require(m, path, ('pose_scale',))
+                _check_scale(m, path, 'pose_scale', extra)
         for field, lo, hi in (('frames', 2, 10000), ('prototypes', 1, 1_000_000)):
             v = m[field]
             if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
@@ -826,10 +854,10 @@ class DtwKernel:
                              f"got {f!r}")
         coef = m['coef']
         if not isinstance(coef, list) or len(coef) != len(names):
-            raise ModelError(f"{path}: field 'coef': expected {len(names)} rows (one per class, prototypes numbers "
-                             f"each)")
+            raise ModelError(f"{path}: field 'coef': expected {len(names)} rows (one per class, prototypes (+ pose "
+                             f"summary) numbers each)")
         for j, row in enumerate(coef):
-            _finite_numbers(row, f'coef[{j}]', path, m['prototypes'])
+            _finite_numbers(row, f'coef[{j}]', path, m['prototypes'] + extra)
         _finite_numbers(m['intercept'], 'intercept', path, len(names))
 
     @staticmethod
@@ -872,6 +900,11 @@ class DtwKernel:
                                'columns': SEQUENCE_COLUMNS, 'labels': [str(v) for v in p['labels']]},
                               sort_keys=False, default_flow_style=None, width=1 << 30)
         return {m['prototypes_file']: head + 'sequences:\n' + ''.join(f'  - {r}\n' for r in rows)}
+
+
+def _scaled_pose_summary(model: Dict, P: np.ndarray) -> np.ndarray:
+    s = np.asarray(model['pose_scale'], dtype=np.float64)
+    return P * s[:, 0] + s[:, 1]
 
 
 def _median_distance(D: np.ndarray) -> float:

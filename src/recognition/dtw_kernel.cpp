@@ -59,8 +59,9 @@ void readPrototypes(const std::string& path, DtwKernelClassifier& c, long count)
 
 std::unique_ptr<ClassifierKind> readDtwKernel(const Reader& r, const YAML::Node& root) {
   auto c = std::make_unique<DtwKernelClassifier>();
-  if (root["pose_summary"]) r.fail("pose_summary", "dtw_kernel reads the sequence itself, not a summary");
   readClassifierCommon(r, root, *c);
+  const long extra = c->pose_summary.size();  // optional: the scaled pose summary follows the similarities
+  if (extra) r.pairs(r.require(root, "pose_scale", "pose_scale"), "pose_scale", extra, c->pose_a, c->pose_b);
   if (c->inputs != kSequenceColumns)
     r.fail("inputs", "dtw_kernel reads the " + std::to_string(kSequenceColumns) + " columns of an encoded sequence, "
                      "got " + std::to_string(c->inputs));
@@ -78,10 +79,11 @@ std::unique_ptr<ClassifierKind> readDtwKernel(const Reader& r, const YAML::Node&
   if (count < 1 || count > 1000000) r.fail("prototypes", "expected an integer in 1..1000000");
   const YAML::Node coef = r.require(root, "coef", "coef");
   if (!coef.IsSequence() || static_cast<long>(coef.size()) != k)
-    r.fail("coef", "expected " + std::to_string(k) + " rows (one per class, prototypes numbers each)");
-  c->coef.resize(k, count);
+    r.fail("coef", "expected " + std::to_string(k) + " rows (one per class, prototypes (+ pose summary) numbers "
+                   "each)");
+  c->coef.resize(k, count + extra);
   for (long j = 0; j < k; ++j)
-    c->coef.row(j) = r.vector(coef[j], "coef[" + std::to_string(j) + "]", count).transpose();
+    c->coef.row(j) = r.vector(coef[j], "coef[" + std::to_string(j) + "]", count + extra).transpose();
   c->intercept = r.vector(r.require(root, "intercept", "intercept"), "intercept", k);
   const std::string file = r.text(r.require(root, "prototypes_file", "prototypes_file"), "prototypes_file");
   if (file.empty() || file.find('/') != std::string::npos || file == "." || file == "..")
@@ -128,7 +130,15 @@ Eigen::VectorXd DtwKernelClassifier::probabilities(const Eigen::VectorXd&) const
 }
 
 Eigen::VectorXd DtwKernelClassifier::sequenceProbabilities(const cv::Mat& encoded) const {
-  const Eigen::VectorXd d = coef * similarities(encoded) + intercept;
+  Eigen::VectorXd f = similarities(encoded);
+  if (const int extra = pose_summary.size()) {
+    f.conservativeResize(f.size() + extra);
+    f.tail(extra) = pose_a.cwiseProduct(poseSummary(encoded, pose_summary)) + pose_b;
+  }
+  if (f.size() != coef.cols())
+    throw InputError(source + ": " + std::to_string(f.size()) + " features for a coef of " +
+                     std::to_string(coef.cols()) + " columns");
+  const Eigen::VectorXd d = coef * f + intercept;
   detail::requireFinite(d, source + ": decision values (coef or intercept too large)");
   const Eigen::VectorXd e = (d.array() - d.maxCoeff()).exp();
   return e / e.sum();

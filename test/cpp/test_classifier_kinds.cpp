@@ -297,7 +297,7 @@ TEST_F(ClassifierKinds, BadDtwKernelFilesAreClearErrors) {
   expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(good, "inputs: 34\n",
                                                                   "inputs: 34\npose_summary: {time_bins: 1, "
                                                                   "vertices: [left_hand]}\n"))); },
-                   {"c.yaml", "'pose_summary'"});
+                   {"c.yaml", "'pose_scale'", "missing"});
   // The prototypes file: missing, truncated (one prototype less), of other columns or frames, not one of them.
   expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(good, "protos.yaml", "other.yaml"))); },
                    {"other.yaml", "missing", "prototypes_file"});
@@ -318,4 +318,32 @@ TEST_F(ClassifierKinds, BadDtwKernelFilesAreClearErrors) {
   std::string cut = prototypes();
   write("protos.yaml", cut.substr(0, cut.size() - 200));    // the file ends inside a list
   expectModelError([&] { rec::makeClassifier(write("c.yaml", good)); }, {"protos.yaml"});
+}
+
+TEST_F(ClassifierKinds, DtwKernelWithAPoseSummaryAppendsItsScaledValues) {
+  write("protos.yaml", prototypes());
+  std::string text = edit(dtwKernel(), "inputs: 34\n",
+                          "inputs: 34\npose_summary: {time_bins: 1, vertices: [left_hand]}\n"
+                          "pose_scale: [[2.0, 0.5], [-1.0, 0.25]]\n");
+  text = edit(edit(text, "[1.5, -0.5]", "[1.5, -0.5, 0.3, -0.2]"), "[-1.0, 2.0]", "[-1.0, 2.0, -0.4, 0.1]");
+  const auto c = rec::makeClassifier(write("dtw.yaml", text));
+  const auto plain = rec::makeClassifier(write("plain.yaml", dtwKernel()));
+  const auto& k = dynamic_cast<const rec::DtwKernelClassifier&>(*c);
+  const cv::Mat seq = rec::encodeSequence(rec::syntheticGesture("hit", 9));
+  const Eigen::VectorXd s = rec::poseSummary(seq, c->pose_summary);
+  ASSERT_EQ(s.size(), 2);
+  const Eigen::VectorXd sim = k.similarities(seq);
+  double d[2], z = 0;
+  const double coef[2][4] = {{1.5, -0.5, 0.3, -0.2}, {-1.0, 2.0, -0.4, 0.1}}, b[2] = {0.1, -0.2};
+  const double f[4] = {sim[0], sim[1], 2.0 * s[0] + 0.5, -s[1] + 0.25};
+  for (int j = 0; j < 2; ++j) {
+    d[j] = b[j];
+    for (int i = 0; i < 4; ++i) d[j] += coef[j][i] * f[i];
+    z += std::exp(d[j]);
+  }
+  const Eigen::VectorXd p = c->sequenceProbabilities(seq);
+  for (int j = 0; j < 2; ++j) EXPECT_NEAR(p[j], std::exp(d[j]) / z, 1e-14);
+  EXPECT_NE(p, plain->sequenceProbabilities(seq));
+  expectModelError([&] { rec::makeClassifier(write("c.yaml", edit(text, "[1.5, -0.5, 0.3, -0.2]", "[1.5, -0.5]"))); },
+                   {"c.yaml", "coef[0]", "expected 4 numbers"});
 }

@@ -261,7 +261,9 @@ def _dtw_model(tmp_path):
     ({'prototypes_file': '../prototypes.yaml'}, "field 'prototypes_file'"),
     ({'prototypes_file': 'other.yaml'}, "field 'prototypes_file': .*other.yaml is missing"),
     ({'intercept': [0.0]}, "field 'intercept'"),
-    ({'pose_summary': {'time_bins': 1, 'vertices': ['left_hand']}}, "field 'pose_summary'"),
+    ({'pose_summary': {'time_bins': 1, 'vertices': ['left_hand']}}, "field 'pose_scale' is missing"),
+    ({'pose_summary': {'time_bins': 1, 'vertices': ['left_hand']}, 'pose_scale': [[1.0, 0.0]] * 2},
+     r"field 'coef\[0\]': expected a list of 14 numbers"),
 ])
 def test_bad_dtw_kernel_files_name_the_file_and_field(tmp_path, change, field):
     path, doc, _ = _dtw_model(tmp_path)
@@ -328,3 +330,20 @@ def test_evaluate_trains_and_tests_dtw_kernel_on_the_sequences():
     r = evaluate.evaluate(os.path.join(DATA, 'tiny_dataset'), 'kfold:3', 1, s, progress=False)
     assert r['classifier_kind'] == 'dtw_kernel' and 0.0 <= r['accuracy_mean'] <= 1.0
     assert sum(map(sum, r['confusion'])) == 6
+
+
+def test_dtw_kernel_with_the_pose_summary_reads_it_after_the_similarities(tmp_path):
+    seqs, y = _sequences(3, n=24)
+    ps = {'time_bins': 2, 'vertices': ['left_hand', 'right_hand'], 'spread': True}     # 16 values
+    s = _settings(kind='dtw_kernel', dtw_pose_summary=True, validation_folds=0)
+    model, _ = classifier.train(None, y, ['a', 'b', 'c'], s, 1, sequences=seqs, pose_summary_settings=ps)
+    assert len(model['coef'][0]) == 24 + 16 and len(model['pose_scale']) == 16
+    path = str(tmp_path / 'classifier.yaml')
+    classifier.write(path, model)
+    back = classifier.read(path)
+    K = classifier.DtwKernel.similarities(back, seqs)
+    assert K.shape == (24, 40)
+    np.testing.assert_allclose(classifier.predict_proba(back, None, sequences=seqs),
+                               classifier.train.last_logistic.predict_proba(K), atol=1e-12)
+    with pytest.raises(ValueError, match='dtw_pose_summary is true, but pose_summary.time_bins is 0'):
+        classifier.train(None, y, ['a', 'b', 'c'], s, 1, sequences=seqs, pose_summary_settings={'time_bins': 0})

@@ -206,12 +206,13 @@ def test_cpp_recogniser_refuses_labels_the_model_does_not_have(tmp_path):
 
 
 @pytest.mark.skipif(TOOL is None, reason='classify_dataset not built (make build)')
-@pytest.mark.parametrize('names, frames', [(['hit', 'hug'], 8), (['hit', 'hug', 'wave'], 20)])
-def test_cpp_dtw_kernel_matches_python_and_sklearn(tmp_path, names, frames):
+@pytest.mark.parametrize('names, frames, pose', [(['hit', 'hug'], 8, False), (['hit', 'hug', 'wave'], 20, False),
+                                                 (['hit', 'hug', 'wave'], 12, True)])
+def test_cpp_dtw_kernel_matches_python_and_sklearn(tmp_path, names, frames, pose):
     """Kind dtw_kernel: trained in Python on jittered copies of the dataset's sequences; classify_dataset (C++,
     makeClassifier reading classifier.yaml and prototypes.yaml) gives the probabilities Python gives for the
     dataset's own sequences, within 1e-6, and those are sklearn's predict_proba of the similarities; two classes
-    and three, sequences resampled down (8 frames) and up (20)."""
+    and three, sequences resampled down (8 frames) and up (20), with the pose summary beside the similarities."""
     from gesture_learning import baselines, classifier
     from gesture_learning.evolution import bank
     dataset = os.path.join(DATA, 'tiny_dataset')
@@ -224,8 +225,10 @@ def test_cpp_dtw_kernel_matches_python_and_sklearn(tmp_path, names, frames):
         s = seqs[int(rng.integers(0, len(seqs)))].copy()
         s[:, 19] += 0.3 * c                # each class moves the left hand elsewhere
         train.append((s + rng.normal(scale=0.02, size=s.shape)).astype(np.float32))
-    s = dict(bank.load_settings(None)['classifier'], kind='dtw_kernel', dtw_frames=frames)
-    model, _ = classifier.train(None, y, names, s, seed=3, sequences=train)
+    st = bank.load_settings(None)
+    s = dict(st['classifier'], kind='dtw_kernel', dtw_frames=frames, dtw_pose_summary=pose)
+    model, _ = classifier.train(None, y, names, s, seed=3, sequences=train, pose_summary_settings=st['pose_summary'])
+    assert ('pose_summary' in model) == pose
     path = tmp_path / 'classifier.yaml'
     classifier.write(str(path), model)
     clf = classifier.read(str(path))

@@ -1,7 +1,8 @@
 // The classifier seam: classifier.yaml names its `kind` (absent = rprop_mlp, the thesis' network), and
-// makeClassifier builds the reader of that kind. Every kind takes the same input vector, the detector outputs
-// then the pose summary (docs/MODEL_FORMATS.md), and returns class probabilities. A new kind is one class derived
-// from ClassifierKind, its reader, and one line in makeClassifier's table (src/recognition/classifier.cpp).
+// makeClassifier builds the reader of that kind. A kind takes the input vector, the detector outputs then the pose
+// summary (docs/MODEL_FORMATS.md), or (uses_sequence: dtw_kernel) the segment's encoded sequence, and returns class
+// probabilities. A new kind is one class derived from ClassifierKind, its reader, and one line in makeClassifier's
+// table (src/recognition/classifier.cpp).
 #pragma once
 
 #include "gesture_learning/recognition/pose_summary.h"
@@ -66,8 +67,9 @@ class LdaClassifier : public ClassifierKind {
 // DTW-kernel similarities of the segment's sequence to P stored training sequences (the prototypes, read from the
 // file `prototypes_file` next to classifier.yaml): the sequence is resampled to `frames` rows (cv::resize
 // INTER_AREA), each column scaled (a x + b), then k_p = exp(-dtwDistance(x, prototype_p, band_fraction) / sigma)
-// and p = softmax(coef k + intercept). Resampling to a few frames is what keeps it under 1 ms: the DTW costs go
-// with frames^2 per prototype (docs/MODEL_FORMATS.md has the measured trade-off).
+// and p = softmax(coef [k, a s + b] + intercept), s the (optional) pose summary of the sequence. Resampling to a
+// few frames is what keeps it under 1 ms: the DTW costs go with frames^2 per prototype (200 prototypes: 20 frames
+// 0.74 ms per classification, 30 frames 1.04 ms, 60 frames 3.6 ms; docs/MODEL_FORMATS.md has the trade-off).
 class DtwKernelClassifier : public ClassifierKind {
  public:
   DtwKernelClassifier() {
@@ -82,7 +84,8 @@ class DtwKernelClassifier : public ClassifierKind {
   std::vector<cv::Mat> prototypes;         // P, each frames x kSequenceColumns CV_32F, already resampled and scaled
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> prototypes_double;  // the same
   std::vector<std::string> prototype_labels;
-  Eigen::MatrixXd coef;                    // K x P
+  Eigen::VectorXd pose_a, pose_b;          // with a pose_summary: its values scaled a s + b follow the similarities
+  Eigen::MatrixXd coef;                    // K x (P + pose_summary.size())
   Eigen::VectorXd intercept;               // K
 
   std::string kind() const override { return "dtw_kernel"; }

@@ -105,6 +105,9 @@ EVOLUTION = Group('evolution', [
             'of its DTW, as a fraction of the length (the DTW-1NN baseline: 0.2)'),
     Setting('classifier.dtw_prototypes_per_class', 'int', 0, 'sequences', closed(0, 100_000), 'dtw_kernel: '
             'training sequences kept as prototypes, per class (greedy medoids); 0 = every training sequence'),
+    Setting('classifier.dtw_pose_summary', 'bool', False, doc='dtw_kernel: the logistic regression also reads the '
+            "standardised pose summary (section pose_summary) beside the similarities: where the arms are, which "
+            "the per-frame distances of standardised columns weigh little"),
     Setting('classifier.noise_copies', 'int', 0, 'copies', closed(0, 1000), 'input noise, the only weight penalty '
             'squared_error has: also train on this many jittered copies of every example (0 = off)'),
     Setting('classifier.noise_std', 'float', 0.3, "input's std", closed(0, 1e6), "the jitter's standard deviation, "
