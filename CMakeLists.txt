@@ -13,8 +13,8 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 # sorted (catkin_lint -W2), as every list below
 set(GL_CATKIN_COMPONENTS
-  actionlib actionlib_msgs cv_bridge diagnostic_updater dynamic_reconfigure geometry_msgs kdl_parser nodelet
-  pluginlib rosbag rosgraph_msgs roscpp roslib rospy sensor_msgs std_msgs tf2_ros trajectory_msgs urdf
+  actionlib actionlib_msgs cv_bridge diagnostic_updater dynamic_reconfigure geometry_msgs image_transport kdl_parser
+  nodelet pluginlib rosbag rosgraph_msgs roscpp roslib rospy sensor_msgs std_msgs tf2_ros trajectory_msgs urdf
   visualization_msgs)
 set(GL_CATKIN_BUILD_COMPONENTS ${GL_CATKIN_COMPONENTS} message_generation)
 list(SORT GL_CATKIN_BUILD_COMPONENTS)

@@ -28,6 +28,7 @@
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
   <depend>cv_bridge</depend>
+  <depend>image_transport</depend>
   <depend>tf2_ros</depend>
   <depend>urdf</depend>
   <depend>kdl_parser</depend>

@@ -13,7 +13,7 @@ DEBIAN_PACKAGES=(
   ros-core-dev ros-core-python-dev rosbash catkin-lint python3-rosdep2
   libnodeletlib-dev libnodeletlib-tools python3-nodelet pluginlib-dev libnodelet-topic-tools-dev
   librosbag-dev python3-rosbag librostest-dev python3-rostest
-  libcv-bridge-dev python3-cv-bridge libimage-transport-dev libcamera-info-manager-dev
+  libcv-bridge-dev python3-cv-bridge libimage-transport-dev image-transport-tools libcamera-info-manager-dev
   libactionlib-dev python3-actionlib libactionlib-msgs-dev python3-actionlib-msgs
   libdiagnostic-updater-dev python3-diagnostic-updater
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure

@@ -24,6 +24,7 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <dynamic_reconfigure/server.h>
+#include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
@@ -104,7 +105,10 @@ class PerceptionNodelet : public nodelet::Nodelet {
     // Lockstep: a simulator in this process waits until this nodelet is done with each frame.
     common::ImageProvenance::instance().registerConsumer(image_topic);
     lockstep_topic_ = image_topic;
-    image_sub_ = nh.subscribe("image", 2, &PerceptionNodelet::onImage, this);
+    // image_transport, raw transport: an image from the same manager arrives as the publisher's own shared_ptr,
+    // without a copy. (Not read from ~image_transport: the private namespace holds only declared settings.)
+    image_sub_ = image_transport::ImageTransport(nh).subscribe("image", 2, &PerceptionNodelet::onImage, this,
+                                                               image_transport::TransportHints("raw"));
     startTuning(pnh);
     NODELET_INFO("Perception: %s -> %s, detector %s, segmentation %s", image_sub_.getTopic().c_str(),
                  features_pub_.getTopic().c_str(), options.detector.type.c_str(), options.segmenter.mode.c_str());
@@ -284,7 +288,8 @@ class PerceptionNodelet : public nodelet::Nodelet {
   std::atomic<std::uint64_t> frames_{0}, rejected_{0}, segments_{0}, tunings_{0};
   std::unique_ptr<common::CopyAuditor> auditor_;
   std::string lockstep_topic_;
-  ros::Subscriber image_sub_, events_sub_;
+  image_transport::Subscriber image_sub_;
+  ros::Subscriber events_sub_;
   ros::Publisher features_pub_, segment_pub_, light_pub_, stats_pub_, debug_pub_;
 };
 

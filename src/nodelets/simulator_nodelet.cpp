@@ -30,6 +30,7 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <geometry_msgs/TransformStamped.h>
+#include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
@@ -71,7 +72,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
  private:
   struct RobotIo {
     std::string name;
-    ros::Publisher image, info, joints, leds;
+    // The camera through image_transport (the standard image interface: compressed or other transports when their
+    // plugins are installed); its raw transport passes the shared_ptr on, so in-process consumers still get the
+    // very image without a copy (the provenance registry proves it).
+    image_transport::Publisher image;
+    ros::Publisher info, joints, leds;
     std::string image_topic;
     std::uint32_t seq = 0;
     std::uint32_t published_seq = 0;  // seq of the last image published, until its consumers are done (0: none)
@@ -136,7 +141,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
       RobotIo& io = robots_[static_cast<std::size_t>(r)];
       io.name = sim::World::robotNames()[static_cast<std::size_t>(r)];
       ros::NodeHandle rnh(nh, io.name);
-      io.image = rnh.advertise<sensor_msgs::Image>("camera/image_raw", 5);
+      io.image = image_transport::ImageTransport(rnh).advertise("camera/image_raw", 5);
       io.image_topic = io.image.getTopic();
       io.info = rnh.advertise<sensor_msgs::CameraInfo>("camera/camera_info", 5);
       io.joints = rnh.advertise<sensor_msgs::JointState>("joint_states", 10);
