@@ -11,7 +11,6 @@ import os
 import subprocess
 import tempfile
 import threading
-import time
 import unittest
 
 import actionlib
@@ -19,6 +18,7 @@ import rospy
 import tf2_ros
 from gesture_learning.msg import ExecutePrimitiveAction, ExecutePrimitiveGoal
 from gesture_learning.ros import rostest_runner
+from gesture_learning.ros.rostest_runner import wait_until
 from tf2_msgs.msg import TFMessage
 
 ROBOTS = ('demonstrator', 'learner')
@@ -26,17 +26,6 @@ ROBOTS = ('demonstrator', 'learner')
 FIXED = ('odom', 'base_link', 'torso', 'CameraTop_frame', 'CameraTop_optical_frame', 'l_leg', 'r_leg')
 TORSO_Z = 0.333
 
-
-def wait_until(condition, wall_s, what):
-    deadline = time.monotonic() + wall_s
-    while not rospy.is_shutdown():
-        found = condition()
-        if found:
-            return found
-        if time.monotonic() > deadline:
-            raise AssertionError(f'{what}: not within {wall_s:.0f} s (wall)')
-        time.sleep(0.02)
-    raise AssertionError(f'{what}: shut down while waiting')
 
 
 class SimFrames(unittest.TestCase):

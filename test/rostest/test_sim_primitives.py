@@ -10,12 +10,12 @@ step a goal started at, what the simulator said when it refused a goal), never t
 wall-clock window."""
 import os
 import threading
-import time
 import unittest
 
 import actionlib
 import rospy
 from gesture_learning.ros import rostest_runner
+from gesture_learning.ros.rostest_runner import wait_until
 import yaml
 from actionlib_msgs.msg import GoalStatus
 from gesture_learning.msg import ExecutePrimitiveAction, ExecutePrimitiveGoal, PrimitiveEvent
@@ -29,19 +29,6 @@ HALF_STEP = 0.5 / 120 + 1e-6   # s (simulated): a scheduled goal starts at the p
 LONG_PRIMITIVE = ('  statue:\n    role: gesture\n    tracks:\n      - effector: LArm\n        waypoints:\n'
                   '          - {t: 1000.0, xyz: [0.0, 0.0, 0.02]}\n')
 
-
-def wait_until(condition, wall_s, what):
-    """Polls condition() until it returns something true; returns that, or fails naming `what`. Wall time: the
-    conditions are about messages arriving, which is what a loaded machine delays."""
-    deadline = time.monotonic() + wall_s
-    while not rospy.is_shutdown():
-        found = condition()
-        if found:
-            return found
-        if time.monotonic() > deadline:
-            raise AssertionError(f'{what}: not within {wall_s:.0f} s (wall)')
-        time.sleep(0.01)
-    raise AssertionError(f'{what}: shut down while waiting')
 
 
 class SimPrimitives(unittest.TestCase):

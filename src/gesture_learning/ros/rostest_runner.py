@@ -62,6 +62,20 @@ class _Result(unittest.TestResult):
         self._record(test, 'skipped', reason)
 
 
+def wait_until(condition, wall_s, what, poll_s=0.01):
+    """Polls condition() until it returns something true; returns that, or fails naming `what`. Wall time: the
+    conditions are about messages arriving, which is what a loaded machine delays."""
+    deadline = time.monotonic() + wall_s
+    while not rospy.is_shutdown():
+        found = condition()
+        if found:
+            return found
+        if time.monotonic() > deadline:
+            raise AssertionError(f'{what}: not within {wall_s:.0f} s (wall)')
+        time.sleep(poll_s)
+    raise AssertionError(f'{what}: shut down while waiting')
+
+
 def junit_xml(test_name, result):
     """The JUnit tree of RESULT: a testsuite named TEST_NAME with one testcase per case run."""
     outcomes = [c[2] for c in result.cases]
