@@ -34,6 +34,18 @@ CLASSIFIER_FORMAT = 'gesture_learning/classifier'
 PROTOTYPES_KEY = 'prototype_sequences'
 
 
+def _check_pose_summary_field(m: Dict, path: str) -> None:
+    """A model file's `pose_summary` section, checked and normalised in place: time_bins and vertices are required
+    in a file (settings may leave them to their defaults); ModelError naming the file and field."""
+    for key in ('time_bins', 'vertices'):
+        if isinstance(m['pose_summary'], dict) and key not in m['pose_summary']:
+            raise ModelError(f"{path}: field 'pose_summary.{key}': missing")
+    try:
+        m['pose_summary'] = pose_summary.check_settings(m['pose_summary'])
+    except pose_summary.PoseSummaryError as e:
+        raise ModelError(f'{path}: field {e}') from None
+
+
 def _targets(y: np.ndarray, k: int) -> np.ndarray:
     """One-hot targets in SIGMOID_SYM's range: +1 for the class, -1 elsewhere (OpenCV rescales them itself)."""
     t = -np.ones((len(y), k), dtype=np.float32)
@@ -445,13 +457,7 @@ def _check_common(m: Dict, path: str, uses_detectors: bool = True) -> None:
     if isinstance(n_in, bool) or not isinstance(n_in, int) or n_in < 1:
         raise ModelError(f"{path}: field 'inputs': must be a positive integer, got {n_in!r}")
     if 'pose_summary' in m:
-        for key in ('time_bins', 'vertices'):     # required in a file (settings may leave them to their defaults)
-            if isinstance(m['pose_summary'], dict) and key not in m['pose_summary']:
-                raise ModelError(f"{path}: field 'pose_summary.{key}': missing")
-        try:
-            m['pose_summary'] = pose_summary.check_settings(m['pose_summary'])
-        except pose_summary.PoseSummaryError as e:
-            raise ModelError(f'{path}: field {e}') from None
+        _check_pose_summary_field(m, path)
     size = pose_summary.size(pose_summary_of(m))
     if uses_detectors and size >= n_in:
         raise ModelError(f"{path}: field 'pose_summary': its {size} values leave no input for the detectors "
@@ -828,13 +834,7 @@ class DtwKernel:
                              f"sequence, got {m['inputs']!r}")
         extra = 0
         if 'pose_summary' in m:     # optional: the scaled pose summary follows the similarities
-            for key in ('time_bins', 'vertices'):
-                if isinstance(m['pose_summary'], dict) and key not in m['pose_summary']:
-                    raise ModelError(f"{path}: field 'pose_summary.{key}': missing")
-            try:
-                m['pose_summary'] = pose_summary.check_settings(m['pose_summary'])
-            except pose_summary.PoseSummaryError as e:
-                raise ModelError(f'{path}: field {e}') from None
+            _check_pose_summary_field(m, path)
             extra = pose_summary.size(m['pose_summary'])
             if extra:
                 _require(m, path, ('pose_scale',))
