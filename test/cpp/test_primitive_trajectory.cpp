@@ -4,6 +4,7 @@
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/sim/trajectory.h"
 #include "gesture_learning/sim/world.h"
+#include "sim_test_files.h"
 
 #include <gtest/gtest.h>
 
@@ -13,25 +14,13 @@ using namespace gesture_learning::sim;
 
 namespace {
 
-std::string packagePath(const std::string& relative) { return std::string(GL_SOURCE_DIR) + "/" + relative; }
-
-const RobotModel& model() {
-  static const RobotModel m = RobotModel::fromFile(packagePath("urdf/nao.urdf"));
-  return m;
-}
-const PrimitiveLibrary& library() {
-  static const PrimitiveLibrary l = PrimitiveLibrary::fromFile(packagePath("config/primitives.yaml"));
-  return l;
-}
-const SimConfig& config() {
-  static const SimConfig c = loadSimConfig(packagePath("config/sim.yaml"));
-  return c;
-}
+using test_files::library;
+using test_files::model;
+const SimConfig& config() { return test_files::shippedConfig(); }
 
 // The hand of `arm` in the torso frame by RobotModel's own forward kinematics (not the IK's chain solver).
 Eigen::Vector3d hand(const std::vector<double>& q, const std::string& arm) {
-  const RobotModel& m = model();
-  return (m.linkPose(q, m.linkIndex("torso")).inverse() * m.linkPose(q, m.linkIndex(armTipLink(arm)))).translation();
+  return test_files::linkIn(q, armTipLink(arm), "torso");
 }
 
 // The full joint vector at a trajectory point: the start posture with the trajectory's joints set.

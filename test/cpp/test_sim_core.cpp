@@ -2,6 +2,7 @@
 // primitive, joint limits, deterministic rendering, and the errors bad input must produce.
 #include "gesture_learning/sim/config.h"
 #include "gesture_learning/sim/world.h"
+#include "sim_test_files.h"
 
 #include <gtest/gtest.h>
 
@@ -13,23 +14,10 @@ using namespace gesture_learning::sim;
 
 namespace {
 
-// The package's own files, from the source tree this test was built from.
-std::string packagePath(const std::string& relative) { return std::string(GL_SOURCE_DIR) + "/" + relative; }
-
-const RobotModel& model() {
-  static const RobotModel m = RobotModel::fromFile(packagePath("urdf/nao.urdf"));
-  return m;
-}
-const PrimitiveLibrary& library() {
-  static const PrimitiveLibrary l = PrimitiveLibrary::fromFile(packagePath("config/primitives.yaml"));
-  return l;
-}
-SimConfig config() { return loadSimConfig(packagePath("config/sim.yaml")); }
-
-Eigen::Vector3d linkIn(const std::vector<double>& q, const std::string& link, const std::string& frame) {
-  const RobotModel& m = model();
-  return (m.linkPose(q, m.linkIndex(frame)).inverse() * m.linkPose(q, m.linkIndex(link))).translation();
-}
+using test_files::library;
+using test_files::linkIn;
+using test_files::model;
+SimConfig config() { return test_files::shippedConfig(); }  // a copy: cases change their own
 
 void expectNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol = 1e-6) {
   EXPECT_NEAR((a - b).norm(), 0.0, tol) << "got " << a.transpose() << ", expected " << b.transpose();
