@@ -154,9 +154,11 @@ def main(argv=None):
     """The `sweep` tool (scripts/sweep)."""
     from gesture_learning import gesture_sets
     from gesture_learning.learning.learners import LEARNERS
+    from gesture_learning.learning.settings import LEARNING
     ap = argparse.ArgumentParser(description=USAGE, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--gesture-sets', type=_names(gesture_sets.names(), 'gesture set'), default=['two'])
-    ap.add_argument('--learners', type=_names(LEARNERS, 'learner'), default=['bayes'])
+    ap.add_argument('--learners', type=_names(LEARNERS, 'learner'), default=[LEARNING.default('learner.kind')],
+                    help='learner kinds (default: the declared learner.kind)')
     ap.add_argument('--seeds', type=_seeds, default=list(range(1, 11)), help='e.g. 1-10 (default) or 1,3,5')
     ap.add_argument('--interactions', type=int, default=14)
     ap.add_argument('--within', type=int, default=10, help='learnt (and kept) within this many interactions')
